@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(pushgrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+option(PUSHGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PUSHGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(PUSHGRASP_BUILD_SIM "Build the MuJoCo simulation" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(PushgraspTargets)
+include(PushgraspDependencies)
+
+if(PUSHGRASP_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(reference)
+add_subdirectory(viz)
+add_subdirectory(robot)
+if(PUSHGRASP_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
+add_subdirectory(apps)
+
+if(PUSHGRASP_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(PUSHGRASP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,2 @@
+#include "commands.h"
+namespace pushgrasp::apps { void AddDetectCommand(CLI::App&) {} }

@@ -1,0 +1,15 @@
+#include <CLI/CLI.hpp>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pushgrasp: collect unknown stones from gravel with depth and force only"};
+  app.require_subcommand(1);
+  pushgrasp::apps::AddDetectCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : pushgrasp::apps::kExitUsage;
+  }
+  return 0;
+}

@@ -1,0 +1,37 @@
+# Every third-party dependency, found once. Install them with scripts/install-deps.
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters segmentation search kdtree sample_consensus)
+
+if(PUSHGRASP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(PUSHGRASP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+if(PUSHGRASP_BUILD_SIM)
+  find_package(mujoco QUIET)
+  if(NOT TARGET mujoco::mujoco)
+    find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+    find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+    add_library(mujoco::mujoco UNKNOWN IMPORTED)
+    set_target_properties(mujoco::mujoco PROPERTIES
+      IMPORTED_LOCATION ${MUJOCO_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${MUJOCO_INCLUDE_DIR})
+  endif()
+  find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+  find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+  add_library(pushgrasp_osmesa INTERFACE)
+  target_link_libraries(pushgrasp_osmesa INTERFACE ${OSMESA_LIBRARY})
+  target_include_directories(pushgrasp_osmesa INTERFACE ${OSMESA_INCLUDE_DIR})
+endif()
+
+# PCL's exported targets drag in VTK/MPI; wrap only the parts we use in one interface target.
+add_library(pushgrasp_pcl INTERFACE)
+target_include_directories(pushgrasp_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+target_link_libraries(pushgrasp_pcl INTERFACE ${PCL_LIBRARIES})
+target_compile_definitions(pushgrasp_pcl INTERFACE ${PCL_DEFINITIONS})

@@ -1,0 +1,41 @@
+#pragma once
+// Minimum-area oriented rectangles of 2D point sets (convex hull + rotating calipers) and the
+// 3D boxes standing on the support plane that S2 builds from them.
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace pushgrasp {
+
+/// A rectangle in the plane: centre, the direction of its first axis and its two side lengths.
+struct Rectangle2 {
+  Eigen::Vector2f center = Eigen::Vector2f::Zero();
+  float yaw = 0.0f;            ///< angle of the length axis from the x axis, rad, in [-pi/2, pi/2)
+  float length = 0.0f;         ///< side along the yaw direction, length >= width
+  float width = 0.0f;
+};
+
+/// Convex hull (Andrew's monotone chain) of `points`, counter-clockwise, no collinear vertices.
+/// Writes into `hull` (its storage is reused). Fewer than 3 distinct points give a degenerate hull.
+void ConvexHull(std::span<const Eigen::Vector2f> points, std::vector<Eigen::Vector2f>* hull);
+
+/// Minimum-area enclosing rectangle of a convex polygon by rotating calipers (one edge of the
+/// optimal rectangle is collinear with a hull edge). Degenerate hulls give a zero-width rectangle.
+Rectangle2 MinAreaRectangle(std::span<const Eigen::Vector2f> hull);
+
+/// A box standing on the support plane, in the plane frame P (z = height above the plane).
+struct OrientedBox {
+  Rectangle2 footprint;  ///< footprint on the plane (x, y of P)
+  float height = 0.0f;   ///< extent above the plane, metres
+
+  /// Size [l, w, h] in metres.
+  Eigen::Vector3f size() const { return {footprint.length, footprint.width, height}; }
+  /// Centre of the box in P (half its height above the plane).
+  Eigen::Vector3f center_P() const {
+    return {footprint.center.x(), footprint.center.y(), 0.5f * height};
+  }
+};
+
+}  // namespace pushgrasp

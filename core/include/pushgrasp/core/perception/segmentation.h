@@ -1,0 +1,155 @@
+#pragma once
+// S1: segmentation of a depth frame into object segments standing on a support plane (paper III-A).
+//
+// Three steps, as in the paper: statistical outlier removal, support-plane (ground) removal, and
+// Euclidean clustering of what is left. Colour is never used. Two backends implement them behind
+// `Segmenter`: `OrganizedSegmenter` (here, image-space, the default) and the PCL reference backend
+// (`pushgrasp::reference`, the paper's own method).
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "pushgrasp/core/types.h"
+
+namespace pushgrasp {
+
+/// Statistical outlier removal, PCL's StatisticalOutlierRemoval semantics: for every valid point the
+/// mean distance to its `mean_k` nearest neighbours; a point is an outlier when that mean exceeds
+/// mu + stddev_mul * sigma of all the means in the frame.
+struct OutlierParams {
+  bool enabled = true;
+  /// Neighbours per point, >= 1. Not given by the paper; 20 is a common PCL setting for depth frames.
+  int mean_k = 20;
+  /// Threshold in standard deviations of the mean-distance distribution, > 0.
+  double stddev_mul = 1.0;
+  /// Organized backend only: neighbours are searched in a (2r+1)x(2r+1) pixel window, r >= 1, with
+  /// (2r+1)^2 - 1 >= mean_k. A point with fewer than mean_k valid window neighbours uses the ones it
+  /// has; one with fewer than `min_neighbours` is an outlier.
+  int window_radius_px = 2;
+  /// Organized backend only: minimum number of valid window neighbours to keep a point, >= 1.
+  int min_neighbours = 3;
+
+  void Validate() const;
+};
+
+/// RANSAC estimate of the support plane, then ground removal.
+struct PlaneParams {
+  /// RANSAC inlier distance in metres, > 0 (PCL's SACSegmentation distance threshold).
+  double distance_threshold_m = 0.01;
+  /// RANSAC iterations, >= 1.
+  int max_iterations = 100;
+  /// Organized backend only: RANSAC runs on every `subsample_stride`-th pixel in both directions,
+  /// then one pass classifies every point. >= 1.
+  int subsample_stride = 4;
+  /// Points at most this high above the plane (signed distance, metres) are ground and removed;
+  /// points below the plane are removed too. Not given by the paper; it must exceed the noise and
+  /// the gravel relief that is not a stone. >= 0.
+  double ground_margin_m = 0.01;
+  /// Seed of the RANSAC sampler (same seed, same plane).
+  std::uint64_t seed = 1;
+
+  void Validate() const;
+};
+
+/// Euclidean clustering of the non-ground points.
+struct ClusterParams {
+  /// Two points belong to one cluster when a chain of neighbours closer than this links them
+  /// (metres, > 0; PCL's ClusterTolerance).
+  double tolerance_m = 0.01;
+  /// Clusters with fewer points are dropped (noise), >= 1.
+  int min_points = 20;
+  /// Clusters with more points are dropped, >= min_points.
+  int max_points = 1'000'000;
+  /// Organized backend only: pixels up to this many rows/columns apart are neighbour candidates,
+  /// bridging small holes in the depth image, >= 1.
+  int neighbour_radius_px = 1;
+
+  void Validate() const;
+};
+
+struct SegmentationParams {
+  OutlierParams outlier;
+  PlaneParams plane;
+  ClusterParams cluster;
+
+  /// Validates every sub-struct; throws std::invalid_argument naming the field ("cluster.min_points").
+  void Validate() const;
+};
+
+enum class SegmentationStatus {
+  kOk,             ///< a plane was found; `segments` may still be empty (nothing on the plane)
+  kNoValidPoints,  ///< the frame holds no valid point (all NaN or empty)
+  kNoPlane,        ///< too few points to fit a plane or no plane with enough support
+};
+std::string_view ToString(SegmentationStatus status);
+
+/// One segment: a cluster of points standing on the support plane.
+struct Segment {
+  int id = 0;             ///< 1-based, the value of its pixels in `SegmentationResult::labels`
+  int begin = 0;          ///< range [begin, end) into SegmentationResult::indices and points_P
+  int end = 0;
+  Eigen::Vector3f centroid_C = Eigen::Vector3f::Zero();  ///< mean of its points, camera frame
+  float max_height_m = 0.0f;   ///< highest point above the support plane
+  float mean_height_m = 0.0f;  ///< mean height above the support plane
+
+  int num_points() const { return end - begin; }
+};
+
+/// Per-stage wall time in milliseconds, measured inside the segmenter.
+struct SegmentationTiming {
+  double outlier_ms = 0.0;
+  double plane_ms = 0.0;
+  double cluster_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+struct SegmentationResult {
+  SegmentationStatus status = SegmentationStatus::kNoValidPoints;
+  Plane plane_C;                                    ///< support plane in the camera frame
+  Eigen::Isometry3f X_CP = Eigen::Isometry3f::Identity();  ///< support-plane frame, see PlaneFrame
+  bool plane_given = false;                         ///< true when the caller supplied the plane
+  std::vector<Segment> segments;
+  std::vector<std::int32_t> indices;                ///< point indices of all segments, grouped
+  std::vector<Eigen::Vector3f> points_P;            ///< the same points in the plane frame P
+  /// Organized input: one label per pixel (0 = none, k = segment id k); empty otherwise.
+  std::vector<std::uint16_t> labels;
+  int num_valid_points = 0;     ///< finite points in the input
+  int num_outliers = 0;         ///< removed by the outlier test
+  int num_ground_points = 0;    ///< removed as support plane (or below it)
+  SegmentationTiming timing;
+
+  std::span<const std::int32_t> SegmentIndices(const Segment& s) const {
+    return {indices.data() + s.begin, static_cast<std::size_t>(s.num_points())};
+  }
+  std::span<const Eigen::Vector3f> SegmentPoints(const Segment& s) const {
+    return {points_P.data() + s.begin, static_cast<std::size_t>(s.num_points())};
+  }
+  /// Empties the result, keeping allocated capacity.
+  void Clear();
+};
+
+/// The interface of the S1 backends. A segmenter owns its work buffers, so it is not thread-safe;
+/// use one per thread. Calls on frames of a fixed size allocate nothing once warmed up.
+class Segmenter {
+ public:
+  virtual ~Segmenter() = default;
+  virtual std::string_view name() const = 0;
+  /// Segments cloud_C (camera frame). With `known_plane_C` the support plane is not estimated.
+  /// Throws std::invalid_argument for an inconsistent cloud (size != width * height).
+  virtual void Segment(const PointCloud& cloud_C, const std::optional<Plane>& known_plane_C,
+                       SegmentationResult* result) = 0;
+};
+
+/// Appends one segment made of the points `indices` of cloud_C to `result`, computing its points in
+/// the plane frame and its statistics. Both backends build their segments with it.
+void AppendSegment(const PointCloud& cloud_C, std::span<const std::int32_t> indices,
+                   SegmentationResult* result);
+
+/// Least-squares plane through the given points (PCA), normal oriented toward the origin of their
+/// frame. Returns nullopt for fewer than 3 points or degenerate (collinear) sets.
+std::optional<Plane> FitPlaneLeastSquares(std::span<const Eigen::Vector3f> points);
+
+}  // namespace pushgrasp

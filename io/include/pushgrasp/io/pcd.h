@@ -1,0 +1,20 @@
+#pragma once
+// PCD point clouds through PCL: organized and unorganized, NaN holes, ascii / binary /
+// binary_compressed, old headers (VERSION .7, integer rgb, no VIEWPOINT). Only x y z are read;
+// the VIEWPOINT is not applied (points stay in the frame they were stored in).
+
+#include <filesystem>
+
+#include "pushgrasp/core/types.h"
+
+namespace pushgrasp {
+
+/// Reads x, y, z of a PCD file. Throws IoError naming the file if it is missing, truncated,
+/// corrupt or has no x/y/z fields.
+PointCloud ReadPcd(const std::filesystem::path& path);
+
+/// Writes a cloud as binary PCD (organized if cloud.organized()), atomically: a failure leaves no
+/// partial file behind. Throws IoError.
+void WritePcd(const std::filesystem::path& path, const PointCloud& cloud);
+
+}  // namespace pushgrasp

@@ -1,0 +1,1 @@
+# The robot interfaces and skills land with the robot issue.

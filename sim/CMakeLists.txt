@@ -1,0 +1,1 @@
+# The MuJoCo world and cameras land with the simulation issue.

@@ -1,0 +1,6 @@
+# Shared fixtures for tests and benchmarks: synthetic scenes built in code.
+add_library(pushgrasp_testing synthetic_scene.cc)
+add_library(pushgrasp::testing ALIAS pushgrasp_testing)
+target_include_directories(pushgrasp_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(pushgrasp_testing PUBLIC pushgrasp::core)
+pushgrasp_target_defaults(pushgrasp_testing)

@@ -1,0 +1,3 @@
+pushgrasp_add_library(viz
+  SOURCES src/draw.cc src/overview.cc
+  PUBLIC_DEPS pushgrasp::core pushgrasp::io)
