@@ -1,1 +1,90 @@
-// placeholder
+#include "pushgrasp/core/types.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace pushgrasp {
+namespace {
+
+void Require(bool ok, const char* field, const std::string& what) {
+  if (!ok) throw std::invalid_argument(std::string(field) + " " + what);
+}
+
+}  // namespace
+
+void CameraIntrinsics::Validate() const {
+  Require(width > 0, "intrinsics.width", "must be > 0, got " + std::to_string(width));
+  Require(height > 0, "intrinsics.height", "must be > 0, got " + std::to_string(height));
+  Require(std::isfinite(fx) && fx > 0, "intrinsics.fx", "must be finite and > 0");
+  Require(std::isfinite(fy) && fy > 0, "intrinsics.fy", "must be finite and > 0");
+  Require(std::isfinite(cx), "intrinsics.cx", "must be finite");
+  Require(std::isfinite(cy), "intrinsics.cy", "must be finite");
+}
+
+void PointCloud::Validate() const {
+  Require(width >= 0 && height >= 0, "cloud", "dimensions must be >= 0");
+  Require(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) == points.size(),
+          "cloud",
+          "width * height (" + std::to_string(width) + " x " + std::to_string(height) +
+              ") does not match its " + std::to_string(points.size()) + " points");
+}
+
+Plane TransformPlane(const Eigen::Isometry3f& X_AB, const Plane& plane_B) {
+  Plane plane_A;
+  plane_A.normal = X_AB.linear() * plane_B.normal;
+  plane_A.d = plane_B.d - plane_A.normal.dot(X_AB.translation());
+  return plane_A;
+}
+
+Eigen::Isometry3f PlaneFrame(const Plane& plane_F) {
+  const Eigen::Vector3f z = plane_F.normal.normalized();
+  Eigen::Vector3f ref = Eigen::Vector3f::UnitX();
+  if (std::abs(z.dot(ref)) > 0.9f) ref = Eigen::Vector3f::UnitY();
+  const Eigen::Vector3f x = (ref - z.dot(ref) * z).normalized();
+  Eigen::Isometry3f X_FP = Eigen::Isometry3f::Identity();
+  X_FP.linear().col(0) = x;
+  X_FP.linear().col(1) = z.cross(x);
+  X_FP.linear().col(2) = z;
+  X_FP.translation() = -plane_F.d * z;
+  return X_FP;
+}
+
+void DepthToCloud(const DepthImage& depth, const CameraIntrinsics& intrinsics,
+                  PointCloud* cloud_C) {
+  intrinsics.Validate();
+  if (depth.width != intrinsics.width || depth.height != intrinsics.height) {
+    throw std::invalid_argument("depth image is " + std::to_string(depth.width) + "x" +
+                                std::to_string(depth.height) + " but the intrinsics are for " +
+                                std::to_string(intrinsics.width) + "x" +
+                                std::to_string(intrinsics.height));
+  }
+  if (depth.depth_m.size() != static_cast<std::size_t>(depth.width) * depth.height) {
+    throw std::invalid_argument("depth image holds " + std::to_string(depth.depth_m.size()) +
+                                " values, not width * height");
+  }
+  cloud_C->width = depth.width;
+  cloud_C->height = depth.height;
+  cloud_C->points.resize(depth.depth_m.size());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inv_fx = static_cast<float>(1.0 / intrinsics.fx);
+  const float inv_fy = static_cast<float>(1.0 / intrinsics.fy);
+  const float cx = static_cast<float>(intrinsics.cx);
+  const float cy = static_cast<float>(intrinsics.cy);
+  for (int v = 0; v < depth.height; ++v) {
+    const float ry = (static_cast<float>(v) - cy) * inv_fy;
+    const float* row = depth.depth_m.data() + static_cast<std::size_t>(v) * depth.width;
+    Eigen::Vector3f* out = cloud_C->points.data() + static_cast<std::size_t>(v) * depth.width;
+    for (int u = 0; u < depth.width; ++u) {
+      const float z = row[u];
+      if (IsValidDepth(z)) {
+        out[u] = {(static_cast<float>(u) - cx) * inv_fx * z, ry * z, z};
+      } else {
+        out[u] = {nan, nan, nan};
+      }
+    }
+  }
+}
+
+}  // namespace pushgrasp

@@ -1,1 +1,105 @@
-// placeholder
+#include "pushgrasp/core/grasp/box_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace pushgrasp {
+namespace {
+
+float Cross(const Eigen::Vector2f& o, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+Rectangle2 MakeRectangle(const Eigen::Vector2f& center, const Eigen::Vector2f& e, float along_e,
+                         float along_n) {
+  Rectangle2 r;
+  r.center = center;
+  const Eigen::Vector2f axis = along_e >= along_n ? e : Eigen::Vector2f(-e.y(), e.x());
+  r.yaw = WrapAxisAngle(std::atan2(axis.y(), axis.x()));
+  r.length = std::max(along_e, along_n);
+  r.width = std::min(along_e, along_n);
+  return r;
+}
+
+}  // namespace
+
+float WrapAxisAngle(float yaw) {
+  constexpr float kPi = std::numbers::pi_v<float>;
+  yaw = std::fmod(yaw, kPi);
+  if (yaw >= 0.5f * kPi) yaw -= kPi;
+  if (yaw < -0.5f * kPi) yaw += kPi;
+  return yaw;
+}
+
+void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>* hull) {
+  hull->clear();
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  const std::size_t n = points.size();
+  if (n == 0) return;
+  hull->resize(2 * n);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (k >= 2 && Cross((*hull)[k - 2], (*hull)[k - 1], points[i]) <= 0) --k;
+    (*hull)[k++] = points[i];
+  }
+  for (std::size_t i = n - 1, lower = k + 1; i > 0; --i) {
+    while (k >= lower && Cross((*hull)[k - 2], (*hull)[k - 1], points[i - 1]) <= 0) --k;
+    (*hull)[k++] = points[i - 1];
+  }
+  hull->resize(k > 1 ? k - 1 : k);
+  if (hull->size() == 2 && (*hull)[0] == (*hull)[1]) hull->resize(1);
+}
+
+Rectangle2 MinAreaRectangle(std::span<const Eigen::Vector2f> hull) {
+  const std::size_t m = hull.size();
+  if (m == 0) return {};
+  if (m == 1) return MakeRectangle(hull[0], Eigen::Vector2f::UnitX(), 0.0f, 0.0f);
+  if (m == 2) {
+    const Eigen::Vector2f d = hull[1] - hull[0];
+    const float len = d.norm();
+    const Eigen::Vector2f e = len > 0 ? Eigen::Vector2f(d / len) : Eigen::Vector2f::UnitX();
+    return MakeRectangle(0.5f * (hull[0] + hull[1]), e, len, 0.0f);
+  }
+  auto edge = [&](std::size_t i) {
+    return Eigen::Vector2f((hull[(i + 1) % m] - hull[i]).normalized());
+  };
+  auto dot = [&](std::size_t j, const Eigen::Vector2f& a) { return hull[j % m].dot(a); };
+  // Rotating calipers: the extreme vertices along the edge (right, left) and along its inward
+  // normal (top) only move forward as the edge index advances.
+  std::size_t right = 0, top = 0, left = 0;
+  {
+    const Eigen::Vector2f e = edge(0);
+    const Eigen::Vector2f nrm(-e.y(), e.x());
+    for (std::size_t j = 1; j < m; ++j) {
+      if (dot(j, e) > dot(right, e)) right = j;
+      if (dot(j, nrm) > dot(top, nrm)) top = j;
+      if (dot(j, e) < dot(left, e)) left = j;
+    }
+  }
+  float best_area = std::numeric_limits<float>::infinity();
+  Rectangle2 best;
+  for (std::size_t i = 0; i < m; ++i) {
+    const Eigen::Vector2f e = edge(i);
+    const Eigen::Vector2f nrm(-e.y(), e.x());
+    for (std::size_t s = 0; s < m && dot(right + 1, e) >= dot(right, e); ++s)
+      right = (right + 1) % m;
+    for (std::size_t s = 0; s < m && dot(top + 1, nrm) >= dot(top, nrm); ++s) top = (top + 1) % m;
+    for (std::size_t s = 0; s < m && dot(left + 1, e) <= dot(left, e); ++s) left = (left + 1) % m;
+    const float e_min = dot(left, e);
+    const float e_max = dot(right, e);
+    const float n_min = dot(i, nrm);
+    const float n_max = dot(top, nrm);
+    const float area = (e_max - e_min) * (n_max - n_min);
+    if (area < best_area) {
+      best_area = area;
+      const Eigen::Vector2f center = 0.5f * (e_min + e_max) * e + 0.5f * (n_min + n_max) * nrm;
+      best = MakeRectangle(center, e, e_max - e_min, n_max - n_min);
+    }
+  }
+  return best;
+}
+
+}  // namespace pushgrasp

@@ -39,7 +39,7 @@ float AngularDistance(const Eigen::Matrix3f& R_a, const Eigen::Matrix3f& R_b,
 /// An element of the filtered set theta'.
 struct FilteredHypothesis {
   GraspHypothesis hypothesis;
-  int support = 0;    ///< |theta_g|
+  int support = 0;  ///< |theta_g|
   int cluster_size = 0;
   int frame_age = 0;  ///< 0 = from the newest frame
 };

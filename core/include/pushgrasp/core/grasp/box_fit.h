@@ -2,24 +2,27 @@
 // Minimum-area oriented rectangles of 2D point sets (convex hull + rotating calipers) and the
 // 3D boxes standing on the support plane that S2 builds from them.
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace pushgrasp {
 
 /// A rectangle in the plane: centre, the direction of its first axis and its two side lengths.
 struct Rectangle2 {
   Eigen::Vector2f center = Eigen::Vector2f::Zero();
-  float yaw = 0.0f;            ///< angle of the length axis from the x axis, rad, in [-pi/2, pi/2)
-  float length = 0.0f;         ///< side along the yaw direction, length >= width
+  float yaw = 0.0f;     ///< angle of the length axis from the x axis, rad, in [-pi/2, pi/2)
+  float length = 0.0f;  ///< side along the yaw direction, length >= width
   float width = 0.0f;
 };
 
+/// Wraps the angle of an axis (a line, so defined modulo pi) into [-pi/2, pi/2).
+float WrapAxisAngle(float yaw);
+
 /// Convex hull (Andrew's monotone chain) of `points`, counter-clockwise, no collinear vertices.
-/// Writes into `hull` (its storage is reused). Fewer than 3 distinct points give a degenerate hull.
-void ConvexHull(std::span<const Eigen::Vector2f> points, std::vector<Eigen::Vector2f>* hull);
+/// Sorts `points` in place and writes into `hull` (its storage is reused). Fewer than 3
+/// non-collinear points give a degenerate hull of 0, 1 or 2 vertices.
+void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>* hull);
 
 /// Minimum-area enclosing rectangle of a convex polygon by rotating calipers (one edge of the
 /// optimal rectangle is collinear with a hull edge). Degenerate hulls give a zero-width rectangle.

@@ -50,9 +50,9 @@ struct GraspParams {
 enum class BoxVerdict {
   kGraspable,
   kTooFewPoints,
-  kTooWide,    ///< wider than max_opening_m or longer than max_length_m: "too large to grasp"
+  kTooWide,  ///< wider than max_opening_m or longer than max_length_m: "too large to grasp"
   kTooTall,
-  kTooSmall,   ///< narrower than min_width_m or lower than min_height_m
+  kTooSmall,  ///< narrower than min_width_m or lower than min_height_m
 };
 std::string_view ToString(BoxVerdict verdict);
 
@@ -70,9 +70,9 @@ struct SegmentBox {
 /// caller transformed them; see TransformHypothesis).
 struct GraspHypothesis {
   int segment_id = 0;
-  OrientedBox box;                                      ///< trimmed box in the plane frame P
+  OrientedBox box;  ///< trimmed box in the plane frame P
   Eigen::Isometry3f X_FG = Eigen::Isometry3f::Identity();
-  float opening_m = 0.0f;                               ///< box extent along G's x axis
+  float opening_m = 0.0f;  ///< box extent along G's x axis
 };
 
 struct GraspTiming {
@@ -80,7 +80,7 @@ struct GraspTiming {
 };
 
 struct GraspResult {
-  std::vector<SegmentBox> boxes;             ///< one per segment, in segment order
+  std::vector<SegmentBox> boxes;  ///< one per segment, in segment order
   std::vector<GraspHypothesis> hypotheses;
   GraspTiming timing;
 };

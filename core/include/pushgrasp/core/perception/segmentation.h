@@ -16,18 +16,19 @@
 
 namespace pushgrasp {
 
-/// Statistical outlier removal, PCL's StatisticalOutlierRemoval semantics: for every valid point the
-/// mean distance to its `mean_k` nearest neighbours; a point is an outlier when that mean exceeds
-/// mu + stddev_mul * sigma of all the means in the frame.
+/// Statistical outlier removal, PCL's StatisticalOutlierRemoval semantics: for every valid point
+/// the mean distance to its `mean_k` nearest neighbours; a point is an outlier when that mean
+/// exceeds mu + stddev_mul * sigma of all the means in the frame.
 struct OutlierParams {
   bool enabled = true;
-  /// Neighbours per point, >= 1. Not given by the paper; 20 is a common PCL setting for depth frames.
+  /// Neighbours per point, >= 1. Not given by the paper; 20 is a common PCL setting for depth
+  /// frames.
   int mean_k = 20;
   /// Threshold in standard deviations of the mean-distance distribution, > 0.
   double stddev_mul = 1.0;
   /// Organized backend only: neighbours are searched in a (2r+1)x(2r+1) pixel window, r >= 1, with
-  /// (2r+1)^2 - 1 >= mean_k. A point with fewer than mean_k valid window neighbours uses the ones it
-  /// has; one with fewer than `min_neighbours` is an outlier.
+  /// (2r+1)^2 - 1 >= mean_k. A point with fewer than mean_k valid window neighbours uses the ones
+  /// it has; one with fewer than `min_neighbours` is an outlier.
   int window_radius_px = 2;
   /// Organized backend only: minimum number of valid window neighbours to keep a point, >= 1.
   int min_neighbours = 3;
@@ -75,7 +76,8 @@ struct SegmentationParams {
   PlaneParams plane;
   ClusterParams cluster;
 
-  /// Validates every sub-struct; throws std::invalid_argument naming the field ("cluster.min_points").
+  /// Validates every sub-struct; throws std::invalid_argument naming the field
+  /// ("cluster.min_points").
   void Validate() const;
 };
 
@@ -88,12 +90,12 @@ std::string_view ToString(SegmentationStatus status);
 
 /// One segment: a cluster of points standing on the support plane.
 struct Segment {
-  int id = 0;             ///< 1-based, the value of its pixels in `SegmentationResult::labels`
-  int begin = 0;          ///< range [begin, end) into SegmentationResult::indices and points_P
+  int id = 0;     ///< 1-based, the value of its pixels in `SegmentationResult::labels`
+  int begin = 0;  ///< range [begin, end) into SegmentationResult::indices and points_P
   int end = 0;
   Eigen::Vector3f centroid_C = Eigen::Vector3f::Zero();  ///< mean of its points, camera frame
-  float max_height_m = 0.0f;   ///< highest point above the support plane
-  float mean_height_m = 0.0f;  ///< mean height above the support plane
+  float max_height_m = 0.0f;                             ///< highest point above the support plane
+  float mean_height_m = 0.0f;                            ///< mean height above the support plane
 
   int num_points() const { return end - begin; }
 };
@@ -108,17 +110,17 @@ struct SegmentationTiming {
 
 struct SegmentationResult {
   SegmentationStatus status = SegmentationStatus::kNoValidPoints;
-  Plane plane_C;                                    ///< support plane in the camera frame
+  Plane plane_C;                                           ///< support plane in the camera frame
   Eigen::Isometry3f X_CP = Eigen::Isometry3f::Identity();  ///< support-plane frame, see PlaneFrame
-  bool plane_given = false;                         ///< true when the caller supplied the plane
+  bool plane_given = false;  ///< true when the caller supplied the plane
   std::vector<Segment> segments;
-  std::vector<std::int32_t> indices;                ///< point indices of all segments, grouped
-  std::vector<Eigen::Vector3f> points_P;            ///< the same points in the plane frame P
+  std::vector<std::int32_t> indices;      ///< point indices of all segments, grouped
+  std::vector<Eigen::Vector3f> points_P;  ///< the same points in the plane frame P
   /// Organized input: one label per pixel (0 = none, k = segment id k); empty otherwise.
   std::vector<std::uint16_t> labels;
-  int num_valid_points = 0;     ///< finite points in the input
-  int num_outliers = 0;         ///< removed by the outlier test
-  int num_ground_points = 0;    ///< removed as support plane (or below it)
+  int num_valid_points = 0;   ///< finite points in the input
+  int num_outliers = 0;       ///< removed by the outlier test
+  int num_ground_points = 0;  ///< removed as support plane (or below it)
   SegmentationTiming timing;
 
   std::span<const std::int32_t> SegmentIndices(const Segment& s) const {
