@@ -107,38 +107,6 @@ std::vector<SyntheticObject> PlaceObjects(const SyntheticSceneParams& p,
   return placed;
 }
 
-// Same definition as pushgrasp::PlaneFrame (types.h).
-Eigen::Isometry3f LocalPlaneFrame(const Plane& plane) {
-  const Eigen::Vector3f z = plane.normal.normalized();
-  Eigen::Vector3f x = Eigen::Vector3f::UnitX() - Eigen::Vector3f::UnitX().dot(z) * z;
-  if (x.norm() < 1e-3f) x = Eigen::Vector3f::UnitY() - Eigen::Vector3f::UnitY().dot(z) * z;
-  x.normalize();
-  Eigen::Isometry3f X = Eigen::Isometry3f::Identity();
-  X.linear().col(0) = x;
-  X.linear().col(1) = z.cross(x);
-  X.linear().col(2) = z;
-  X.translation() = -plane.d * z;
-  return X;
-}
-
-// Same as pushgrasp::DepthToCloud (types.h).
-void LocalDepthToCloud(const DepthImage& depth, const CameraIntrinsics& k, PointCloud* cloud) {
-  cloud->width = depth.width;
-  cloud->height = depth.height;
-  cloud->points.resize(depth.depth_m.size());
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int v = 0; v < depth.height; ++v) {
-    for (int u = 0; u < depth.width; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * depth.width + u;
-      const float z = depth.depth_m[i];
-      cloud->points[i] = IsValidDepth(z)
-                             ? Eigen::Vector3f(static_cast<float>((u - k.cx) / k.fx) * z,
-                                               static_cast<float>((v - k.cy) / k.fy) * z, z)
-                             : Eigen::Vector3f(nan, nan, nan);
-    }
-  }
-}
-
 // An object in the camera frame: the pose of the camera in the object frame O (origin at the
 // footprint centre on the plane, x along the length, z along the plane normal) and its extents.
 struct CastObject {
@@ -205,7 +173,7 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneParams& params) {
   const double plane_d = ct * params.distance_m;
   scene.plane_C.normal = n.cast<float>();
   scene.plane_C.d = static_cast<float>(plane_d);
-  scene.X_CP = LocalPlaneFrame(scene.plane_C);
+  scene.X_CP = PlaneFrame(scene.plane_C);
 
   const Eigen::Vector3f axis_point_P =
       scene.X_CP.inverse() * Eigen::Vector3f(0.0f, 0.0f, static_cast<float>(params.distance_m));
@@ -278,7 +246,7 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneParams& params) {
     if (!IsValidDepth(z)) z = 0.0f;
   }
 
-  LocalDepthToCloud(scene.depth, scene.intrinsics, &scene.cloud_C);
+  DepthToCloud(scene.depth, scene.intrinsics, &scene.cloud_C);
   return scene;
 }
 
