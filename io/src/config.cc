@@ -1,1 +1,253 @@
-// placeholder
+#include "pushgrasp/io/config.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <set>
+#include <sstream>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "pushgrasp/io/error.h"
+#include "yaml_util.h"
+
+namespace pushgrasp {
+namespace {
+
+using FieldRef = std::variant<bool*, int*, double*, std::uint64_t*>;
+
+struct Field {
+  std::string_view key;  // the member path inside Config, which is also the YAML key path
+  FieldRef (*get)(Config&);
+};
+
+#define PUSHGRASP_FIELD(member)                               \
+  Field {                                                     \
+#member, [](Config & c) -> FieldRef { return &c.member; } \
+  }
+
+// The one list of configurable fields, grouped by section (ConfigToYaml relies on the grouping).
+constexpr Field kFields[] = {
+    PUSHGRASP_FIELD(segmentation.outlier.enabled),
+    PUSHGRASP_FIELD(segmentation.outlier.mean_k),
+    PUSHGRASP_FIELD(segmentation.outlier.stddev_mul),
+    PUSHGRASP_FIELD(segmentation.outlier.window_radius_px),
+    PUSHGRASP_FIELD(segmentation.outlier.min_neighbours),
+    PUSHGRASP_FIELD(segmentation.plane.distance_threshold_m),
+    PUSHGRASP_FIELD(segmentation.plane.max_iterations),
+    PUSHGRASP_FIELD(segmentation.plane.subsample_stride),
+    PUSHGRASP_FIELD(segmentation.plane.ground_margin_m),
+    PUSHGRASP_FIELD(segmentation.plane.seed),
+    PUSHGRASP_FIELD(segmentation.cluster.tolerance_m),
+    PUSHGRASP_FIELD(segmentation.cluster.min_points),
+    PUSHGRASP_FIELD(segmentation.cluster.max_points),
+    PUSHGRASP_FIELD(segmentation.cluster.neighbour_radius_px),
+    PUSHGRASP_FIELD(grasp.trim_fraction),
+    PUSHGRASP_FIELD(grasp.min_points),
+    PUSHGRASP_FIELD(grasp.both_orientations),
+    PUSHGRASP_FIELD(grasp.hand.max_opening_m),
+    PUSHGRASP_FIELD(grasp.hand.min_width_m),
+    PUSHGRASP_FIELD(grasp.hand.min_height_m),
+    PUSHGRASP_FIELD(grasp.hand.max_height_m),
+    PUSHGRASP_FIELD(grasp.hand.max_length_m),
+    PUSHGRASP_FIELD(filter.kappa),
+    PUSHGRASP_FIELD(filter.eps_T_m),
+    PUSHGRASP_FIELD(filter.eps_A_rad),
+    PUSHGRASP_FIELD(filter.l_min),
+    PUSHGRASP_FIELD(filter.half_turn_symmetric),
+};
+
+#undef PUSHGRASP_FIELD
+
+struct Section {
+  std::string_view name;
+  void (*validate)(const Config&);
+};
+
+constexpr Section kSections[] = {
+    {"segmentation", [](const Config& c) { c.segmentation.Validate(); }},
+    {"grasp", [](const Config& c) { c.grasp.Validate(); }},
+    {"filter", [](const Config& c) { c.filter.Validate(); }},
+};
+
+const Field* FindField(std::string_view key) {
+  for (const Field& f : kFields) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+bool IsSection(std::string_view path) {
+  return std::any_of(std::begin(kFields), std::end(kFields), [&](const Field& f) {
+    return f.key.size() > path.size() && f.key.starts_with(path) && f.key[path.size()] == '.';
+  });
+}
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The known names one level below `prefix` ("" or "segmentation.cluster.").
+std::set<std::string_view> NamesBelow(std::string_view prefix) {
+  std::set<std::string_view> names;
+  for (const Field& f : kFields) {
+    if (!f.key.starts_with(prefix)) continue;
+    const std::string_view rest = f.key.substr(prefix.size());
+    names.insert(rest.substr(0, rest.find('.')));
+  }
+  return names;
+}
+
+std::string UnknownKey(const std::string& source, const std::string& prefix,
+                       const std::string& key) {
+  std::string message = source + ": unknown key '" + prefix + key + "'";
+  std::string_view best;
+  std::size_t best_distance = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (std::string_view name : NamesBelow(prefix)) {
+    const std::size_t d = EditDistance(key, name);
+    if (d < best_distance) best = name, best_distance = d;
+  }
+  if (!best.empty()) message += " (did you mean '" + prefix + std::string(best) + "'?)";
+  return message;
+}
+
+const char* TypeName(const FieldRef& ref) {
+  constexpr const char* kNames[] = {"true or false", "an integer", "a number",
+                                    "a non-negative integer"};
+  return kNames[ref.index()];
+}
+
+void Apply(const YAML::Node& map, const std::string& prefix, const std::string& source,
+           Config* config) {
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar())
+      throw ConfigError(source + ": keys under '" + prefix + "' must be names");
+    const std::string& key = kv.first.Scalar();
+    const std::string path = prefix + key;
+    if (!seen.insert(key).second) throw ConfigError(source + ": duplicate key '" + path + "'");
+    const YAML::Node& value = kv.second;
+    if (const Field* field = FindField(path)) {
+      const FieldRef ref = field->get(*config);
+      const bool ok = std::visit([&](auto* p) { return io_detail::ScalarAs(value, p); }, ref);
+      if (!ok) {
+        throw ConfigError(
+            source + ": '" + path + "' must be " + TypeName(ref) + ", got " +
+            (value.IsScalar() ? "'" + value.Scalar() + "'" : io_detail::KindName(value)));
+      }
+    } else if (IsSection(path)) {
+      if (value.IsNull()) continue;
+      if (!value.IsMap()) {
+        throw ConfigError(source + ": '" + path + "' must be a map, got " +
+                          io_detail::KindName(value));
+      }
+      Apply(value, path + ".", source, config);
+    } else {
+      throw ConfigError(UnknownKey(source, prefix, key));
+    }
+  }
+}
+
+bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// The full key a Validate() message names: the longest dotted tail of a field path of the section
+// that occurs in the message as a whole word, or "" if none does.
+std::string_view KeyNamedIn(std::string_view section, std::string_view message) {
+  std::string_view best;
+  std::size_t best_length = 0;
+  for (const Field& f : kFields) {
+    if (!f.key.starts_with(section) || f.key[section.size()] != '.') continue;
+    for (std::size_t dot = section.size(); dot != std::string_view::npos;
+         dot = f.key.find('.', dot + 1)) {
+      const std::string_view tail = f.key.substr(dot + 1);
+      if (tail.size() <= best_length) break;
+      for (std::size_t at = message.find(tail); at != std::string_view::npos;
+           at = message.find(tail, at + 1)) {
+        const std::size_t end = at + tail.size();
+        if ((at == 0 || !IsNameChar(message[at - 1])) &&
+            (end == message.size() || !IsNameChar(message[end]))) {
+          best = f.key;
+          best_length = tail.size();
+          break;
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+Config ParseConfig(const std::string& yaml_text, const std::string& source_name) {
+  const YAML::Node root = io_detail::LoadYaml(yaml_text, source_name);
+  Config config;
+  if (!root.IsNull()) {
+    if (!root.IsMap()) throw ConfigError(source_name + ": the configuration must be a YAML map");
+    Apply(root, "", source_name, &config);
+  }
+  for (const Section& section : kSections) {
+    try {
+      section.validate(config);
+    } catch (const std::invalid_argument& e) {
+      const std::string_view key = KeyNamedIn(section.name, e.what());
+      throw ConfigError(source_name + ": '" + std::string(key.empty() ? section.name : key) +
+                        "': " + e.what());
+    }
+  }
+  return config;
+}
+
+Config LoadConfig(const std::filesystem::path& path) {
+  return ParseConfig(io_detail::ReadTextFile(path), path.string());
+}
+
+std::string ConfigToYaml(const Config& config) {
+  Config copy = config;
+  std::ostringstream out;
+  std::vector<std::string_view> open;  // sections of the previous key
+  for (const Field& f : kFields) {
+    std::vector<std::string_view> parts;
+    for (std::size_t begin = 0;;) {
+      const std::size_t dot = f.key.find('.', begin);
+      parts.push_back(f.key.substr(begin, dot - begin));
+      if (dot == std::string_view::npos) break;
+      begin = dot + 1;
+    }
+    std::size_t common = 0;
+    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) {
+      ++common;
+    }
+    open.resize(common);
+    for (; open.size() + 1 < parts.size(); open.push_back(parts[open.size()])) {
+      out << std::string(2 * open.size(), ' ') << parts[open.size()] << ":\n";
+    }
+    out << std::string(2 * open.size(), ' ') << parts.back() << ": ";
+    std::visit(
+        [&](auto* p) {
+          using T = std::remove_pointer_t<decltype(p)>;
+          if constexpr (std::is_same_v<T, bool>) {
+            out << (*p ? "true" : "false");
+          } else if constexpr (std::is_same_v<T, double>) {
+            out << io_detail::FormatDouble(*p);
+          } else {
+            out << *p;
+          }
+        },
+        f.get(copy));
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace pushgrasp

@@ -2,8 +2,8 @@
 // Camera files: a small YAML of ours, and PCL's grabber XML (focal lengths, principal point,
 // z_multiplication_factor; its image size is taken from the depth image).
 //
-// YAML format (all lengths in metres, pixels for intrinsics):
-//   width: 640
+// YAML format (all lengths in metres, pixels for intrinsics; unknown keys are errors):
+//   width: 640                  # width and height: both or neither (then 0, as for XML)
 //   height: 480
 //   fx: 525.0
 //   fy: 525.0
