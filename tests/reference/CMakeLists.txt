@@ -1,1 +1,3 @@
 # tests of reference
+pushgrasp_add_test(pcl_segmenter_test SOURCES pcl_segmenter_test.cc
+  DEPS pushgrasp::reference pushgrasp::testing)

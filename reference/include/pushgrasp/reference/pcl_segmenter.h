@@ -3,6 +3,19 @@
 // organized cloud (never flattened: PCL then picks its organized neighbour search), RANSAC plane
 // (SACSegmentation), ground removal by the same signed-distance rule as the organized backend, and
 // EuclideanClusterExtraction. Takes organized and unorganized clouds.
+//
+// Parameters used: outlier.{enabled, mean_k, stddev_mul}, plane.{distance_threshold_m,
+// max_iterations, ground_margin_m}, cluster.{tolerance_m, min_points, max_points}. The
+// organized-only fields are ignored, and so is plane.seed: PCL's RANSAC sampler has a fixed seed,
+// so the result is deterministic anyway. RANSAC runs on the points that survive the outlier test;
+// its plane is then refitted by least squares on its inliers (FitPlaneLeastSquares), as the
+// organized backend does. Segment indices are indices into the input cloud (pixel indices for
+// organized clouds); segments are ordered by their smallest index. `timing.outlier_ms`, `plane_ms`
+// (RANSAC, refit and ground classification) and `cluster_ms` (clustering and building the segments)
+// add up to a little less than `total_ms`, which also holds the copy into PCL's point type.
+// Constructing one silences PCL's console output for the whole process. Clouds with no more than
+// outlier.mean_k valid points skip the outlier test (PCL's filter reads past its neighbour arrays
+// on them).
 
 #include <memory>
 #include <string_view>
@@ -26,7 +39,8 @@ class PclSegmenter final : public Segmenter {
 };
 
 /// "organized" (default) or "pcl". Throws std::invalid_argument naming an unknown backend.
-std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend, const SegmentationParams& params);
+std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend,
+                                         const SegmentationParams& params);
 
 /// The backend to use for a cloud: "pcl" for unorganized clouds whatever was asked (the organized
 /// backend needs pixel neighbourhoods), otherwise `requested`.
