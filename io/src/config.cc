@@ -161,26 +161,30 @@ void Apply(const YAML::Node& map, const std::string& prefix, const std::string& 
 
 bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
-// The full key a Validate() message names: the longest dotted tail of a field path of the section
-// that occurs in the message as a whole word, or "" if none does.
+// The full key a Validate() message names: of the dotted tails of the section's field paths that
+// occur in the message as whole words, the longest, then the first; "" if none does.
 std::string_view KeyNamedIn(std::string_view section, std::string_view message) {
   std::string_view best;
   std::size_t best_length = 0;
+  std::size_t best_at = 0;
   for (const Field& f : kFields) {
     if (!f.key.starts_with(section) || f.key[section.size()] != '.') continue;
     for (std::size_t dot = section.size(); dot != std::string_view::npos;
          dot = f.key.find('.', dot + 1)) {
       const std::string_view tail = f.key.substr(dot + 1);
-      if (tail.size() <= best_length) break;
+      if (tail.size() < best_length) break;
       for (std::size_t at = message.find(tail); at != std::string_view::npos;
            at = message.find(tail, at + 1)) {
         const std::size_t end = at + tail.size();
-        if ((at == 0 || !IsNameChar(message[at - 1])) &&
-            (end == message.size() || !IsNameChar(message[end]))) {
+        const bool word = (at == 0 || !IsNameChar(message[at - 1])) &&
+                          (end == message.size() || !IsNameChar(message[end]));
+        if (!word) continue;
+        if (tail.size() > best_length || at < best_at) {
           best = f.key;
           best_length = tail.size();
-          break;
+          best_at = at;
         }
+        break;
       }
     }
   }

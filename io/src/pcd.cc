@@ -78,40 +78,125 @@ std::size_t ScalarSize(std::uint8_t datatype) {
   }
 }
 
-// PCL maps binary bodies without checking their length; a truncated file must be caught first.
-void CheckBodySize(const fs::path& path, const pcl::PCLPointCloud2& header, int data_type,
-                   std::uint64_t data_idx) {
-  const std::uint64_t file_size = fs::file_size(path);
-  const std::uint64_t points = std::uint64_t{header.width} * header.height;
-  const std::uint64_t body = points * header.point_step;
-  const std::uint64_t left = file_size > data_idx ? file_size - data_idx : 0;
-  if (data_type == 0) {
-    std::uint64_t values = 0;
-    for (const auto& f : header.fields) values += f.count;
-    if (points > 0 && 2 * points * values > left + 1) {
-      Fail(path, "truncated: " + std::to_string(left) + " bytes of ascii data for " +
-                     std::to_string(points) + " points");
+// PCL crashes on some malformed headers and maps binary bodies without checking their length, so
+// the header and the body size are checked here before PCL sees the file.
+void Preflight(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot be opened");
+  std::size_t fields = 0;
+  std::uint64_t width = 0, height = 0, points = 0;
+  std::vector<std::uint64_t> sizes, counts;
+  bool has[4] = {false, false, false, false};  // FIELDS WIDTH HEIGHT POINTS
+  std::string line, data;
+  for (int number = 1; data.empty(); ++number) {
+    if (!std::getline(in, line) || in.tellg() > (1 << 16)) {
+      Fail(path, "not a PCD file (no DATA line in its header)");
     }
-  } else if (data_type == 1) {
-    if (left < body) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    for (const char c : line) {
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
+        Fail(path, "not a PCD file (binary data in header line " + std::to_string(number) + ")");
+      }
+    }
+    std::istringstream words(line);
+    std::string key;
+    if (!(words >> key) || key[0] == '#') continue;
+    std::vector<std::string> args;
+    for (std::string w; words >> w;) args.push_back(w);
+    auto number_arg = [&](std::uint64_t* v) {
+      std::size_t used = 0;
+      try {
+        if (args.size() == 1) *v = std::stoull(args[0], &used);
+      } catch (const std::exception&) {
+      }
+      if (used == 0 || used != args[0].size())
+        Fail(path, "malformed PCD header line '" + line + "'");
+    };
+    if (key == "FIELDS" || key == "COLUMNS") {
+      fields = args.size(), has[0] = true;
+    } else if (key == "SIZE") {
+      sizes.clear();
+      for (const auto& a : args) {
+        if (a != "1" && a != "2" && a != "4" && a != "8")
+          Fail(path, "bad PCD field size '" + a + "'");
+        sizes.push_back(std::stoull(a));
+      }
+    } else if (key == "TYPE") {
+      for (const auto& a : args) {
+        if (a != "F" && a != "I" && a != "U") Fail(path, "bad PCD field type '" + a + "'");
+      }
+    } else if (key == "COUNT") {
+      counts.clear();
+      for (const auto& a : args) {
+        const std::uint64_t c = std::strtoull(a.c_str(), nullptr, 10);
+        if (c == 0 || c > 1'000'000) Fail(path, "bad PCD field count '" + a + "'");
+        counts.push_back(c);
+      }
+    } else if (key == "WIDTH") {
+      number_arg(&width), has[1] = true;
+    } else if (key == "HEIGHT") {
+      number_arg(&height), has[2] = true;
+    } else if (key == "POINTS") {
+      number_arg(&points), has[3] = true;
+    } else if (key == "DATA") {
+      data = args.empty() ? "?" : args[0];
+    } else if (key != "VERSION" && key != "VIEWPOINT") {
+      Fail(path, "not a PCD file (unknown header line '" + line.substr(0, 40) + "')");
+    }
+  }
+  if (!has[0] || fields == 0) Fail(path, "PCD header has no FIELDS");
+  if (counts.empty()) counts.assign(fields, 1);
+  if (sizes.size() != fields || counts.size() != fields) {
+    Fail(path, "PCD header has " + std::to_string(fields) + " FIELDS but " +
+                   std::to_string(sizes.size()) + " SIZEs and " + std::to_string(counts.size()) +
+                   " COUNTs");
+  }
+  if (!has[1] || !has[3]) Fail(path, "PCD header has no WIDTH or POINTS");
+  if (!has[2]) height = 1;
+  std::uint64_t point_size = 0, values = 0;
+  for (std::size_t i = 0; i < fields; ++i) point_size += sizes[i] * counts[i], values += counts[i];
+  if (width * height != points) {
+    Fail(path, "PCD header: WIDTH * HEIGHT = " + std::to_string(width * height) + " but POINTS " +
+                   std::to_string(points));
+  }
+  const std::uint64_t data_idx = static_cast<std::uint64_t>(in.tellg());
+  const std::uint64_t left = fs::file_size(path) - data_idx;
+  if (data == "ascii") {
+    std::uint64_t rows = 0;
+    for (std::string row; std::getline(in, row);) {
+      std::istringstream words(row);
+      std::uint64_t n = 0;
+      for (std::string w; words >> w;) ++n;
+      if (n == 0) continue;
+      if (n != values || ++rows > points) {
+        Fail(path, "corrupt or truncated ascii data at point " + std::to_string(rows) + " (" +
+                       std::to_string(n) + " values, expected " + std::to_string(values) + ")");
+      }
+    }
+    if (rows != points) {
+      Fail(path, "truncated: " + std::to_string(rows) + " of " + std::to_string(points) +
+                     " ascii points");
+    }
+  } else if (data == "binary") {
+    if (left < points * point_size) {
       Fail(path, "truncated: " + std::to_string(left) + " bytes of binary data, expected " +
-                     std::to_string(body));
+                     std::to_string(points * point_size));
     }
-  } else {
-    std::uint32_t sizes[2] = {0, 0};
-    std::ifstream in(path, std::ios::binary);
-    in.seekg(static_cast<std::streamoff>(data_idx));
-    if (left < sizeof(sizes) || !in.read(reinterpret_cast<char*>(sizes), sizeof(sizes))) {
+  } else if (data == "binary_compressed") {
+    std::uint32_t block[2] = {0, 0};
+    if (left < sizeof(block) || !in.read(reinterpret_cast<char*>(block), sizeof(block))) {
       Fail(path, "truncated: no compressed data block");
     }
-    if (left - sizeof(sizes) < sizes[0]) {
-      Fail(path, "truncated: " + std::to_string(left - sizeof(sizes)) +
-                     " bytes of compressed data, header says " + std::to_string(sizes[0]));
+    if (left - sizeof(block) < block[0]) {
+      Fail(path, "truncated: " + std::to_string(left - sizeof(block)) +
+                     " bytes of compressed data, header says " + std::to_string(block[0]));
     }
-    if (sizes[1] != body) {
-      Fail(path, "corrupt: compressed block unpacks to " + std::to_string(sizes[1]) +
-                     " bytes, expected " + std::to_string(body));
+    if (block[1] != points * point_size) {
+      Fail(path, "corrupt: compressed block unpacks to " + std::to_string(block[1]) +
+                     " bytes, expected " + std::to_string(points * point_size));
     }
+  } else {
+    Fail(path, "unknown PCD DATA type '" + data + "'");
   }
 }
 
@@ -123,26 +208,13 @@ PointCloud ReadPcd(const fs::path& path) {
   if (!fs::exists(path, ec)) Fail(path, "no such file");
   if (!fs::is_regular_file(path, ec)) Fail(path, "not a regular file");
 
+  Preflight(path);
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 cloud;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int data_type = 0;
-  unsigned int data_idx = 0;
   try {
-    if (reader.readHeader(path.string(), cloud, origin, orientation, version, data_type, data_idx) <
-        0) {
-      Fail(path, "not a PCD file or malformed PCD header");
-    }
-    CheckBodySize(path, cloud, data_type, data_idx);
-    if (reader.read(path.string(), cloud, origin, orientation, version) < 0) {
-      Fail(path, "corrupt PCD data");
-    }
+    if (reader.read(path.string(), cloud) < 0) Fail(path, "corrupt PCD data");
   } catch (const pcl::PCLException& e) {
     Fail(path, std::string("corrupt PCD: ") + e.what());
-  } catch (const std::bad_alloc&) {
-    Fail(path, "corrupt PCD: header asks for more memory than available");
   }
 
   const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};

@@ -1,1 +1,274 @@
+#include "pushgrasp/io/pcd.h"
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/io/error.h"
+
+namespace pushgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const fs::path kData = PUSHGRASP_REAL_DATA_DIR;
+
+int CountValid(const PointCloud& cloud) {
+  int n = 0;
+  for (const auto& p : cloud.points) n += p.allFinite();
+  return n;
+}
+
+std::string ReadBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void WriteBytes(const fs::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+class PcdTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pushgrasp_pcd_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Reading `path` must throw IoError naming it, and print nothing.
+  static void ExpectIoError(const fs::path& path, const std::string& detail = "") {
+    ::testing::internal::CaptureStdout();
+    ::testing::internal::CaptureStderr();
+    std::string message;
+    try {
+      ReadPcd(path);
+    } catch (const IoError& e) {
+      message = e.what();
+    }
+    const std::string out = ::testing::internal::GetCapturedStdout();
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    EXPECT_THAT(message, HasSubstr(path.string())) << "no IoError naming the file";
+    EXPECT_THAT(message, HasSubstr(detail));
+    EXPECT_EQ(out + err, "") << "PCL printed while reading " << path;
+  }
+
+  fs::path dir_;
+};
+
+struct RealCloud {
+  const char* file;
+  int width;
+  int height;
+  double min_valid;  // fraction of points with finite x, y, z
+  double max_valid;
+};
+
+TEST_F(PcdTest, RealCloudsHaveTheirDocumentedShapeAndValidFraction) {
+  const RealCloud clouds[] = {
+      {"pcl/table_scene_mug_stereo_textured.pcd", 640, 480, 0.675, 0.69},
+      {"pcl/milk_cartoon_all_small_clorox.pcd", 640, 480, 0.785, 0.80},
+      {"pcl/grabber_sequences/pcd/frame_20121214T142255.814212.pcd", 640, 480, 0.875, 0.89},
+      {"pcl/grabber_sequences/pcd/frame_20121214T142256.068683.pcd", 640, 480, 0.875, 0.89},
+      {"pcl/grabber_sequences/pcd/frame_20121214T142256.332395.pcd", 640, 480, 0.875, 0.89},
+      {"pcl/milk.pcd", 13704, 1, 1.0, 1.0},
+      {"pcl/sac_plane_test.pcd", 3283, 1, 1.0, 1.0},
+      {"gpd/krylon.pcd", 4467, 1, 1.0, 1.0},
+  };
+  for (const RealCloud& c : clouds) {
+    SCOPED_TRACE(c.file);
+    const PointCloud cloud = ReadPcd(kData / c.file);
+    EXPECT_EQ(cloud.width, c.width);
+    EXPECT_EQ(cloud.height, c.height);
+    ASSERT_EQ(cloud.points.size(), std::size_t(c.width) * c.height);
+    const double valid = double(CountValid(cloud)) / cloud.points.size();
+    EXPECT_GE(valid, c.min_valid);
+    EXPECT_LE(valid, c.max_valid);
+  }
+}
+
+TEST_F(PcdTest, EveryPcdUnderTheRealDataDirLoads) {
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kData)) {
+    if (entry.path().extension() != ".pcd") continue;
+    SCOPED_TRACE(entry.path().string());
+    const PointCloud cloud = ReadPcd(entry.path());
+    EXPECT_GT(CountValid(cloud), 0);
+    EXPECT_EQ(cloud.points.size(), std::size_t(cloud.width) * cloud.height);
+    ++files;
+  }
+  EXPECT_EQ(files, 8);
+}
+
+TEST_F(PcdTest, KrylonOldHeaderGivesItsAsciiValues) {
+  const PointCloud cloud = ReadPcd(kData / "gpd/krylon.pcd");
+  ASSERT_EQ(cloud.size(), 4467u);
+  EXPECT_FLOAT_EQ(cloud.points[0].x(), -0.002724f);
+  EXPECT_FLOAT_EQ(cloud.points[0].y(), -0.019454f);
+  EXPECT_FLOAT_EQ(cloud.points[0].z(), -0.054271f);
+}
+
+TEST_F(PcdTest, ViewpointIsNotApplied) {
+  // The mug cloud's VIEWPOINT is a half turn about x; applied, it would put the scene at z < 0.
+  const PointCloud cloud = ReadPcd(kData / "pcl/table_scene_mug_stereo_textured.pcd");
+  int in_front = 0;
+  for (const auto& p : cloud.points) in_front += p.allFinite() && p.z() > 0.0f;
+  EXPECT_EQ(in_front, CountValid(cloud));
+  // Organized layout kept: the point at pixel (u, v) projects back to about (u, v).
+  const double fx = 964.36, cx = 319.81, cy = 223.36;
+  int checked = 0;
+  for (int v = 0; v < cloud.height; v += 37) {
+    for (int u = 0; u < cloud.width; u += 41) {
+      const Eigen::Vector3f& p = cloud.points[v * cloud.width + u];
+      if (!p.allFinite()) continue;
+      EXPECT_NEAR(fx * p.x() / p.z() + cx, u, 3.0);
+      EXPECT_NEAR(fx * p.y() / p.z() + cy, v, 3.0);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50);
+}
+
+TEST_F(PcdTest, OrganizedRoundTripKeepsLayoutAndNaN) {
+  PointCloud cloud;
+  cloud.width = 4;
+  cloud.height = 3;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 12; ++i) {
+    cloud.points.emplace_back(i % 5 == 0 ? Eigen::Vector3f(nan, nan, nan)
+                                         : Eigen::Vector3f(0.1f * i, -0.2f * i, 1.0f + i));
+  }
+  const fs::path path = dir_ / "organized.pcd";
+  WritePcd(path, cloud);
+  const PointCloud back = ReadPcd(path);
+  EXPECT_EQ(back.width, 4);
+  EXPECT_EQ(back.height, 3);
+  ASSERT_EQ(back.size(), 12u);
+  for (int i = 0; i < 12; ++i) {
+    if (i % 5 == 0) {
+      EXPECT_TRUE(back.points[i].array().isNaN().all()) << i;
+    } else {
+      EXPECT_EQ(back.points[i], cloud.points[i]) << i;
+    }
+  }
+  EXPECT_THAT(ReadBytes(path), HasSubstr("DATA binary\n"));
+}
+
+TEST_F(PcdTest, RealCloudRoundTripIsExact) {
+  const PointCloud cloud = ReadPcd(kData / "pcl/milk.pcd");
+  const fs::path path = dir_ / "milk.pcd";
+  WritePcd(path, cloud);
+  const PointCloud back = ReadPcd(path);
+  EXPECT_EQ(back.width, cloud.width);
+  EXPECT_EQ(back.height, 1);
+  EXPECT_EQ(back.points, cloud.points);
+}
+
+TEST_F(PcdTest, EmptyCloudRoundTrips) {
+  const fs::path path = dir_ / "empty.pcd";
+  WritePcd(path, PointCloud{});
+  const PointCloud back = ReadPcd(path);
+  EXPECT_EQ(back.size(), 0u);
+}
+
+TEST_F(PcdTest, TruncatedFilesAreIoErrors) {
+  const fs::path sources[] = {
+      kData / "pcl/table_scene_mug_stereo_textured.pcd",  // binary_compressed
+      kData / "gpd/krylon.pcd",                           // ascii
+      dir_ / "binary.pcd",                                // binary, written below
+  };
+  WritePcd(sources[2], ReadPcd(kData / "pcl/milk.pcd"));
+  for (const fs::path& source : sources) {
+    const std::string bytes = ReadBytes(source);
+    const std::size_t header = bytes.find("DATA");
+    ASSERT_NE(header, std::string::npos);
+    const std::size_t data = bytes.find('\n', header) + 1;
+    for (std::size_t length : {header, data, data + 5, data + (bytes.size() - data) / 2,
+                               data + (bytes.size() - data) * 9 / 10}) {
+      SCOPED_TRACE(source.string() + " cut at " + std::to_string(length));
+      const fs::path cut = dir_ / ("cut_" + std::to_string(length) + ".pcd");
+      WriteBytes(cut, bytes.substr(0, length));
+      ExpectIoError(cut);
+    }
+  }
+}
+
+TEST_F(PcdTest, CorruptCompressedDataIsAnIoError) {
+  std::string bytes = ReadBytes(kData / "pcl/milk_cartoon_all_small_clorox.pcd");
+  const std::size_t data = bytes.find('\n', bytes.find("DATA")) + 1;
+  for (std::size_t i = data + 8; i < data + 4096; ++i) bytes[i] = '\xff';
+  const fs::path path = dir_ / "corrupt.pcd";
+  WriteBytes(path, bytes);
+  ExpectIoError(path);
+}
+
+TEST_F(PcdTest, GarbageEmptyMissingAndDirectoryAreIoErrors) {
+  std::string garbage(5000, '\0');
+  for (std::size_t i = 0; i < garbage.size(); ++i) garbage[i] = char((i * 7919) % 251);
+  WriteBytes(dir_ / "garbage.pcd", garbage);
+  ExpectIoError(dir_ / "garbage.pcd");
+  WriteBytes(dir_ / "empty.pcd", "");
+  ExpectIoError(dir_ / "empty.pcd");
+  WriteBytes(dir_ / "text.pcd", "hello\nworld\n");
+  ExpectIoError(dir_ / "text.pcd");
+  ExpectIoError(dir_ / "missing.pcd", "no such file");
+  ExpectIoError(dir_, "not a regular file");
+}
+
+TEST_F(PcdTest, CloudWithoutXyzIsAnIoError) {
+  WriteBytes(dir_ / "normals.pcd",
+             "VERSION 0.7\nFIELDS normal_x normal_y normal_z\nSIZE 4 4 4\nTYPE F F F\n"
+             "COUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 1\n0 1 0\n");
+  ExpectIoError(dir_ / "normals.pcd", "'x'");
+  WriteBytes(dir_ / "xy.pcd",
+             "VERSION 0.7\nFIELDS x y\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\nHEIGHT 1\n"
+             "POINTS 1\nDATA ascii\n1 2\n");
+  ExpectIoError(dir_ / "xy.pcd", "'z'");
+}
+
+TEST_F(PcdTest, DoubleFieldsAreRead) {
+  WriteBytes(dir_ / "double.pcd",
+             "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\n"
+             "HEIGHT 1\nPOINTS 2\nDATA ascii\n1.5 2.5 3.5\nnan nan nan\n");
+  const PointCloud cloud = ReadPcd(dir_ / "double.pcd");
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_EQ(cloud.points[0], Eigen::Vector3f(1.5f, 2.5f, 3.5f));
+  EXPECT_FALSE(cloud.points[1].allFinite());
+}
+
+TEST_F(PcdTest, WriteFailuresLeaveNothingBehind) {
+  PointCloud bad;
+  bad.width = 3;
+  bad.height = 2;
+  bad.points.resize(5);
+  const fs::path path = dir_ / "bad.pcd";
+  EXPECT_THROW(WritePcd(path, bad), IoError);
+  EXPECT_THROW(WritePcd(dir_ / "no_such_dir" / "x.pcd", ReadPcd(kData / "gpd/krylon.pcd")),
+               IoError);
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(PcdTest, FailedWriteKeepsThePreviousFile) {
+  const fs::path path = dir_ / "keep.pcd";
+  WritePcd(path, ReadPcd(kData / "gpd/krylon.pcd"));
+  const std::string before = ReadBytes(path);
+  PointCloud bad;
+  bad.width = 2;
+  bad.points.resize(1);
+  EXPECT_THROW(WritePcd(path, bad), IoError);
+  EXPECT_EQ(ReadBytes(path), before);
+}
+
+}  // namespace
+}  // namespace pushgrasp
