@@ -1,1 +1,8 @@
-# tests of core
+pushgrasp_add_test(types_test SOURCES types_test.cc DEPS pushgrasp::core)
+pushgrasp_add_test(segmentation_test SOURCES perception/segmentation_test.cc DEPS pushgrasp::core)
+pushgrasp_add_test(organized_segmenter_test SOURCES perception/organized_segmenter_test.cc
+  DEPS pushgrasp::core pushgrasp::testing)
+pushgrasp_add_test(box_fit_test SOURCES grasp/box_fit_test.cc DEPS pushgrasp::core)
+pushgrasp_add_test(hypotheses_test SOURCES grasp/hypotheses_test.cc
+  DEPS pushgrasp::core pushgrasp::testing)
+pushgrasp_add_test(temporal_filter_test SOURCES filter/temporal_filter_test.cc DEPS pushgrasp::core)

@@ -29,7 +29,7 @@ struct OutlierParams {
   /// Organized backend only: neighbours are searched in a (2r+1)x(2r+1) pixel window, r >= 1, with
   /// (2r+1)^2 - 1 >= mean_k. A point with fewer than mean_k valid window neighbours uses the ones
   /// it has; one with fewer than `min_neighbours` is an outlier.
-  int window_radius_px = 2;
+  int window_radius_px = 3;
   /// Organized backend only: minimum number of valid window neighbours to keep a point, >= 1.
   int min_neighbours = 3;
 

@@ -1,0 +1,158 @@
+#include "pushgrasp/core/perception/organized_segmenter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "testing/synthetic_scene.h"
+
+namespace pushgrasp {
+namespace {
+
+testing::SyntheticScene Scene(int width, int height, std::uint64_t seed) {
+  testing::SyntheticSceneParams p;
+  p.width = width;
+  p.height = height;
+  p.seed = seed;
+  return testing::MakeSyntheticScene(p);
+}
+
+// For each segment, the object label covering most of its pixels and the pixel IoU with the part
+// of that object a perfect S1 can see: its pixels standing above the ground margin. The outlier
+// test also removes the rim of each object (half its window lies on the ground), which at 320x240
+// costs a 3 cm stone a third of its pixels, hence the IoU >= 0.5 criterion of the issue.
+struct Match {
+  int object = 0;
+  double iou = 0.0;
+};
+std::vector<Match> MatchSegments(const SegmentationResult& r, const testing::SyntheticScene& s) {
+  const float margin = static_cast<float>(PlaneParams{}.ground_margin_m);
+  std::map<int, int> object_pixels;
+  for (std::size_t i = 0; i < s.labels.size(); ++i) {
+    const Eigen::Vector3f& p = s.cloud_C.points[i];
+    if (s.labels[i] > 0 && std::isfinite(p.z()) && s.plane_C.SignedDistance(p) > margin) {
+      ++object_pixels[s.labels[i]];
+    }
+  }
+  std::vector<Match> matches;
+  for (const Segment& seg : r.segments) {
+    std::map<int, int> hits;
+    for (std::int32_t i : r.SegmentIndices(seg)) ++hits[s.labels[i]];
+    int best = 0, best_hits = 0;
+    for (auto [label, n] : hits) {
+      if (label > 0 && n > best_hits) best = label, best_hits = n;
+    }
+    const double uni = seg.num_points() + (best ? object_pixels[best] : 0) - best_hits;
+    matches.push_back({best, uni > 0 ? best_hits / uni : 0.0});
+  }
+  return matches;
+}
+
+class OrganizedSegmenterScenes : public ::testing::TestWithParam<std::tuple<int, int, int>> {};
+
+TEST_P(OrganizedSegmenterScenes, OneSegmentPerObject) {
+  const auto [w, h, seed] = GetParam();
+  const auto scene = Scene(w, h, static_cast<std::uint64_t>(seed));
+  OrganizedSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(scene.cloud_C, std::nullopt, &result);
+  ASSERT_EQ(result.status, SegmentationStatus::kOk);
+  EXPECT_EQ(result.segments.size(), scene.objects.size());
+  EXPECT_GT(result.num_outliers, 0);
+  EXPECT_LT(std::acos(std::min(1.0f, result.plane_C.normal.dot(scene.plane_C.normal))), 0.01f);
+  EXPECT_NEAR(result.plane_C.d, scene.plane_C.d, 0.003f);
+  std::vector<int> seen(scene.objects.size() + 1, 0);
+  for (const Match& m : MatchSegments(result, scene)) {
+    ASSERT_GT(m.object, 0);
+    EXPECT_GE(m.iou, 0.5) << "object " << m.object;
+    ++seen[m.object];
+  }
+  for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_EQ(seen[k], 1) << "object " << k;
+  // Labels agree with the index lists.
+  ASSERT_EQ(result.labels.size(), scene.cloud_C.size());
+  for (const Segment& s : result.segments) {
+    for (std::int32_t i : result.SegmentIndices(s)) ASSERT_EQ(result.labels[i], s.id);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Resolutions, OrganizedSegmenterScenes,
+                         ::testing::Values(std::tuple{640, 480, 1}, std::tuple{640, 480, 2},
+                                           std::tuple{320, 240, 3}, std::tuple{320, 240, 4},
+                                           std::tuple{214, 160, 5}));
+
+TEST(OrganizedSegmenterTest, KnownPlaneSkipsEstimation) {
+  const auto scene = Scene(320, 240, 8);
+  OrganizedSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(scene.cloud_C, scene.plane_C, &result);
+  EXPECT_TRUE(result.plane_given);
+  EXPECT_EQ(result.plane_C.d, scene.plane_C.d);
+  EXPECT_EQ(result.segments.size(), scene.objects.size());
+}
+
+TEST(OrganizedSegmenterTest, SameInputSameOutput) {
+  const auto scene = Scene(320, 240, 9);
+  OrganizedSegmenter a, b;
+  SegmentationResult ra, rb;
+  a.Segment(scene.cloud_C, std::nullopt, &ra);
+  b.Segment(scene.cloud_C, std::nullopt, &rb);
+  a.Segment(scene.cloud_C, std::nullopt, &ra);  // reused buffers give the same result
+  EXPECT_EQ(ra.labels, rb.labels);
+  EXPECT_EQ(ra.indices, rb.indices);
+  EXPECT_EQ(ra.plane_C.d, rb.plane_C.d);
+}
+
+TEST(OrganizedSegmenterTest, AllNanFrameIsAStatusNotAnError) {
+  PointCloud cloud{64, 48, std::vector<Eigen::Vector3f>(64 * 48, Eigen::Vector3f::Constant(NAN))};
+  OrganizedSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(cloud, std::nullopt, &result);
+  EXPECT_EQ(result.status, SegmentationStatus::kNoValidPoints);
+  EXPECT_TRUE(result.segments.empty());
+  EXPECT_EQ(result.num_valid_points, 0);
+}
+
+TEST(OrganizedSegmenterTest, EmptyCloudIsNoValidPoints) {
+  OrganizedSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(PointCloud{}, std::nullopt, &result);
+  EXPECT_EQ(result.status, SegmentationStatus::kNoValidPoints);
+}
+
+TEST(OrganizedSegmenterTest, TooFewPointsForAPlane) {
+  PointCloud cloud{8, 8, std::vector<Eigen::Vector3f>(64, Eigen::Vector3f::Constant(NAN))};
+  cloud.points[9] = {0, 0, 1};
+  OrganizedSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(cloud, std::nullopt, &result);
+  EXPECT_EQ(result.status, SegmentationStatus::kNoPlane);
+}
+
+TEST(OrganizedSegmenterTest, EmptyPlaneHasNoSegments) {
+  testing::SyntheticSceneParams p;
+  p.width = 320;
+  p.height = 240;
+  p.num_objects = 0;
+  const auto scene = testing::MakeSyntheticScene(p);
+  OrganizedSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(scene.cloud_C, std::nullopt, &result);
+  EXPECT_EQ(result.status, SegmentationStatus::kOk);
+  EXPECT_TRUE(result.segments.empty());
+}
+
+TEST(OrganizedSegmenterTest, RejectsBadInput) {
+  OrganizedSegmenter segmenter;
+  SegmentationResult result;
+  PointCloud flat{10, 1, std::vector<Eigen::Vector3f>(10, Eigen::Vector3f(0, 0, 1))};
+  EXPECT_THROW(segmenter.Segment(flat, std::nullopt, &result), std::invalid_argument);
+  PointCloud inconsistent{10, 10, std::vector<Eigen::Vector3f>(99)};
+  EXPECT_THROW(segmenter.Segment(inconsistent, std::nullopt, &result), std::invalid_argument);
+  SegmentationParams bad;
+  bad.cluster.min_points = 0;
+  EXPECT_THROW(OrganizedSegmenter{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pushgrasp
