@@ -26,9 +26,11 @@ struct OutlierParams {
   int mean_k = 20;
   /// Threshold in standard deviations of the mean-distance distribution, > 0.
   double stddev_mul = 1.0;
-  /// Organized backend only: neighbours are searched in a (2r+1)x(2r+1) pixel window, r >= 1, with
-  /// (2r+1)^2 - 1 >= mean_k. A point with fewer than mean_k valid window neighbours uses the ones
-  /// it has; one with fewer than `min_neighbours` is an outlier.
+  /// Organized backend only: neighbours are searched in a (2r+1)x(2r+1) pixel window, r in [1, 7],
+  /// with (2r+1)^2 - 1 >= mean_k. A point with fewer than mean_k valid window neighbours uses the
+  /// ones it has; one with fewer than `min_neighbours` is an outlier. r = 3 (48 candidates for the
+  /// 20 nearest) matches PCL's exact k-nearest search at object rims, where a 5x5 window is forced
+  /// to count ground pixels and strips the rims of small stones at low resolution.
   int window_radius_px = 3;
   /// Organized backend only: minimum number of valid window neighbours to keep a point, >= 1.
   int min_neighbours = 3;
