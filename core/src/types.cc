@@ -1,5 +1,7 @@
 #include "pushgrasp/core/types.h"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -85,6 +87,37 @@ void DepthToCloud(const DepthImage& depth, const CameraIntrinsics& intrinsics,
       }
     }
   }
+}
+
+std::optional<CameraIntrinsics> FitIntrinsics(const PointCloud& cloud_C) {
+  if (!cloud_C.organized() || cloud_C.size() != static_cast<std::size_t>(cloud_C.width) *
+                                                    static_cast<std::size_t>(cloud_C.height)) {
+    return std::nullopt;
+  }
+  // Normal equations of [t 1] * [f c]^T = pixel, per axis.
+  Eigen::Matrix2d Ax = Eigen::Matrix2d::Zero(), Ay = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d bx = Eigen::Vector2d::Zero(), by = Eigen::Vector2d::Zero();
+  int n = 0;
+  const int step = std::max(1, cloud_C.height / 120);
+  for (int v = 0; v < cloud_C.height; v += step) {
+    for (int u = 0; u < cloud_C.width; u += step) {
+      const Eigen::Vector3f& p = cloud_C.points[static_cast<std::size_t>(v) * cloud_C.width + u];
+      if (!(std::isfinite(p.x()) && std::isfinite(p.y()) && p.z() > 0)) continue;
+      const Eigen::Vector2d tx(p.x() / p.z(), 1.0), ty(p.y() / p.z(), 1.0);
+      Ax += tx * tx.transpose();
+      bx += tx * u;
+      Ay += ty * ty.transpose();
+      by += ty * v;
+      ++n;
+    }
+  }
+  if (n < 16 || std::abs(Ax.determinant()) < 1e-12 || std::abs(Ay.determinant()) < 1e-12) {
+    return std::nullopt;
+  }
+  const Eigen::Vector2d sx = Ax.ldlt().solve(bx), sy = Ay.ldlt().solve(by);
+  CameraIntrinsics k{cloud_C.width, cloud_C.height, sx(0), sy(0), sx(1), sy(1)};
+  if (!(k.fx > 0 && k.fy > 0 && std::isfinite(k.cx) && std::isfinite(k.cy))) return std::nullopt;
+  return k;
 }
 
 }  // namespace pushgrasp

@@ -85,5 +85,22 @@ TEST(PlaneTest, TransformPlaneKeepsSignedDistances) {
   EXPECT_NEAR(plane_A.SignedDistance(X_AB * p_B), plane_B.SignedDistance(p_B), 1e-5f);
 }
 
+TEST(FitIntrinsicsTest, RecoversThePinholeModel) {
+  DepthImage depth{640, 480, std::vector<float>(640 * 480, 0.0f)};
+  for (std::size_t i = 0; i < depth.depth_m.size(); i += 7) depth.depth_m[i] = 0.5f + 1e-6f * i;
+  const CameraIntrinsics truth{640, 480, 964.36, 960.0, 319.81, 223.36};
+  PointCloud cloud;
+  DepthToCloud(depth, truth, &cloud);
+  const auto k = FitIntrinsics(cloud);
+  ASSERT_TRUE(k);
+  EXPECT_NEAR(k->fx, truth.fx, 1e-2);
+  EXPECT_NEAR(k->fy, truth.fy, 1e-2);
+  EXPECT_NEAR(k->cx, truth.cx, 1e-2);
+  EXPECT_NEAR(k->cy, truth.cy, 1e-2);
+  EXPECT_EQ(k->width, 640);
+  PointCloud flat{100, 1, std::vector<Eigen::Vector3f>(100, Eigen::Vector3f(0, 0, 1))};
+  EXPECT_FALSE(FitIntrinsics(flat));
+}
+
 }  // namespace
 }  // namespace pushgrasp

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace pushgrasp {
@@ -69,5 +70,10 @@ inline bool IsValidDepth(float z) { return z > 0.0f && z < 1e30f; }
 /// Reuses cloud_C's storage. Throws std::invalid_argument if the sizes of depth and intrinsics
 /// differ or the intrinsics are invalid.
 void DepthToCloud(const DepthImage& depth, const CameraIntrinsics& intrinsics, PointCloud* cloud_C);
+
+/// Fits pinhole intrinsics to an organized cloud from its pixel grid: least squares on
+/// u = fx * x / z + cx and v = fy * y / z + cy over the valid points. Returns nullopt for an
+/// unorganized cloud, fewer than 16 valid points, or points that do not span the image.
+std::optional<CameraIntrinsics> FitIntrinsics(const PointCloud& cloud_C);
 
 }  // namespace pushgrasp
