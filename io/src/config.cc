@@ -161,29 +161,29 @@ void Apply(const YAML::Node& map, const std::string& prefix, const std::string& 
 
 bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
-// The full key a Validate() message names: of the dotted tails of the section's field paths that
-// occur in the message as whole words, the longest, then the first; "" if none does.
-std::string_view KeyNamedIn(std::string_view section, std::string_view message) {
-  std::string_view best;
-  std::size_t best_length = 0;
-  std::size_t best_at = 0;
+struct NamedKey {
+  std::string_view key;  // "" if none found
+  std::size_t at = 0;    // where its tail occurs in the message
+  std::size_t length = 0;
+};
+
+// The field a Validate() message names: of the dotted tails of the section's field paths that
+// occur in the message as whole words, the longest, then the first.
+NamedKey KeyNamedIn(std::string_view section, std::string_view message) {
+  NamedKey best;
   for (const Field& f : kFields) {
     if (!f.key.starts_with(section) || f.key[section.size()] != '.') continue;
     for (std::size_t dot = section.size(); dot != std::string_view::npos;
          dot = f.key.find('.', dot + 1)) {
       const std::string_view tail = f.key.substr(dot + 1);
-      if (tail.size() < best_length) break;
+      if (tail.size() < best.length) break;
       for (std::size_t at = message.find(tail); at != std::string_view::npos;
            at = message.find(tail, at + 1)) {
         const std::size_t end = at + tail.size();
         const bool word = (at == 0 || !IsNameChar(message[at - 1])) &&
                           (end == message.size() || !IsNameChar(message[end]));
         if (!word) continue;
-        if (tail.size() > best_length || at < best_at) {
-          best = f.key;
-          best_length = tail.size();
-          best_at = at;
-        }
+        if (tail.size() > best.length || at < best.at) best = {f.key, at, tail.size()};
         break;
       }
     }
@@ -204,9 +204,15 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source_name)
     try {
       section.validate(config);
     } catch (const std::invalid_argument& e) {
-      const std::string_view key = KeyNamedIn(section.name, e.what());
-      throw ConfigError(source_name + ": '" + std::string(key.empty() ? section.name : key) +
-                        "': " + e.what());
+      const std::string message = e.what();
+      const NamedKey named = KeyNamedIn(section.name, message);
+      if (named.key.empty())
+        throw ConfigError(source_name + ": " + std::string(section.name) + ": " + message);
+      if (named.at == 0) {
+        throw ConfigError(source_name + ": " + std::string(named.key) +
+                          message.substr(named.length));
+      }
+      throw ConfigError(source_name + ": '" + std::string(named.key) + "': " + message);
     }
   }
   return config;

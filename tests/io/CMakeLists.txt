@@ -3,4 +3,4 @@ pushgrasp_add_test(atomic_file_test SOURCES atomic_file_test.cc DEPS pushgrasp::
 pushgrasp_add_test(pcd_test SOURCES pcd_test.cc DEPS pushgrasp::io)
 pushgrasp_add_test(image_test SOURCES image_test.cc DEPS pushgrasp::io TIFF::TIFF)
 pushgrasp_add_test(camera_info_test SOURCES camera_info_test.cc DEPS pushgrasp::io)
-pushgrasp_add_test(config_test SOURCES config_test.cc DEPS pushgrasp::io)
+pushgrasp_add_test(config_test SOURCES config_test.cc DEPS pushgrasp::io yaml-cpp)

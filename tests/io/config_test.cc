@@ -1,1 +1,242 @@
+#include "pushgrasp/io/config.h"
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "pushgrasp/io/error.h"
+
+namespace pushgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+// Every configurable field with a value different from its default, listed independently of the
+// io implementation: X(member path, value).
+#define PUSHGRASP_NON_DEFAULT_FIELDS(X)             \
+  X(segmentation.outlier.enabled, false)            \
+  X(segmentation.outlier.mean_k, 8)                 \
+  X(segmentation.outlier.stddev_mul, 2.5)           \
+  X(segmentation.outlier.window_radius_px, 4)       \
+  X(segmentation.outlier.min_neighbours, 4)         \
+  X(segmentation.plane.distance_threshold_m, 0.004) \
+  X(segmentation.plane.max_iterations, 250)         \
+  X(segmentation.plane.subsample_stride, 2)         \
+  X(segmentation.plane.ground_margin_m, 0.0125)     \
+  X(segmentation.plane.seed, 18446744073709551615u) \
+  X(segmentation.cluster.tolerance_m, 0.0075)       \
+  X(segmentation.cluster.min_points, 30)            \
+  X(segmentation.cluster.max_points, 50000)         \
+  X(segmentation.cluster.neighbour_radius_px, 2)    \
+  X(grasp.trim_fraction, 0.1)                       \
+  X(grasp.min_points, 12)                           \
+  X(grasp.both_orientations, false)                 \
+  X(grasp.hand.max_opening_m, 0.09)                 \
+  X(grasp.hand.min_width_m, 0.02)                   \
+  X(grasp.hand.min_height_m, 0.01)                  \
+  X(grasp.hand.max_height_m, 0.1)                   \
+  X(grasp.hand.max_length_m, 0.15)                  \
+  X(filter.kappa, 7)                                \
+  X(filter.eps_T_m, 0.03)                           \
+  X(filter.eps_A_rad, 0.2)                          \
+  X(filter.l_min, 3)                                \
+  X(filter.half_turn_symmetric, false)
+
+constexpr const char* kFullYaml = R"(# every key, none at its default
+segmentation:
+  outlier: {enabled: false, mean_k: 8, stddev_mul: 2.5, window_radius_px: 4, min_neighbours: 4}
+  plane:
+    distance_threshold_m: 0.004
+    max_iterations: 250
+    subsample_stride: 2
+    ground_margin_m: 0.0125
+    seed: 18446744073709551615
+  cluster:
+    tolerance_m: 0.0075
+    min_points: 30
+    max_points: 50000
+    neighbour_radius_px: 2
+grasp:
+  trim_fraction: 0.1
+  min_points: 12
+  both_orientations: false
+  hand:
+    max_opening_m: 0.09
+    min_width_m: 0.02
+    min_height_m: 0.01
+    max_height_m: 0.1
+    max_length_m: 0.15
+filter:
+  kappa: 7
+  eps_T_m: 0.03
+  eps_A_rad: 0.2
+  l_min: 3
+  half_turn_symmetric: false
+)";
+
+Config NonDefaultConfig() {
+  Config c;
+#define PUSHGRASP_SET(member, value) c.member = value;
+  PUSHGRASP_NON_DEFAULT_FIELDS(PUSHGRASP_SET)
+#undef PUSHGRASP_SET
+  return c;
+}
+
+void ExpectNonDefault(const Config& c) {
+  const Config defaults;
+#define PUSHGRASP_CHECK(member, value)                       \
+  EXPECT_EQ(c.member, decltype(c.member)(value)) << #member; \
+  EXPECT_NE(defaults.member, decltype(c.member)(value)) << #member " is its default";
+  PUSHGRASP_NON_DEFAULT_FIELDS(PUSHGRASP_CHECK)
+#undef PUSHGRASP_CHECK
+}
+
+void ExpectEqual(const Config& a, const Config& b) {
+#define PUSHGRASP_CHECK(member, value) EXPECT_EQ(a.member, b.member) << #member;
+  PUSHGRASP_NON_DEFAULT_FIELDS(PUSHGRASP_CHECK)
+#undef PUSHGRASP_CHECK
+}
+
+// Number of members of an aggregate, so a field added to a Params struct fails the coverage test.
+struct AnyField {
+  template <typename T>
+  operator T() const;
+};
+template <typename T, typename... A>
+constexpr std::size_t Arity() {
+  if constexpr (requires { T{A{}..., AnyField{}}; }) {
+    return Arity<T, A..., AnyField>();
+  } else {
+    return sizeof...(A);
+  }
+}
+
+template <typename Error>
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseConfig(yaml, "test.yaml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+TEST(ConfigTest, EmptyInputKeepsEveryStructDefault) {
+  for (const char* text : {"", "# nothing\n", "{}", "segmentation:\ngrasp: {}\n"}) {
+    SCOPED_TRACE(text);
+    ExpectEqual(ParseConfig(text), Config{});
+  }
+}
+
+TEST(ConfigTest, FullFileSetsEveryField) { ExpectNonDefault(ParseConfig(kFullYaml)); }
+
+TEST(ConfigTest, PartialFileKeepsOtherDefaults) {
+  const Config c = ParseConfig("segmentation:\n  cluster:\n    tolerance_m: 0.02\n");
+  EXPECT_EQ(c.segmentation.cluster.tolerance_m, 0.02);
+  Config expected;
+  expected.segmentation.cluster.tolerance_m = 0.02;
+  ExpectEqual(c, expected);
+}
+
+TEST(ConfigTest, ToYamlRoundTripsFieldByField) {
+  ExpectEqual(ParseConfig(ConfigToYaml(Config{})), Config{});
+  ExpectNonDefault(ParseConfig(ConfigToYaml(NonDefaultConfig())));
+  Config odd = NonDefaultConfig();
+  odd.filter.eps_T_m = 0.1 + 0.2;  // not exactly representable in short decimal
+  odd.grasp.hand.max_length_m = 1.0 / 3.0;
+  odd.segmentation.plane.ground_margin_m = 0.0;
+  ExpectEqual(ParseConfig(ConfigToYaml(odd)), odd);
+}
+
+TEST(ConfigTest, ToYamlEmitsEveryMemberOfEveryParamsStruct) {
+  const YAML::Node root = YAML::Load(ConfigToYaml(Config{}));
+  EXPECT_EQ(root.size(), Arity<Config>());
+  EXPECT_EQ(root["segmentation"].size(), Arity<SegmentationParams>());
+  EXPECT_EQ(root["segmentation"]["outlier"].size(), Arity<OutlierParams>());
+  EXPECT_EQ(root["segmentation"]["plane"].size(), Arity<PlaneParams>());
+  EXPECT_EQ(root["segmentation"]["cluster"].size(), Arity<ClusterParams>());
+  EXPECT_EQ(root["grasp"].size(), Arity<GraspParams>());
+  EXPECT_EQ(root["grasp"]["hand"].size(), Arity<HandParams>());
+  EXPECT_EQ(root["filter"].size(), Arity<TemporalFilterParams>());
+  EXPECT_EQ(Arity<OutlierParams>(), 5u);  // the counter itself works
+}
+
+TEST(ConfigTest, UnknownKeysAreErrorsWithSuggestions) {
+  EXPECT_THAT(
+      ErrorOf<ConfigError>("segmentation:\n  cluster:\n    tolerence_m: 0.02\n"),
+      AllOf(HasSubstr("test.yaml"), HasSubstr("unknown key 'segmentation.cluster.tolerence_m'"),
+            HasSubstr("did you mean 'segmentation.cluster.tolerance_m'")));
+  EXPECT_THAT(ErrorOf<ConfigError>("filtre:\n  kappa: 3\n"),
+              AllOf(HasSubstr("unknown key 'filtre'"), HasSubstr("'filter'")));
+  EXPECT_THAT(
+      ErrorOf<ConfigError>("grasp:\n  hand:\n    colour: red\n"),
+      AllOf(HasSubstr("unknown key 'grasp.hand.colour'"), ::testing::Not(HasSubstr("mean"))));
+  EXPECT_THAT(ErrorOf<ConfigError>("segmentation:\n  cluster:\n    tolerance_m: 0.02\n"
+                                   "  cluster:\n    min_points: 5\n"),
+              HasSubstr("duplicate key 'segmentation.cluster'"));
+}
+
+TEST(ConfigTest, WrongTypesNameTheKey) {
+  EXPECT_THAT(ErrorOf<ConfigError>("filter:\n  kappa: ten\n"),
+              AllOf(HasSubstr("'filter.kappa'"), HasSubstr("integer"), HasSubstr("ten")));
+  EXPECT_THAT(ErrorOf<ConfigError>("filter:\n  kappa: 2.5\n"), HasSubstr("'filter.kappa'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("filter:\n  eps_T_m: [1, 2]\n"),
+              AllOf(HasSubstr("'filter.eps_T_m'"), HasSubstr("list")));
+  EXPECT_THAT(ErrorOf<ConfigError>("filter:\n  eps_T_m:\n"), HasSubstr("'filter.eps_T_m'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("grasp:\n  both_orientations: 3\n"),
+              HasSubstr("'grasp.both_orientations'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("segmentation:\n  plane:\n    seed: -1\n"),
+              HasSubstr("'segmentation.plane.seed'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("segmentation: 5\n"),
+              AllOf(HasSubstr("'segmentation'"), HasSubstr("map")));
+  EXPECT_THAT(ErrorOf<ConfigError>("- 1\n- 2\n"), HasSubstr("test.yaml"));
+}
+
+TEST(ConfigTest, OutOfRangeValuesNameTheKey) {
+  EXPECT_THAT(ErrorOf<ConfigError>("filter:\n  eps_T_m: -1\n"),
+              AllOf(HasSubstr("test.yaml"), HasSubstr("'filter.eps_T_m'")));
+  EXPECT_THAT(ErrorOf<ConfigError>("segmentation:\n  cluster:\n    max_points: 5\n"),
+              HasSubstr("'segmentation.cluster.max_points'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("grasp:\n  hand:\n    max_height_m: 0.001\n"),
+              HasSubstr("'grasp.hand.max_height_m'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("grasp:\n  min_points: 1\n"), HasSubstr("'grasp.min_points'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("segmentation:\n  outlier:\n    mean_k: 0\n"),
+              HasSubstr("'segmentation.outlier.mean_k'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("filter:\n  eps_A_rad: .nan\n"),
+              HasSubstr("'filter.eps_A_rad'"));
+}
+
+TEST(ConfigTest, YamlSyntaxErrorIsAnIoErrorWithTheLine) {
+  EXPECT_THAT(ErrorOf<IoError>("filter:\n  kappa: 3\n  l_min: a: b\n"),
+              AllOf(HasSubstr("test.yaml:3:"), HasSubstr("syntax")));
+}
+
+TEST(ConfigTest, LoadConfigReadsFilesAndNamesThem) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("pushgrasp_config_test_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path path = dir / "pushgrasp.yaml";
+  std::ofstream(path) << kFullYaml;
+  ExpectNonDefault(LoadConfig(path));
+  std::ofstream(path) << "filter:\n  eps_T_m: -1\n";
+  try {
+    LoadConfig(path);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), AllOf(HasSubstr(path.string()), HasSubstr("filter.eps_T_m")));
+  }
+  EXPECT_THROW(LoadConfig(dir / "missing.yaml"), IoError);
+  EXPECT_THROW(LoadConfig(dir), IoError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace pushgrasp
