@@ -206,10 +206,11 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source_name)
     } catch (const std::invalid_argument& e) {
       const std::string message = e.what();
       const NamedKey named = KeyNamedIn(section.name, message);
-      if (named.key.empty())
+      if (named.key.empty()) {
         throw ConfigError(source_name + ": " + std::string(section.name) + ": " + message);
+      }
       if (named.at == 0) {
-        throw ConfigError(source_name + ": " + std::string(named.key) +
+        throw ConfigError(source_name + ": '" + std::string(named.key) + "'" +
                           message.substr(named.length));
       }
       throw ConfigError(source_name + ": '" + std::string(named.key) + "': " + message);
