@@ -4,3 +4,7 @@ add_library(pushgrasp::testing ALIAS pushgrasp_testing)
 target_include_directories(pushgrasp_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pushgrasp_testing PUBLIC pushgrasp::core)
 pushgrasp_target_defaults(pushgrasp_testing)
+
+if(PUSHGRASP_BUILD_TESTS)
+  pushgrasp_add_test(synthetic_scene_test SOURCES synthetic_scene_test.cc DEPS pushgrasp::testing)
+endif()

@@ -28,7 +28,8 @@ struct SyntheticSceneParams {
   int num_objects = 10;                  ///< placed at random, separated by min_gap_m
   double min_size_m = 0.03;              ///< object extents drawn in [min_size_m, max_size_m]
   double max_size_m = 0.08;
-  double min_gap_m = 0.04;               ///< footprint clearance between objects
+  double min_gap_m = 0.04;               ///< footprint clearance between objects (between the
+                                         ///< discs enclosing the footprints, so at least this)
   double area_m = 0.5;                   ///< objects placed in a square of this side around the
                                          ///< point of the plane on the optical axis
   double noise_sigma_m = 0.001;          ///< Gaussian depth noise
