@@ -1,17 +1,25 @@
 #pragma once
 // Each subcommand of the pushgrasp CLI registers itself on the root app.
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace pushgrasp::apps {
 
 /// Exit codes shared by every subcommand.
 enum ExitCode : int {
-  kExitOk = 0,           ///< the command did its work (whatever it found)
-  kExitFailure = 1,      ///< an unexpected runtime failure
-  kExitUsage = 2,        ///< bad command line or configuration
-  kExitBadInput = 3,     ///< an input file is missing, unreadable or malformed
-  kExitEmptyInput = 4,   ///< the input holds no valid depth at all
+  kExitOk = 0,          ///< the command did its work (whatever it found)
+  kExitFailure = 1,     ///< an unexpected runtime failure
+  kExitUsage = 2,       ///< bad command line or configuration
+  kExitBadInput = 3,    ///< an input file is missing, unreadable or malformed
+  kExitEmptyInput = 4,  ///< the input holds no valid depth at all
 };
+
+/// Runs a subcommand's body and records its exit code for main(). Exceptions become exit codes
+/// with one line on stderr naming the command: ConfigError and CLI::ValidationError → kExitUsage,
+/// IoError and std::invalid_argument → kExitBadInput, anything else → kExitFailure.
+void RunCommand(const char* name, const std::function<int()>& body);
+/// The exit code recorded by the last RunCommand (kExitOk if none ran).
+int LastExitCode();
 
 void AddDetectCommand(CLI::App& app);
 

@@ -11,5 +11,5 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : pushgrasp::apps::kExitUsage;
   }
-  return 0;
+  return pushgrasp::apps::LastExitCode();
 }
