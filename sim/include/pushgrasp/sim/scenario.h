@@ -1,0 +1,136 @@
+#pragma once
+// Scenarios as data: what is in the bed and how it got there. A scenario is a YAML file (see
+// config/scenarios/*.yaml) or a built-in preset of the same name; every value has a default here.
+//
+//   type: pile                 # pile | scatter | boulder | single | vpg
+//   seed: 1
+//   settle_time_s: 1.5
+//   stones: {count: 5, min_size_m: 0.03, max_size_m: 0.08, density_kg_m3: 2600, num_scanned: 1}
+//   pile: {box_inner_m: 0.16, box_height_m: 0.3, offset_m: [0, 0], hold_s: 0.6, lift_s: 0.5,
+//          lift_height_m: 0.3}
+//   scatter: {min_gap_m: 0.04, margin_m: 0.06}
+//   boulder: {side: near, size_m: 0.2, offset_m: [0.0, 0.12], gap_m: 0.01, sink_m: 0.03}
+//   vpg: {file: test-10-obj-00.txt, mesh_dir: ../blocks}
+//
+// Unknown keys, wrong types and out-of-range values are ScenarioError naming the file and key.
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pushgrasp/sim/mesh.h"
+#include "pushgrasp/sim/world.h"
+
+namespace pushgrasp::sim {
+
+/// A scenario file or value is malformed; the message names the file and the key (or line).
+class ScenarioError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+enum class ScenarioType { kPile, kScatter, kBoulder, kSingle, kVpg };
+/// Where the stone lies relative to the boulder, seen from the robot: nearer the robot, farther
+/// away, or beyond the boulder on the line from the workspace centre through the boulder (so the
+/// boulder blocks a push toward the centre).
+enum class BoulderSide { kNear, kFar, kLine };
+
+struct StoneSetParams {
+  int count = 5;                  ///< number of stones, in [0, 50] (single: 1)
+  double min_size_m = 0.03;       ///< longest extent drawn in [min_size_m, max_size_m], > 0
+  double max_size_m = 0.08;
+  double density_kg_m3 = 2600.0;  ///< granite-like, > 0
+  /// How many of the stones take the scanned shape (stone_0.ply of the augmented-stacking data,
+  /// scaled to their size, random orientation), the first ones; in [0, count].
+  int num_scanned = 1;
+  RandomStoneParams shape;        ///< random convex-hull stones
+  bool operator==(const StoneSetParams&) const = default;
+};
+
+/// The paper's pouring: stones dropped into an upturned box resting on the gravel, which is then
+/// lifted away so the pile slumps and some stones roll off.
+struct PileParams {
+  double box_inner_m = 0.16;      ///< inner side of the square box, > stones.max_size_m
+  double box_height_m = 0.3;      ///< > 0
+  std::vector<double> offset_m = {0.0, 0.0};  ///< box centre relative to the bed centre (x, y)
+  double hold_s = 0.6;            ///< time before lifting, >= 0
+  double lift_s = 0.5;            ///< duration of the lift, > 0
+  double lift_height_m = 0.3;     ///< > 0; the box is then parked out of sight
+  bool operator==(const PileParams&) const = default;
+};
+
+struct ScatterParams {
+  double min_gap_m = 0.04;   ///< clearance between stone bounding spheres, >= 0
+  double margin_m = 0.06;    ///< clearance from the walls, >= 0
+  bool operator==(const ScatterParams&) const = default;
+};
+
+struct BoulderParams {
+  BoulderSide side = BoulderSide::kNear;
+  double size_m = 0.2;        ///< boulder longest extent, > stones.max_size_m
+  std::vector<double> offset_m = {0.0, 0.12};  ///< boulder centre relative to the bed centre
+  double gap_m = 0.01;        ///< clearance between boulder and stone footprints, >= 0
+  double sink_m = 0.03;       ///< how deep the (static) boulder sits in the gravel, >= 0
+  bool operator==(const BoulderParams&) const = default;
+};
+
+/// A VPG test case (Zeng et al.): one object a line, `mesh r g b x y z rx ry rz`, positions in the
+/// upstream world, Euler angles in V-REP's convention R = Rx(rx) Ry(ry) Rz(rz).
+struct VpgParams {
+  std::string file;      ///< test-case file (relative paths: relative to the scenario file)
+  std::string mesh_dir;  ///< folder of the OBJ meshes; empty: <file's folder>/../blocks
+  bool operator==(const VpgParams&) const = default;
+};
+
+struct ScenarioParams {
+  std::string name = "pile";
+  ScenarioType type = ScenarioType::kPile;
+  std::uint64_t seed = 1;
+  double settle_time_s = 1.5;      ///< simulated after the scripted phase, > 0
+  double max_settle_time_s = 4.0;  ///< keep settling until at rest, at most this long, >= settle
+  double rest_speed_mps = 0.005;   ///< at rest: every stone slower than this, > 0
+  StoneSetParams stones;
+  PileParams pile;
+  ScatterParams scatter;
+  BoulderParams boulder;
+  VpgParams vpg;
+
+  /// Throws ScenarioError naming the field; checks sizes against the world (stones that do not fit
+  /// the box or the bed).
+  void Validate(const WorldParams& world = {}) const;
+  bool operator==(const ScenarioParams&) const = default;
+};
+
+/// Built-in scenarios: pile (default, the paper's E1: 5 stones), scatter, single, boulder
+/// (= boulder_near), boulder_near, boulder_far, boulder_line. Throws ScenarioError for others.
+ScenarioParams ScenarioPreset(const std::string& name);
+std::vector<std::string> ScenarioPresetNames();
+
+/// Parses scenario YAML; keys left out keep their defaults (the preset named by `type` is NOT
+/// applied: defaults are those of ScenarioParams). `base_dir` resolves relative vpg.file paths.
+ScenarioParams ParseScenario(const std::string& yaml_text, const std::string& source_name,
+                             const std::filesystem::path& base_dir = {});
+ScenarioParams LoadScenarioFile(const std::filesystem::path& path);
+/// NAME (a preset), FILE (.yaml/.yml) or vpg:FILE (a VPG test case with default settings).
+ScenarioParams ResolveScenario(const std::string& name_or_file);
+
+std::string ToString(ScenarioType type);
+std::string ToString(BoulderSide side);
+
+/// What building a scenario did beyond the params: objects dropped (VPG), notes.
+struct ScenarioReport {
+  std::vector<std::string> dropped;  ///< one line per dropped object, with the reason
+};
+
+/// The world of a scenario, before any simulation: bed, stones at their initial poses, boulder,
+/// pour box. Deterministic in (params, world). Throws ScenarioError (bad params, stones that cannot
+/// be placed, malformed VPG files).
+WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world = {},
+                             ScenarioReport* report = nullptr);
+
+/// Path of the scanned stone (PUSHGRASP_STONE_PLY or the build's real-data folder).
+std::filesystem::path ScannedStonePath();
+
+}  // namespace pushgrasp::sim

@@ -1,0 +1,99 @@
+#pragma once
+// A running world: the compiled MuJoCo model (const after loading), its mutable state, the
+// scripted pour box, and the ground truth used only for scoring and tests.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pushgrasp/sim/scenario.h"
+#include "pushgrasp/sim/world.h"
+
+namespace pushgrasp::sim {
+
+/// Ground-truth labels of the rendered pixels (labels.png).
+enum Label : std::uint16_t {
+  kLabelNone = 0,       ///< background or nothing rendered
+  kLabelBed = 1,        ///< the gravel heightfield
+  kLabelBoulder = 2,
+  kLabelOther = 3,      ///< walls, table, container, anything else
+  kLabelStoneBase = 100 ///< stone i is kLabelStoneBase + i
+};
+
+/// One stone's ground truth. Never an input to the pipeline's decisions.
+struct StoneTruth {
+  int index = 0;
+  std::string name;
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  ///< body frame (the vertex frame)
+  double speed_mps = 0.0;        ///< linear speed of the body origin
+  double angular_speed_rps = 0.0;
+  double size_m = 0.0;           ///< longest bounding-box extent of its vertices
+  /// Height of the lowest vertex above the gravel directly below it (negative: sunk in).
+  double clearance_above_bed_m = 0.0;
+  bool in_workspace = false;     ///< centre over the bed's inner area and not in the container
+  bool in_container = false;     ///< centre inside the container's inner volume
+};
+
+struct GroundTruth {
+  double time_s = 0.0;
+  std::vector<StoneTruth> stones;
+  /// Pairs (i, j), i < j, of stones in contact (penetration or gap under 1 mm).
+  std::vector<std::pair<int, int>> touching;
+};
+
+struct SettleReport {
+  double sim_time_s = 0.0;    ///< simulated during Settle
+  double max_speed_mps = 0.0; ///< fastest stone at the end
+  bool at_rest = false;       ///< max speed below the scenario's rest_speed_mps
+  int steps = 0;
+  /// MuJoCo warnings during the run: contact or constraint buffers full (contacts were lost).
+  int buffer_overflows = 0;
+};
+
+class Simulation {
+ public:
+  /// Compiles the world. Throws std::runtime_error if MuJoCo rejects it.
+  explicit Simulation(WorldSpec spec);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  /// Builds and settles a scenario (seed from params). `report` receives dropped VPG objects.
+  static Simulation FromScenario(const ScenarioParams& params, const WorldParams& world = {},
+                                 ScenarioReport* report = nullptr);
+
+  const mjModel_* model() const;
+  mjData_* data();
+  const mjData_* data() const;
+  const WorldSpec& spec() const { return spec_; }
+  double time() const;
+
+  /// Advances n steps, driving the pour box along its script.
+  void Step(int n = 1);
+  /// Runs the pour-box script to its end, then settle_s; then keeps stepping until every stone is
+  /// slower than rest_speed_mps or max_s of settling have passed.
+  SettleReport Settle(double settle_s, double max_s, double rest_speed_mps);
+  SettleReport Settle(const ScenarioParams& p) {
+    return Settle(p.settle_time_s, p.max_settle_time_s, p.rest_speed_mps);
+  }
+
+  GroundTruth Truth() const;
+  double MaxStoneSpeed() const;
+  /// Label of every geom id (index = geom id), see Label.
+  const std::vector<std::uint16_t>& GeomLabels() const { return geom_labels_; }
+  int num_stones() const { return static_cast<int>(spec_.stones.size()); }
+
+ private:
+  void DrivePourBox();
+  WorldSpec spec_;
+  ModelPtr model_;
+  DataPtr data_;
+  std::vector<int> stone_body_;
+  std::vector<int> stone_geom_;
+  std::vector<std::uint16_t> geom_labels_;
+  int pour_mocap_ = -1;
+};
+
+}  // namespace pushgrasp::sim

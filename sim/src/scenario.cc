@@ -1,0 +1,527 @@
+#include "pushgrasp/sim/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "pushgrasp/sim/vpg.h"
+
+#ifndef PUSHGRASP_REAL_DATA_DIR
+#define PUSHGRASP_REAL_DATA_DIR ""
+#endif
+
+namespace pushgrasp::sim {
+namespace {
+
+void Require(bool ok, const std::string& field, const std::string& what) {
+  if (!ok) throw ScenarioError(field + ": " + what);
+}
+
+bool IsPair(const std::vector<double>& v) {
+  return v.size() == 2 && std::isfinite(v[0]) && std::isfinite(v[1]);
+}
+
+// ---- YAML reading -------------------------------------------------------------------------
+
+class Reader {
+ public:
+  Reader(const YAML::Node& node, std::string path, const std::string& source)
+      : node_(node), path_(std::move(path)), source_(source) {
+    if (!node_.IsMap()) Fail(path_.empty() ? "<root>" : path_, "must be a mapping");
+  }
+
+  void Keys(std::initializer_list<const char*> known) const {
+    std::set<std::string> k(known.begin(), known.end());
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!k.contains(key)) {
+        std::string list;
+        for (const auto& s : k) list += (list.empty() ? "" : ", ") + s;
+        Fail(Path(key), "unknown key (known: " + list + ")");
+      }
+    }
+  }
+
+  template <typename T>
+  void Get(const char* key, T* out) const {
+    const YAML::Node n = node_[key];
+    if (!n) return;
+    try {
+      if constexpr (std::is_same_v<T, std::vector<double>>) {
+        if (!n.IsSequence()) Fail(Path(key), "must be a list of numbers");
+      } else {
+        if (!n.IsScalar()) Fail(Path(key), "must be a single value");
+      }
+      if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::uint64_t>) {
+        const std::string s = n.as<std::string>();
+        if (!s.empty() && s[0] == '-' && std::is_same_v<T, std::uint64_t>)
+          Fail(Path(key), "must be >= 0, got " + s);
+      }
+      *out = n.as<T>();
+    } catch (const YAML::Exception&) {
+      Fail(Path(key), "has the wrong type");
+    }
+  }
+
+  Reader Child(const char* key) const { return Reader(node_[key], Path(key), source_); }
+  bool Has(const char* key) const { return static_cast<bool>(node_[key]); }
+  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw ScenarioError(source_ + ": " + key + ": " + what);
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+  const std::string& source_;
+};
+
+ScenarioType ParseType(const Reader& r, const std::string& s) {
+  if (s == "pile") return ScenarioType::kPile;
+  if (s == "scatter") return ScenarioType::kScatter;
+  if (s == "boulder") return ScenarioType::kBoulder;
+  if (s == "single") return ScenarioType::kSingle;
+  if (s == "vpg") return ScenarioType::kVpg;
+  r.Fail("type", "unknown scenario type '" + s + "' (pile, scatter, boulder, single, vpg)");
+}
+
+BoulderSide ParseSide(const Reader& r, const std::string& s) {
+  if (s == "near") return BoulderSide::kNear;
+  if (s == "far") return BoulderSide::kFar;
+  if (s == "line") return BoulderSide::kLine;
+  r.Fail("boulder.side", "unknown side '" + s + "' (near, far, line)");
+}
+
+// ---- placement ------------------------------------------------------------------------------
+
+Eigen::Matrix3d RandomRotation(Rng& rng) {
+  Eigen::Quaterniond q(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal());
+  return q.normalized().toRotationMatrix();
+}
+
+Eigen::Matrix3d RandomYaw(Rng& rng) {
+  return Eigen::AngleAxisd(rng.Uniform(-M_PI, M_PI), Eigen::Vector3d::UnitZ()).matrix();
+}
+
+double SupportHeight(const WorldParams& w, const Heightfield& bed, const Eigen::Vector2d& xy,
+                     double radius) {
+  double h = bed.z0_m;
+  for (double dx = -radius; dx <= radius + 1e-9; dx += w.bed.cell_m)
+    for (double dy = -radius; dy <= radius + 1e-9; dy += w.bed.cell_m)
+      if (dx * dx + dy * dy <= radius * radius)
+        h = std::max(h, bed.HeightAt(w.bed, xy.x() + dx, xy.y() + dy));
+  return h;
+}
+
+// Puts the body's lowest vertex `clearance` above the gravel at xy.
+void RestOnBed(const WorldParams& w, const Heightfield& bed, const Eigen::Vector2d& xy,
+               double clearance, BodySpec* b) {
+  double lowest = 0;
+  for (const auto& v : b->vertices) lowest = std::min(lowest, (b->X_WB.linear() * v).z());
+  const double support = SupportHeight(w, bed, xy, Radius(b->vertices));
+  b->X_WB.translation() = Eigen::Vector3d(xy.x(), xy.y(), support - lowest + clearance);
+}
+
+struct Disc {
+  Eigen::Vector2d xy;
+  double r;
+};
+
+bool Free(const std::vector<Disc>& placed, const Eigen::Vector2d& xy, double r, double gap) {
+  for (const Disc& d : placed)
+    if ((d.xy - xy).norm() < d.r + r + gap) return false;
+  return true;
+}
+
+double HorizontalRadius(const Vertices& v, const Eigen::Matrix3d& R) {
+  double r = 0;
+  for (const auto& p : v) r = std::max(r, (R * p).head<2>().norm());
+  return r;
+}
+
+}  // namespace
+
+std::string ToString(ScenarioType type) {
+  switch (type) {
+    case ScenarioType::kPile: return "pile";
+    case ScenarioType::kScatter: return "scatter";
+    case ScenarioType::kBoulder: return "boulder";
+    case ScenarioType::kSingle: return "single";
+    case ScenarioType::kVpg: return "vpg";
+  }
+  return "?";
+}
+
+std::string ToString(BoulderSide side) {
+  switch (side) {
+    case BoulderSide::kNear: return "near";
+    case BoulderSide::kFar: return "far";
+    case BoulderSide::kLine: return "line";
+  }
+  return "?";
+}
+
+void ScenarioParams::Validate(const WorldParams& world) const {
+  const StoneSetParams& s = stones;
+  Require(s.count >= 0 && s.count <= 50, "stones.count",
+          "must be in [0, 50], got " + std::to_string(s.count));
+  if (type == ScenarioType::kSingle)
+    Require(s.count == 1, "stones.count", "must be 1 for a single scenario");
+  if (type == ScenarioType::kBoulder)
+    Require(s.count >= 1, "stones.count", "must be >= 1 for a boulder scenario");
+  Require(s.min_size_m > 0, "stones.min_size_m", "must be > 0");
+  Require(s.max_size_m >= s.min_size_m, "stones.max_size_m", "must be >= stones.min_size_m");
+  const double bed_min = std::min(world.bed.length_m, world.bed.width_m);
+  Require(s.max_size_m <= 0.5 * bed_min, "stones.max_size_m",
+          "stones larger than half the bed (" + std::to_string(0.5 * bed_min) + " m) do not fit");
+  Require(s.density_kg_m3 > 0, "stones.density_kg_m3", "must be > 0");
+  Require(s.num_scanned >= 0 && s.num_scanned <= s.count, "stones.num_scanned",
+          "must be in [0, stones.count]");
+  try {
+    s.shape.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(std::string("stones.") + e.what());
+  }
+  Require(std::isfinite(settle_time_s) && settle_time_s > 0, "settle_time_s", "must be > 0");
+  Require(max_settle_time_s >= settle_time_s, "max_settle_time_s", "must be >= settle_time_s");
+  Require(rest_speed_mps > 0, "rest_speed_mps", "must be > 0");
+
+  Require(pile.box_inner_m > s.max_size_m, "pile.box_inner_m",
+          "stones.max_size_m (" + std::to_string(s.max_size_m) +
+              " m) is larger than the pour box (" + std::to_string(pile.box_inner_m) + " m)");
+  Require(pile.box_inner_m + 0.02 < bed_min, "pile.box_inner_m", "the pour box must fit the bed");
+  Require(pile.box_height_m > s.max_size_m, "pile.box_height_m", "must be > stones.max_size_m");
+  Require(IsPair(pile.offset_m), "pile.offset_m", "must be two finite numbers [x, y]");
+  Require(pile.hold_s >= 0, "pile.hold_s", "must be >= 0");
+  Require(pile.lift_s > 0, "pile.lift_s", "must be > 0");
+  Require(pile.lift_height_m > 0, "pile.lift_height_m", "must be > 0");
+
+  Require(scatter.min_gap_m >= 0, "scatter.min_gap_m", "must be >= 0");
+  Require(scatter.margin_m >= 0 && 2 * scatter.margin_m + s.max_size_m < bed_min,
+          "scatter.margin_m", "must be >= 0 and leave room for a stone");
+
+  Require(boulder.size_m > s.max_size_m, "boulder.size_m", "must be > stones.max_size_m");
+  Require(boulder.size_m < 0.5 * bed_min, "boulder.size_m", "must be < half the bed");
+  Require(IsPair(boulder.offset_m), "boulder.offset_m", "must be two finite numbers [x, y]");
+  if (type == ScenarioType::kBoulder && boulder.side == BoulderSide::kLine)
+    Require(std::hypot(boulder.offset_m[0], boulder.offset_m[1]) > 1e-3, "boulder.offset_m",
+            "must be off the workspace centre for side: line");
+  Require(boulder.gap_m >= 0, "boulder.gap_m", "must be >= 0");
+  Require(boulder.sink_m >= 0 && boulder.sink_m < 0.5 * boulder.size_m, "boulder.sink_m",
+          "must be in [0, boulder.size_m / 2)");
+  if (type == ScenarioType::kVpg) Require(!vpg.file.empty(), "vpg.file", "is required");
+}
+
+std::vector<std::string> ScenarioPresetNames() {
+  return {"pile", "scatter", "single", "boulder", "boulder_near", "boulder_far", "boulder_line"};
+}
+
+ScenarioParams ScenarioPreset(const std::string& name) {
+  ScenarioParams p;
+  p.name = name;
+  if (name == "pile") {
+    p.type = ScenarioType::kPile;
+  } else if (name == "scatter") {
+    p.type = ScenarioType::kScatter;
+    p.stones.count = 8;
+    p.settle_time_s = 1.0;
+  } else if (name == "single") {
+    p.type = ScenarioType::kSingle;
+    p.stones.count = 1;
+    p.settle_time_s = 1.0;
+  } else if (name == "boulder" || name == "boulder_near" || name == "boulder_far" ||
+             name == "boulder_line") {
+    p.type = ScenarioType::kBoulder;
+    p.stones.count = 1;
+    p.settle_time_s = 1.0;
+    p.boulder.side = name == "boulder_far"    ? BoulderSide::kFar
+                     : name == "boulder_line" ? BoulderSide::kLine
+                                              : BoulderSide::kNear;
+  } else {
+    std::string list;
+    for (const auto& n : ScenarioPresetNames()) list += (list.empty() ? "" : ", ") + n;
+    throw ScenarioError("unknown scenario '" + name + "' (presets: " + list +
+                        "; or a .yaml file, or vpg:FILE)");
+  }
+  return p;
+}
+
+ScenarioParams ParseScenario(const std::string& yaml_text, const std::string& source_name,
+                             const std::filesystem::path& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source_name + ": YAML syntax error at line " +
+                        std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  ScenarioParams p;
+  if (!root || root.IsNull()) return p;
+  const Reader r(root, "", source_name);
+  r.Keys({"name", "type", "seed", "settle_time_s", "max_settle_time_s", "rest_speed_mps",
+          "stones", "pile", "scatter", "boulder", "vpg"});
+  r.Get("name", &p.name);
+  if (r.Has("type")) {
+    std::string t;
+    r.Get("type", &t);
+    p.type = ParseType(r, t);
+  }
+  r.Get("seed", &p.seed);
+  r.Get("settle_time_s", &p.settle_time_s);
+  r.Get("max_settle_time_s", &p.max_settle_time_s);
+  r.Get("rest_speed_mps", &p.rest_speed_mps);
+  if (r.Has("stones")) {
+    const Reader s = r.Child("stones");
+    s.Keys({"count", "min_size_m", "max_size_m", "density_kg_m3", "num_scanned", "shape"});
+    s.Get("count", &p.stones.count);
+    s.Get("min_size_m", &p.stones.min_size_m);
+    s.Get("max_size_m", &p.stones.max_size_m);
+    s.Get("density_kg_m3", &p.stones.density_kg_m3);
+    s.Get("num_scanned", &p.stones.num_scanned);
+    if (s.Has("shape")) {
+      const Reader h = s.Child("shape");
+      h.Keys({"num_points", "min_ratio", "flatness", "jitter"});
+      h.Get("num_points", &p.stones.shape.num_points);
+      h.Get("min_ratio", &p.stones.shape.min_ratio);
+      h.Get("flatness", &p.stones.shape.flatness);
+      h.Get("jitter", &p.stones.shape.jitter);
+    }
+  }
+  if (r.Has("pile")) {
+    const Reader s = r.Child("pile");
+    s.Keys({"box_inner_m", "box_height_m", "offset_m", "hold_s", "lift_s", "lift_height_m"});
+    s.Get("box_inner_m", &p.pile.box_inner_m);
+    s.Get("box_height_m", &p.pile.box_height_m);
+    s.Get("offset_m", &p.pile.offset_m);
+    s.Get("hold_s", &p.pile.hold_s);
+    s.Get("lift_s", &p.pile.lift_s);
+    s.Get("lift_height_m", &p.pile.lift_height_m);
+  }
+  if (r.Has("scatter")) {
+    const Reader s = r.Child("scatter");
+    s.Keys({"min_gap_m", "margin_m"});
+    s.Get("min_gap_m", &p.scatter.min_gap_m);
+    s.Get("margin_m", &p.scatter.margin_m);
+  }
+  if (r.Has("boulder")) {
+    const Reader s = r.Child("boulder");
+    s.Keys({"side", "size_m", "offset_m", "gap_m", "sink_m"});
+    if (s.Has("side")) {
+      std::string side;
+      s.Get("side", &side);
+      p.boulder.side = ParseSide(r, side);
+    }
+    s.Get("size_m", &p.boulder.size_m);
+    s.Get("offset_m", &p.boulder.offset_m);
+    s.Get("gap_m", &p.boulder.gap_m);
+    s.Get("sink_m", &p.boulder.sink_m);
+  }
+  if (r.Has("vpg")) {
+    const Reader s = r.Child("vpg");
+    s.Keys({"file", "mesh_dir"});
+    s.Get("file", &p.vpg.file);
+    s.Get("mesh_dir", &p.vpg.mesh_dir);
+    auto resolve = [&](std::string* f) {
+      if (!f->empty() && std::filesystem::path(*f).is_relative() && !base_dir.empty())
+        *f = (base_dir / *f).lexically_normal().string();
+    };
+    resolve(&p.vpg.file);
+    resolve(&p.vpg.mesh_dir);
+  }
+  try {
+    p.Validate();
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(source_name + ": " + e.what());
+  }
+  return p;
+}
+
+ScenarioParams LoadScenarioFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path.string() + ": cannot open the scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  ScenarioParams p = ParseScenario(ss.str(), path.string(), path.parent_path());
+  return p;
+}
+
+ScenarioParams ResolveScenario(const std::string& s) {
+  if (s.rfind("vpg:", 0) == 0) {
+    ScenarioParams p;
+    p.name = "vpg";
+    p.type = ScenarioType::kVpg;
+    p.vpg.file = s.substr(4);
+    p.settle_time_s = 1.0;
+    p.Validate();
+    return p;
+  }
+  const std::filesystem::path path(s);
+  if (path.extension() == ".yaml" || path.extension() == ".yml" || std::filesystem::is_regular_file(path))
+    return LoadScenarioFile(path);
+  return ScenarioPreset(s);
+}
+
+std::filesystem::path ScannedStonePath() {
+  if (const char* env = std::getenv("PUSHGRASP_STONE_PLY"); env && *env) return env;
+  return std::filesystem::path(PUSHGRASP_REAL_DATA_DIR) / "augmented_stacking" / "stone_0.ply";
+}
+
+WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world,
+                             ScenarioReport* report) {
+  world.Validate();
+  params.Validate(world);
+  WorldSpec spec;
+  spec.params = world;
+  spec.bed = MakeGravelBed(world.bed, params.seed);
+  Rng rng(DeriveSeed(params.seed, 0x5701e));
+  const Eigen::Vector2d centre(world.bed.center_x_m, world.bed.center_y_m);
+  const double hl = 0.5 * world.bed.length_m, hw = 0.5 * world.bed.width_m;
+
+  if (params.type == ScenarioType::kVpg) {
+    const std::filesystem::path file(params.vpg.file);
+    const std::filesystem::path mesh_dir =
+        params.vpg.mesh_dir.empty() ? file.parent_path() / ".." / "blocks"
+                                    : std::filesystem::path(params.vpg.mesh_dir);
+    VpgPlacement placed = PlaceVpgObjects(ReadVpgTestCase(file), mesh_dir, world, spec.bed,
+                                          params.stones.density_kg_m3);
+    spec.stones = std::move(placed.bodies);
+    if (report) report->dropped = std::move(placed.dropped);
+    return spec;
+  }
+
+  Vertices scanned;
+  if (params.stones.num_scanned > 0) {
+    try {
+      scanned = ReadPlyVertices(ScannedStonePath());
+    } catch (const std::runtime_error& e) {
+      throw ScenarioError(std::string("stones.num_scanned: the scanned stone cannot be read (set "
+                                      "PUSHGRASP_STONE_PLY or num_scanned: 0): ") +
+                          e.what());
+    }
+  }
+  const bool tumble = params.type == ScenarioType::kPile;
+  for (int i = 0; i < params.stones.count; ++i) {
+    BodySpec b;
+    b.name = "stone_" + std::to_string(i);
+    b.density_kg_m3 = params.stones.density_kg_m3;
+    const double size = rng.Uniform(params.stones.min_size_m, params.stones.max_size_m);
+    const bool is_scanned = i < params.stones.num_scanned;
+    b.vertices = is_scanned ? Normalized(scanned, size) : RandomStone(rng, size, params.stones.shape);
+    b.X_WB.linear() = (tumble || is_scanned) ? RandomRotation(rng) : RandomYaw(rng);
+    spec.stones.push_back(std::move(b));
+  }
+
+  std::vector<Disc> placed;
+  auto scatter_stone = [&](BodySpec* b, double margin, double half_x, double half_y,
+                           const Eigen::Vector2d& around) {
+    const double r = HorizontalRadius(b->vertices, b->X_WB.linear());
+    for (int attempt = 0; attempt < 2000; ++attempt) {
+      const Eigen::Vector2d xy =
+          around + Eigen::Vector2d(rng.Uniform(-half_x + margin + r, half_x - margin - r),
+                                   rng.Uniform(-half_y + margin + r, half_y - margin - r));
+      if (Free(placed, xy, r, params.scatter.min_gap_m)) {
+        placed.push_back({xy, r});
+        RestOnBed(world, spec.bed, xy, 0.003, b);
+        return;
+      }
+    }
+    throw ScenarioError("scenario '" + params.name + "': cannot place " +
+                        std::to_string(params.stones.count) +
+                        " separated stones; lower stones.count, sizes or scatter.min_gap_m");
+  };
+
+  switch (params.type) {
+    case ScenarioType::kScatter:
+      for (auto& b : spec.stones) scatter_stone(&b, params.scatter.margin_m, hl, hw, centre);
+      break;
+    case ScenarioType::kSingle:
+      scatter_stone(&spec.stones[0], 0.0, 0.1, 0.1, centre);
+      break;
+    case ScenarioType::kBoulder: {
+      BodySpec boulder;
+      boulder.name = "boulder";
+      RandomStoneParams shape;
+      shape.num_points = 40;
+      shape.min_ratio = 0.75;
+      shape.flatness = 0.9;
+      shape.jitter = 0.1;
+      boulder.vertices = RandomStone(rng, params.boulder.size_m, shape);
+      boulder.X_WB.linear() = RandomYaw(rng);
+      const Eigen::Vector2d bxy =
+          centre + Eigen::Vector2d(params.boulder.offset_m[0], params.boulder.offset_m[1]);
+      RestOnBed(world, spec.bed, bxy, -params.boulder.sink_m, &boulder);
+      const double br = HorizontalRadius(boulder.vertices, boulder.X_WB.linear());
+      placed.push_back({bxy, br});
+      BodySpec& s = spec.stones[0];
+      const double sr = HorizontalRadius(s.vertices, s.X_WB.linear());
+      const double d = br + sr + params.boulder.gap_m;
+      Eigen::Vector2d dir(-1, 0);
+      if (params.boulder.side == BoulderSide::kFar) dir = {1, 0};
+      if (params.boulder.side == BoulderSide::kLine) dir = (bxy - centre).normalized();
+      const Eigen::Vector2d sxy = bxy + d * dir;
+      if (std::abs(sxy.x() - centre.x()) > hl - sr || std::abs(sxy.y() - centre.y()) > hw - sr)
+        throw ScenarioError("scenario '" + params.name +
+                            "': the stone beside the boulder would lie outside the bed; move "
+                            "boulder.offset_m");
+      placed.push_back({sxy, sr});
+      RestOnBed(world, spec.bed, sxy, 0.003, &s);
+      for (std::size_t i = 1; i < spec.stones.size(); ++i)
+        scatter_stone(&spec.stones[i], params.scatter.margin_m, hl, hw, centre);
+      spec.boulder = std::move(boulder);
+      break;
+    }
+    case ScenarioType::kPile: {
+      PourBoxSpec box;
+      box.center_xy = centre + Eigen::Vector2d(params.pile.offset_m[0], params.pile.offset_m[1]);
+      box.inner_m = params.pile.box_inner_m;
+      box.height_m = params.pile.box_height_m;
+      box.hold_s = params.pile.hold_s;
+      box.lift_s = params.pile.lift_s;
+      box.lift_height_m = params.pile.lift_height_m;
+      const double a = 0.5 * box.inner_m;
+      box.bottom_z_m = SupportHeight(world, spec.bed, box.center_xy, a * 1.42) + 0.002;
+      // Stones are stacked into the box as if poured: each at the lowest free height, spheres apart.
+      struct Ball {
+        Eigen::Vector3d c;
+        double r;
+      };
+      std::vector<Ball> balls;
+      for (auto& b : spec.stones) {
+        const double r = Radius(b.vertices);
+        const double hr = std::min(r, a - 0.003);
+        bool ok = false;
+        for (double z = box.bottom_z_m + 0.03 + r; z + r < box.bottom_z_m + box.height_m && !ok;
+             z += 0.01) {
+          for (int attempt = 0; attempt < 40 && !ok; ++attempt) {
+            const Eigen::Vector3d c(box.center_xy.x() + rng.Uniform(-a + hr, a - hr),
+                                    box.center_xy.y() + rng.Uniform(-a + hr, a - hr), z);
+            ok = std::all_of(balls.begin(), balls.end(), [&](const Ball& o) {
+              return (o.c - c).norm() >= o.r + r + 0.002;
+            });
+            if (ok) {
+              balls.push_back({c, r});
+              b.X_WB.translation() = c;
+            }
+          }
+        }
+        if (!ok)
+          throw ScenarioError("scenario '" + params.name + "': " +
+                              std::to_string(params.stones.count) +
+                              " stones do not fit the pour box; raise pile.box_height_m or "
+                              "lower stones.count");
+      }
+      spec.pour_box = box;
+      break;
+    }
+    case ScenarioType::kVpg:
+      break;
+  }
+  return spec;
+}
+
+}  // namespace pushgrasp::sim

@@ -1,0 +1,159 @@
+#include "pushgrasp/sim/simulation.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pushgrasp::sim {
+
+Simulation::Simulation(WorldSpec spec) : spec_(std::move(spec)), model_(LoadWorld(spec_)) {
+  data_.reset(mj_makeData(model_.get()));
+  if (!data_) throw std::runtime_error("MuJoCo could not allocate mjData");
+  const mjModel* m = model_.get();
+  geom_labels_.assign(m->ngeom, kLabelOther);
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_type[g] == mjGEOM_HFIELD) geom_labels_[g] = kLabelBed;
+  }
+  if (spec_.boulder) {
+    const int g = mj_name2id(m, mjOBJ_GEOM, "boulder");
+    if (g >= 0) geom_labels_[g] = kLabelBoulder;
+  }
+  for (std::size_t i = 0; i < spec_.stones.size(); ++i) {
+    const int b = mj_name2id(m, mjOBJ_BODY, spec_.stones[i].name.c_str());
+    const int g = mj_name2id(m, mjOBJ_GEOM, spec_.stones[i].name.c_str());
+    if (b < 0 || g < 0) throw std::runtime_error("stone " + spec_.stones[i].name + " missing");
+    stone_body_.push_back(b);
+    stone_geom_.push_back(g);
+    geom_labels_[g] = static_cast<std::uint16_t>(kLabelStoneBase + i);
+  }
+  if (spec_.pour_box) {
+    const int b = mj_name2id(m, mjOBJ_BODY, "pour_box");
+    pour_mocap_ = b >= 0 ? m->body_mocapid[b] : -1;
+  }
+  mj_forward(m, data_.get());
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+Simulation Simulation::FromScenario(const ScenarioParams& params, const WorldParams& world,
+                                    ScenarioReport* report) {
+  Simulation sim(BuildScenarioWorld(params, world, report));
+  sim.Settle(params);
+  return sim;
+}
+
+const mjModel* Simulation::model() const { return model_.get(); }
+mjData* Simulation::data() { return data_.get(); }
+const mjData* Simulation::data() const { return data_.get(); }
+double Simulation::time() const { return data_->time; }
+
+void Simulation::DrivePourBox() {
+  if (pour_mocap_ < 0) return;
+  const PourBoxSpec& p = *spec_.pour_box;
+  const double t = data_->time;
+  double* pos = data_->mocap_pos + 3 * pour_mocap_;
+  pos[0] = p.center_xy.x();
+  pos[1] = p.center_xy.y();
+  if (t < p.hold_s) {
+    pos[2] = p.bottom_z_m;
+  } else if (t < p.hold_s + p.lift_s) {
+    const double s = (t - p.hold_s) / p.lift_s;
+    pos[2] = p.bottom_z_m + p.lift_height_m * s * s * (3 - 2 * s);
+  } else {
+    pos[2] = p.bottom_z_m + 10.0;  // parked far above, out of every view
+  }
+}
+
+void Simulation::Step(int n) {
+  for (int i = 0; i < n; ++i) {
+    DrivePourBox();
+    mj_step(model_.get(), data_.get());
+  }
+}
+
+double Simulation::MaxStoneSpeed() const {
+  double v = 0;
+  for (int b : stone_body_) {
+    const int dof = model_->jnt_dofadr[model_->body_jntadr[b]];
+    v = std::max(v, Eigen::Vector3d(data_->qvel + dof).norm());
+  }
+  return v;
+}
+
+SettleReport Simulation::Settle(double settle_s, double max_s, double rest_speed_mps) {
+  SettleReport r;
+  const double t0 = data_->time;
+  const double script_end =
+      spec_.pour_box ? spec_.pour_box->hold_s + spec_.pour_box->lift_s : 0.0;
+  const double dt = model_->opt.timestep;
+  while (data_->time < std::max(script_end, t0) + settle_s - 0.5 * dt) {
+    Step();
+    ++r.steps;
+  }
+  const double limit = std::max(script_end, t0) + max_s;
+  while (MaxStoneSpeed() >= rest_speed_mps && data_->time < limit - 0.5 * dt) {
+    Step(10);
+    r.steps += 10;
+  }
+  r.sim_time_s = data_->time - t0;
+  r.max_speed_mps = MaxStoneSpeed();
+  r.at_rest = r.max_speed_mps < rest_speed_mps;
+  r.buffer_overflows =
+      data_->warning[mjWARN_CONTACTFULL].number + data_->warning[mjWARN_CNSTRFULL].number;
+  return r;
+}
+
+GroundTruth Simulation::Truth() const {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  GroundTruth gt;
+  gt.time_s = d->time;
+  const BedParams& bed = spec_.params.bed;
+  const ContainerParams& c = spec_.params.container;
+  for (std::size_t i = 0; i < stone_body_.size(); ++i) {
+    const int b = stone_body_[i];
+    StoneTruth s;
+    s.index = static_cast<int>(i);
+    s.name = spec_.stones[i].name;
+    Eigen::Quaterniond q(d->xquat[4 * b], d->xquat[4 * b + 1], d->xquat[4 * b + 2],
+                         d->xquat[4 * b + 3]);
+    s.X_WS.linear() = q.normalized().toRotationMatrix();
+    s.X_WS.translation() = Eigen::Vector3d(d->xpos + 3 * b);
+    const int dof = m->jnt_dofadr[m->body_jntadr[b]];
+    s.speed_mps = Eigen::Vector3d(d->qvel + dof).norm();
+    s.angular_speed_rps = Eigen::Vector3d(d->qvel + dof + 3).norm();
+    s.size_m = MaxExtent(spec_.stones[i].vertices);
+    double clearance = 1e9;
+    for (const auto& v : spec_.stones[i].vertices) {
+      const Eigen::Vector3d p = s.X_WS * v;
+      clearance = std::min(clearance, p.z() - spec_.bed.HeightAt(bed, p.x(), p.y()));
+    }
+    s.clearance_above_bed_m = clearance;
+    const Eigen::Vector3d& t = s.X_WS.translation();
+    s.in_container = std::abs(t.x() - c.center_x_m) <= 0.5 * c.inner_x_m &&
+                     std::abs(t.y() - c.center_y_m) <= 0.5 * c.inner_y_m &&
+                     t.z() >= c.floor_z_m && t.z() <= c.floor_z_m + c.inner_z_m + 0.05;
+    s.in_workspace = !s.in_container && std::abs(t.x() - bed.center_x_m) <= 0.5 * bed.length_m &&
+                     std::abs(t.y() - bed.center_y_m) <= 0.5 * bed.width_m &&
+                     t.z() > spec_.bed.z0_m - 0.05 && t.z() < bed.surface_z_m + 0.3;
+    gt.stones.push_back(s);
+  }
+  for (int k = 0; k < d->ncon; ++k) {
+    const mjContact& con = d->contact[k];
+    if (con.dist > 0.001) continue;
+    const int a = geom_labels_[con.geom1], b = geom_labels_[con.geom2];
+    if (a >= kLabelStoneBase && b >= kLabelStoneBase && a != b) {
+      std::pair<int, int> p(std::min(a, b) - kLabelStoneBase, std::max(a, b) - kLabelStoneBase);
+      if (std::find(gt.touching.begin(), gt.touching.end(), p) == gt.touching.end())
+        gt.touching.push_back(p);
+    }
+  }
+  std::sort(gt.touching.begin(), gt.touching.end());
+  return gt;
+}
+
+}  // namespace pushgrasp::sim

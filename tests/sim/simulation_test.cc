@@ -1,0 +1,67 @@
+#include "pushgrasp/sim/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+namespace pushgrasp::sim {
+namespace {
+
+// After settling: every stone slower than the scenario's rest speed, sunk at most kMaxSink into
+// the gravel, and over the bed.
+constexpr double kMaxSink = 0.003;
+
+void ExpectSettled(const ScenarioParams& p, const Simulation& sim, const SettleReport& r) {
+  EXPECT_EQ(r.buffer_overflows, 0) << p.name << " seed " << p.seed;
+  EXPECT_TRUE(r.at_rest) << p.name << " seed " << p.seed << ": max speed " << r.max_speed_mps;
+  const GroundTruth gt = sim.Truth();
+  ASSERT_EQ(gt.stones.size(), sim.spec().stones.size());
+  for (const StoneTruth& s : gt.stones) {
+    EXPECT_LT(s.speed_mps, p.rest_speed_mps) << p.name << " seed " << p.seed << " " << s.name;
+    EXPECT_GT(s.clearance_above_bed_m, -kMaxSink) << p.name << " seed " << p.seed << " " << s.name;
+    EXPECT_TRUE(s.in_workspace) << p.name << " seed " << p.seed << " " << s.name << " at "
+                                << s.X_WS.translation().transpose();
+  }
+}
+
+TEST(SimulationTest, EveryPresetSettles) {
+  for (const std::string& name : ScenarioPresetNames()) {
+    for (std::uint64_t seed : {1, 2}) {
+      ScenarioParams p = ScenarioPreset(name);
+      p.seed = seed;
+      const auto t0 = std::chrono::steady_clock::now();
+      Simulation sim(BuildScenarioWorld(p));
+      const SettleReport r = sim.Settle(p);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("%-13s seed %d: %.2f s simulated in %.2f s wall, max speed %.5f m/s\n",
+                  name.c_str(), static_cast<int>(seed), r.sim_time_s, wall, r.max_speed_mps);
+      ExpectSettled(p, sim, r);
+    }
+  }
+}
+
+TEST(SimulationTest, PileLeavesTouchingAndSeparatedStones) {
+  int seeds_with_touching = 0, seeds_with_separated = 0;
+  constexpr int kSeeds = 6;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    ScenarioParams p = ScenarioPreset("pile");
+    p.seed = seed;
+    Simulation sim(BuildScenarioWorld(p));
+    ExpectSettled(p, sim, sim.Settle(p));
+    const GroundTruth gt = sim.Truth();
+    std::vector<int> contacts(gt.stones.size(), 0);
+    for (auto [i, j] : gt.touching) ++contacts[i], ++contacts[j];
+    const int separated = static_cast<int>(std::count(contacts.begin(), contacts.end(), 0));
+    std::printf("pile seed %d: %zu touching pairs, %d separated stones\n", seed,
+                gt.touching.size(), separated);
+    seeds_with_touching += gt.touching.empty() ? 0 : 1;
+    seeds_with_separated += separated > 0 ? 1 : 0;
+  }
+  EXPECT_GE(seeds_with_touching, kSeeds - 1);
+  EXPECT_GE(seeds_with_separated, kSeeds / 2);
+}
+
+}  // namespace
+}  // namespace pushgrasp::sim
