@@ -6,6 +6,7 @@ pushgrasp_add_library(sim
     src/scenario.cc
     src/vpg.cc
     src/simulation.cc
+    src/renderer.cc
   PUBLIC_DEPS pushgrasp::core
   PRIVATE_DEPS mujoco::mujoco pushgrasp_osmesa yaml-cpp)
 target_compile_definitions(pushgrasp_sim PRIVATE
