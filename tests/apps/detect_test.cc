@@ -1,0 +1,214 @@
+// End-to-end tests of `pushgrasp detect` on the real captures of shared/data/real: the binary is
+// run as a user would run it, and its JSON report and exit code are checked.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kData = PUSHGRASP_REAL_DATA_DIR;
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+};
+
+CliRun Detect(const std::string& args) {
+  const std::string cmd = std::string(PUSHGRASP_CLI) + " detect " + args + " 2>/dev/null";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[65536];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+json DetectJson(const std::string& args) {
+  const CliRun r = Detect(args + " --json");
+  EXPECT_EQ(r.code, 0) << args;
+  return json::parse(r.out);
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("pushgrasp_detect_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::vector<json> Segments(const json& j, int min_points) {
+  std::vector<json> out;
+  for (const json& s : j["segments"]) {
+    if (s["num_points"].get<int>() >= min_points) out.push_back(s);
+  }
+  return out;
+}
+
+double Size(const json& s, int k) { return s["box"]["size"][k].get<double>(); }
+
+TEST(DetectTest, FindsTheMugOnTheTable) {
+  const json j = DetectJson(kData + "/pcl/table_scene_mug_stereo_textured.pcd");
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["frame"], "camera");
+  const auto big = Segments(j, 3000);
+  ASSERT_EQ(big.size(), 1u) << j["segments"].dump();
+  const json& mug = big[0];
+  // A mug: about 8 cm across (10 cm with the handle) and about 9.5 cm tall, graspable.
+  EXPECT_NEAR(Size(mug, 0), 0.10, 0.02);
+  EXPECT_NEAR(Size(mug, 1), 0.08, 0.015);
+  EXPECT_NEAR(Size(mug, 2), 0.095, 0.015);
+  EXPECT_EQ(mug["verdict"], "graspable");
+  bool grasp_on_mug = false;
+  for (const json& h : j["hypotheses"]) grasp_on_mug |= h["segment"] == mug["id"];
+  EXPECT_TRUE(grasp_on_mug);
+  // The table is the support plane: the mug's centroid lies above it.
+  const auto n = j["plane"]["normal"].get<std::vector<double>>();
+  const auto c = mug["centroid"].get<std::vector<double>>();
+  const double height = n[0] * c[0] + n[1] * c[1] + n[2] * c[2] + j["plane"]["d"].get<double>();
+  EXPECT_GT(height, 0.02);
+}
+
+TEST(DetectTest, FindsTheCartonAndTheBottles) {
+  const json j = DetectJson(kData + "/pcl/milk_cartoon_all_small_clorox.pcd");
+  // Four objects standing on the carpet, 20-25 cm tall: too tall for the hand, but segmented.
+  int tall = 0;
+  for (const json& s : Segments(j, 5000)) {
+    EXPECT_GT(Size(s, 2), 0.17) << s.dump();
+    EXPECT_EQ(s["verdict"], "too_tall");
+    ++tall;
+  }
+  EXPECT_GE(tall, 3);
+  EXPECT_LE(tall, 4);
+}
+
+TEST(DetectTest, FindsTheBoxFromThePcdAndFromTheDepthImageAlike) {
+  const std::string stem = "frame_20121214T142255.814212";
+  const json from_pcd = DetectJson(kData + "/pcl/grabber_sequences/pcd/" + stem + ".pcd");
+  const json from_tiff =
+      DetectJson(kData + "/pcl/grabber_sequences/tiff/" + stem + "_depth.tiff --intrinsics " +
+                 kData + "/pcl/grabber_sequences/intrinsics/" + stem + ".xml");
+  // The cardboard box: about 22 x 15 x 9 cm, lying on the carpet; too wide for the hand.
+  auto find_box = [](const json& j) -> json {
+    for (const json& s : Segments(j, 5000)) {
+      if (std::abs(Size(s, 0) - 0.22) < 0.03 && std::abs(Size(s, 1) - 0.155) < 0.03 &&
+          std::abs(Size(s, 2) - 0.09) < 0.02) {
+        return s;
+      }
+    }
+    return {};
+  };
+  const json a = find_box(from_pcd);
+  const json b = find_box(from_tiff);
+  ASSERT_FALSE(a.is_null()) << from_pcd["segments"].dump();
+  ASSERT_FALSE(b.is_null()) << from_tiff["segments"].dump();
+  EXPECT_EQ(a["verdict"], "too_wide");
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(Size(a, k), Size(b, k), 0.002);
+  EXPECT_EQ(a["num_points"], b["num_points"]);
+}
+
+TEST(DetectTest, StreamOfFramesAddsTheFilteredSet) {
+  const std::string dir = kData + "/pcl/grabber_sequences/pcd/";
+  const json j = DetectJson(dir + "frame_20121214T142255.814212.pcd " + dir +
+                            "frame_20121214T142256.068683.pcd " + dir +
+                            "frame_20121214T142256.332395.pcd --config /dev/null");
+  EXPECT_EQ(j["num_frames"], 3);
+  ASSERT_TRUE(j.contains("filtered_hypotheses"));
+  // Three frames cannot reach l_min = 5: the paper's filter keeps nothing yet.
+  EXPECT_TRUE(j["filtered_hypotheses"].empty());
+}
+
+TEST(DetectTest, EveryRealCloudLoadsAndUnorganizedOnesUseThePclBackend) {
+  for (const char* f : {"/gpd/krylon.pcd", "/pcl/milk.pcd", "/pcl/sac_plane_test.pcd"}) {
+    const json j = DetectJson(kData + f);
+    EXPECT_EQ(j["backend"], "pcl") << f;
+    EXPECT_EQ(j["height"], 1) << f;
+  }
+}
+
+TEST(DetectTest, BothBackendsAgreeOnTheMug) {
+  const std::string mug = kData + "/pcl/table_scene_mug_stereo_textured.pcd";
+  const auto a = Segments(DetectJson(mug + " --backend organized"), 3000);
+  const auto b = Segments(DetectJson(mug + " --backend pcl"), 3000);
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(Size(a[0], k), Size(b[0], k), 0.01);
+}
+
+TEST(DetectTest, OutWritesReportLabelsAndOverview) {
+  const fs::path out = TempDir("out");
+  const CliRun r = Detect(kData + "/pcl/table_scene_mug_stereo_textured.pcd --out " + out.string());
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("graspable"), std::string::npos);  // the human summary
+  for (const char* f : {"detection.json", "segments.png", "overview.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_GT(fs::file_size(out / f), 100u) << f;
+  }
+  std::ifstream in(out / "detection.json");
+  const json j = json::parse(in);
+  EXPECT_TRUE(j.contains("timing_ms"));
+  EXPECT_TRUE(j["timing_ms"].contains("outlier_removal"));
+}
+
+TEST(DetectTest, BadInputGivesDocumentedExitCodes) {
+  const fs::path dir = TempDir("bad");
+  EXPECT_EQ(Detect((dir / "missing.pcd").string()).code, 3);
+  { std::ofstream(dir / "garbage.pcd") << "this is not a point cloud\n"; }
+  EXPECT_EQ(Detect((dir / "garbage.pcd").string()).code, 3);
+  // A truncated copy of a real cloud.
+  {
+    std::ifstream in(kData + "/pcl/table_scene_mug_stereo_textured.pcd", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(dir / "truncated.pcd", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  EXPECT_EQ(Detect((dir / "truncated.pcd").string()).code, 3);
+  // Intrinsics that do not match the image.
+  {
+    std::ofstream(dir / "small.yaml") << "width: 320\nheight: 240\nfx: 300\nfy: 300\ncx: 160\ncy: "
+                                         "120\n";
+  }
+  EXPECT_EQ(Detect(kData +
+                   "/pcl/grabber_sequences/tiff/frame_20121214T142255.814212_depth.tiff "
+                   "--intrinsics " +
+                   (dir / "small.yaml").string())
+                .code,
+            3);
+  // A depth image without intrinsics.
+  EXPECT_EQ(
+      Detect(kData + "/pcl/grabber_sequences/tiff/frame_20121214T142255.814212_depth.tiff").code,
+      3);
+  // A config with a negative epsilon, an unknown key.
+  {
+    std::ofstream(dir / "neg.yaml") << "filter:\n  eps_T_m: -0.01\n";
+    std::ofstream(dir / "typo.yaml") << "grasp:\n  trim_fractoin: 0.1\n";
+  }
+  const std::string mug = kData + "/pcl/table_scene_mug_stereo_textured.pcd";
+  EXPECT_EQ(Detect(mug + " --config " + (dir / "neg.yaml").string()).code, 2);
+  EXPECT_EQ(Detect(mug + " --config " + (dir / "typo.yaml").string()).code, 2);
+  EXPECT_EQ(Detect(mug + " --backend magic").code, 2);
+  EXPECT_EQ(Detect(mug + " --plane 0,0,0,1").code, 3);
+  EXPECT_EQ(Detect("").code, 2);
+}
+
+TEST(DetectTest, AllNanFrameExitsWithFour) {
+  const fs::path dir = TempDir("nan");
+  std::ofstream f(dir / "nan.pcd");
+  f << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 2\n"
+       "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8\nDATA ascii\n";
+  for (int i = 0; i < 8; ++i) f << "nan nan nan\n";
+  f.close();
+  EXPECT_EQ(Detect((dir / "nan.pcd").string()).code, 4);
+}
+
+}  // namespace
