@@ -49,6 +49,8 @@ void PngError(png_structp png, png_const_charp msg) {
 }
 void PngWarning(png_structp, png_const_charp) {}
 
+constexpr std::size_t kMaxImageBytes = std::size_t{1} << 30;
+
 struct PngRaw {
   png_uint_32 width = 0;
   png_uint_32 height = 0;
@@ -75,6 +77,7 @@ bool ReadPngRaw(std::FILE* f, PngRaw* raw, PngMessage* msg) {
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
   const std::size_t stride = png_get_rowbytes(png, info);
+  if (stride * raw->height > kMaxImageBytes) png_error(png, "image too large");
   raw->pixels.resize(stride * raw->height);
   raw->rows.resize(raw->height);
   for (png_uint_32 y = 0; y < raw->height; ++y) raw->rows[y] = raw->pixels.data() + y * stride;
@@ -217,7 +220,8 @@ std::vector<std::uint16_t> ReadGrey16Tiff(const fs::path& path, int* width, int*
                    "-bit TIFF (sample format " + std::to_string(format) +
                    "), expected 16-bit unsigned single-channel");
   }
-  if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16)) {
+  if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16) ||
+      2 * std::size_t{w} * h > kMaxImageBytes) {
     Fail(path, "bad TIFF size " + std::to_string(w) + "x" + std::to_string(h));
   }
   std::vector<std::uint16_t> values(std::size_t(w) * h);

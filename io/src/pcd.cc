@@ -86,6 +86,7 @@ void Preflight(const fs::path& path) {
   std::size_t fields = 0;
   std::uint64_t width = 0, height = 0, points = 0;
   std::vector<std::uint64_t> sizes, counts;
+  std::vector<std::string> types;
   bool has[4] = {false, false, false, false};  // FIELDS WIDTH HEIGHT POINTS
   std::string line, data;
   for (int number = 1; data.empty(); ++number) {
@@ -122,6 +123,7 @@ void Preflight(const fs::path& path) {
         sizes.push_back(std::stoull(a));
       }
     } else if (key == "TYPE") {
+      types = args;
       for (const auto& a : args) {
         if (a != "F" && a != "I" && a != "U") Fail(path, "bad PCD field type '" + a + "'");
       }
@@ -146,10 +148,16 @@ void Preflight(const fs::path& path) {
   }
   if (!has[0] || fields == 0) Fail(path, "PCD header has no FIELDS");
   if (counts.empty()) counts.assign(fields, 1);
-  if (sizes.size() != fields || counts.size() != fields) {
+  if (sizes.size() != fields || types.size() != fields || counts.size() != fields) {
     Fail(path, "PCD header has " + std::to_string(fields) + " FIELDS but " +
-                   std::to_string(sizes.size()) + " SIZEs and " + std::to_string(counts.size()) +
-                   " COUNTs");
+                   std::to_string(sizes.size()) + " SIZEs, " + std::to_string(types.size()) +
+                   " TYPEs and " + std::to_string(counts.size()) + " COUNTs");
+  }
+  for (std::size_t i = 0; i < fields; ++i) {
+    if (types[i] == "F" && sizes[i] != 4 && sizes[i] != 8) {
+      Fail(path, "PCD field " + std::to_string(i + 1) + " is a float of " +
+                     std::to_string(sizes[i]) + " bytes");
+    }
   }
   if (!has[1] || !has[3]) Fail(path, "PCD header has no WIDTH or POINTS");
   if (!has[2]) height = 1;

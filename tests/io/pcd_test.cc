@@ -237,6 +237,25 @@ TEST_F(PcdTest, CloudWithoutXyzIsAnIoError) {
   ExpectIoError(dir_ / "xy.pcd", "'z'");
 }
 
+TEST_F(PcdTest, InconsistentHeadersAreIoErrors) {
+  const std::string tail = "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n" + std::string(12, '\0');
+  WriteBytes(dir_ / "types.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F\nCOUNT 1 1 1\n" + tail);
+  ExpectIoError(dir_ / "types.pcd", "2 TYPEs");
+  WriteBytes(dir_ / "half.pcd", "FIELDS x y z\nSIZE 2 4 4\nTYPE F F F\n" + tail);
+  ExpectIoError(dir_ / "half.pcd", "float of 2 bytes");
+  WriteBytes(dir_ / "points.pcd",
+             "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n");
+  ExpectIoError(dir_ / "points.pcd", "POINTS 3");
+  WriteBytes(dir_ / "data.pcd",
+             "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\n"
+             "DATA binary_lzma\n");
+  ExpectIoError(dir_ / "data.pcd", "binary_lzma");
+  WriteBytes(dir_ / "rows.pcd",
+             "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 2\n"
+             "DATA ascii\n1 2 3\n4 5\n");
+  ExpectIoError(dir_ / "rows.pcd", "2 values, expected 3");
+}
+
 TEST_F(PcdTest, DoubleFieldsAreRead) {
   WriteBytes(dir_ / "double.pcd",
              "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\n"

@@ -26,7 +26,8 @@ struct Config {
 Config ParseConfig(const std::string& yaml_text, const std::string& source_name = "<config>");
 /// Reads and parses a file; throws IoError if it cannot be read.
 Config LoadConfig(const std::filesystem::path& path);
-/// Every value of the config, resolved, as YAML text that ParseConfig reads back to the same Config.
+/// Every value of the config, resolved, as YAML text that ParseConfig reads back to the same
+/// Config.
 std::string ConfigToYaml(const Config& config);
 
 }  // namespace pushgrasp
