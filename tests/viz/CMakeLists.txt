@@ -1,1 +1,2 @@
-# tests of viz
+pushgrasp_add_test(draw_test SOURCES draw_test.cc DEPS pushgrasp::viz)
+pushgrasp_add_test(overview_test SOURCES overview_test.cc DEPS pushgrasp::viz pushgrasp::testing)

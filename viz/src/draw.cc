@@ -97,15 +97,36 @@ void SetPixel(RgbImage& image, int x, int y, Rgb colour, float alpha) {
 
 void DrawLine(RgbImage& image, float x0, float y0, float x1, float y1, Rgb colour, int thickness) {
   if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) return;
-  const float len = std::hypot(x1 - x0, y1 - y0);
-  const float limit = 4.0f * static_cast<float>(image.width + image.height);
-  if (len > limit) return;  // a projection that blew up: draw nothing rather than garbage
-  const int steps = std::max(1, static_cast<int>(std::ceil(len * 2.0f)));
+  // Liang-Barsky clip against the image grown by the line's thickness.
+  const float pad = static_cast<float>(thickness);
+  const float lo_x = -pad, lo_y = -pad;
+  const float hi_x = static_cast<float>(image.width) + pad;
+  const float hi_y = static_cast<float>(image.height) + pad;
+  const float dx = x1 - x0, dy = y1 - y0;
+  float t0 = 0.0f, t1 = 1.0f;
+  const float p[4] = {-dx, dx, -dy, dy};
+  const float q[4] = {x0 - lo_x, hi_x - x0, y0 - lo_y, hi_y - y0};
+  for (int k = 0; k < 4; ++k) {
+    if (p[k] == 0.0f) {
+      if (q[k] < 0.0f) return;
+      continue;
+    }
+    const float t = q[k] / p[k];
+    if (p[k] < 0.0f) {
+      t0 = std::max(t0, t);
+    } else {
+      t1 = std::min(t1, t);
+    }
+    if (t0 > t1) return;
+  }
+  const float ax = x0 + t0 * dx, ay = y0 + t0 * dy;
+  const float bx = x0 + t1 * dx, by = y0 + t1 * dy;
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::hypot(bx - ax, by - ay) * 2.0f)));
   const float r = 0.5f * static_cast<float>(thickness - 1);
   for (int s = 0; s <= steps; ++s) {
     const float t = static_cast<float>(s) / static_cast<float>(steps);
-    const float x = x0 + t * (x1 - x0);
-    const float y = y0 + t * (y1 - y0);
+    const float x = ax + t * (bx - ax);
+    const float y = ay + t * (by - ay);
     if (thickness <= 1) {
       SetPixel(image, static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y)), colour);
     } else {

@@ -1,0 +1,84 @@
+#include "pushgrasp/viz/overview.h"
+
+#include <gtest/gtest.h>
+
+#include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pushgrasp/viz/draw.h"
+#include "testing/synthetic_scene.h"
+
+namespace pushgrasp::viz {
+namespace {
+
+int Count(const RgbImage& img, Rgb c) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) n += GetPixel(img, x, y) == c;
+  }
+  return n;
+}
+
+struct Fixture {
+  testing::SyntheticScene scene;
+  SegmentationResult seg;
+  GraspResult grasps;
+};
+
+Fixture Make(int w, int h) {
+  testing::SyntheticSceneParams p;
+  p.width = w;
+  p.height = h;
+  p.num_objects = 4;
+  Fixture f{testing::MakeSyntheticScene(p), {}, {}};
+  OrganizedSegmenter segmenter;
+  segmenter.Segment(f.scene.cloud_C, std::nullopt, &f.seg);
+  GraspWorkspace ws;
+  GenerateHypotheses(f.seg, GraspParams{}, &ws, &f.grasps);
+  return f;
+}
+
+TEST(OverviewTest, DrawsBoxesAndGraspsInImageSpace) {
+  const Fixture f = Make(320, 240);
+  ASSERT_EQ(f.seg.segments.size(), 4u);
+  OverviewInput in;
+  in.cloud_C = &f.scene.cloud_C;
+  in.intrinsics = &f.scene.intrinsics;
+  in.segmentation = &f.seg;
+  in.grasps = &f.grasps;
+  const RgbImage img = RenderOverview(in);
+  EXPECT_EQ(img.width, 640);  // small images are scaled up for reading
+  EXPECT_GT(img.height, 480);
+  EXPECT_GT(Count(img, kGreen), 200);  // box outlines of graspable stones
+  EXPECT_GT(Count(img, kBlue), 20);    // grasp axes
+  // The pixels of a segment are tinted with its label colour (not grey).
+  const Segment& s = f.seg.segments[0];
+  int tinted = 0;
+  for (std::int32_t i : f.seg.SegmentIndices(s)) {
+    const Rgb c = GetPixel(img, 2 * (i % 320), 2 * (i / 320));
+    tinted += !(c[0] == c[1] && c[1] == c[2]);
+  }
+  EXPECT_GT(tinted, s.num_points() * 8 / 10);
+}
+
+TEST(OverviewTest, UnorganizedCloudsGetATopView) {
+  Fixture f = Make(320, 240);
+  PointCloud flat{static_cast<int>(f.scene.cloud_C.size()), 1, f.scene.cloud_C.points};
+  OverviewInput in;
+  in.cloud_C = &flat;
+  in.segmentation = &f.seg;
+  in.grasps = &f.grasps;
+  const RgbImage img = RenderOverview(in);
+  EXPECT_GT(img.width, 100);
+  EXPECT_GT(Count(img, kGreen), 100);
+}
+
+TEST(OverviewTest, MissingInputsAreErrors) {
+  const Fixture f = Make(160, 120);
+  OverviewInput in;
+  EXPECT_THROW(RenderOverview(in), std::invalid_argument);
+  in.cloud_C = &f.scene.cloud_C;
+  in.segmentation = &f.seg;
+  EXPECT_THROW(RenderOverview(in), std::invalid_argument);  // organized without intrinsics
+}
+
+}  // namespace
+}  // namespace pushgrasp::viz
