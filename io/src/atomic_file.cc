@@ -41,8 +41,9 @@ fs::path MakeTempFile(const fs::path& path) {
 }  // namespace
 
 void WriteFileAtomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
-  if (path.empty() || !path.has_filename())
+  if (path.empty() || !path.has_filename()) {
     throw IoError("'" + path.string() + "': not a file path");
+  }
   const fs::path tmp = MakeTempFile(path);
   std::error_code ignored;
   try {

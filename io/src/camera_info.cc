@@ -25,8 +25,9 @@ namespace {
 void CheckCamera(const fs::path& path, const CameraInfo& info, bool has_size) {
   const CameraIntrinsics& k = info.intrinsics;
   auto positive = [&](const char* field, double v) {
-    if (!std::isfinite(v) || v <= 0.0)
+    if (!std::isfinite(v) || v <= 0.0) {
       Bad(path, field, "must be finite and > 0, got " + FormatDouble(v));
+    }
   };
   positive("fx", k.fx);
   positive("fy", k.fy);

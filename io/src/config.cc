@@ -132,8 +132,9 @@ void Apply(const YAML::Node& map, const std::string& prefix, const std::string& 
            Config* config) {
   std::set<std::string> seen;
   for (const auto& kv : map) {
-    if (!kv.first.IsScalar())
+    if (!kv.first.IsScalar()) {
       throw ConfigError(source + ": keys under '" + prefix + "' must be names");
+    }
     const std::string& key = kv.first.Scalar();
     const std::string path = prefix + key;
     if (!seen.insert(key).second) throw ConfigError(source + ": duplicate key '" + path + "'");

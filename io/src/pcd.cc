@@ -110,16 +110,18 @@ void Preflight(const fs::path& path) {
         if (args.size() == 1) *v = std::stoull(args[0], &used);
       } catch (const std::exception&) {
       }
-      if (used == 0 || used != args[0].size())
+      if (used == 0 || used != args[0].size() || *v > 0xFFFFFFFFu) {
         Fail(path, "malformed PCD header line '" + line + "'");
+      }
     };
     if (key == "FIELDS" || key == "COLUMNS") {
       fields = args.size(), has[0] = true;
     } else if (key == "SIZE") {
       sizes.clear();
       for (const auto& a : args) {
-        if (a != "1" && a != "2" && a != "4" && a != "8")
+        if (a != "1" && a != "2" && a != "4" && a != "8") {
           Fail(path, "bad PCD field size '" + a + "'");
+        }
         sizes.push_back(std::stoull(a));
       }
     } else if (key == "TYPE") {
@@ -167,8 +169,9 @@ void Preflight(const fs::path& path) {
     Fail(path, "PCD header: WIDTH * HEIGHT = " + std::to_string(width * height) + " but POINTS " +
                    std::to_string(points));
   }
-  const std::uint64_t data_idx = static_cast<std::uint64_t>(in.tellg());
-  const std::uint64_t left = fs::file_size(path) - data_idx;
+  const std::uint64_t file_size = fs::file_size(path);
+  const std::uint64_t data_idx = in.eof() ? file_size : static_cast<std::uint64_t>(in.tellg());
+  const std::uint64_t left = file_size - data_idx;
   if (data == "ascii") {
     std::uint64_t rows = 0;
     for (std::string row; std::getline(in, row);) {
