@@ -1,4 +1,4 @@
-add_executable(pushgrasp main.cc commands.cc detect.cc)
+add_executable(pushgrasp main.cc commands.cc config.cc detect.cc)
 target_link_libraries(pushgrasp PRIVATE pushgrasp::core pushgrasp::io pushgrasp::reference
   pushgrasp::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
 pushgrasp_target_defaults(pushgrasp)

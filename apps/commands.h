@@ -22,5 +22,6 @@ void RunCommand(const char* name, const std::function<int()>& body);
 int LastExitCode();
 
 void AddDetectCommand(CLI::App& app);
+void AddConfigCommand(CLI::App& app);
 
 }  // namespace pushgrasp::apps

@@ -6,6 +6,7 @@ int main(int argc, char** argv) {
   CLI::App app{"pushgrasp: collect unknown stones from gravel with depth and force only"};
   app.require_subcommand(1);
   pushgrasp::apps::AddDetectCommand(app);
+  pushgrasp::apps::AddConfigCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
