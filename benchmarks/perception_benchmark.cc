@@ -15,7 +15,9 @@
 //   time of S1 and of S1+S2 is reported (pcl_s1_ms, organized_s1_ms, ...), and `ratio_s1`,
 //   `ratio` (S1+S2) = pcl median / organized median. Iterations are fixed per resolution; with
 //   --benchmark_repetitions=N each repetition computes its own medians and ratios, and the
-//   _median aggregate is the median of those.
+//   _median aggregate is the median of those. Quality against the ground truth of frame 0, not
+//   timed: `<backend>_matched` objects (of 10) matched by a segment with pixel IoU >= 0.8, and
+//   `<backend>_mean_iou`.
 
 #include <benchmark/benchmark.h>
 #include <pcl/ModelCoefficients.h>
@@ -33,6 +35,7 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -40,6 +43,7 @@
 #include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
+#include "testing/segmentation_score.h"
 #include "testing/synthetic_scene.h"
 
 namespace pushgrasp {
@@ -291,6 +295,16 @@ void BM_Ratio(benchmark::State& state) {
   state.counters["organized_segments"] = segments[1];
   state.counters["pcl_hypotheses"] = hypotheses[0];
   state.counters["organized_hypotheses"] = hypotheses[1];
+  const testing::SyntheticScene& scene = f.scenes[0];
+  const int num_objects = static_cast<int>(scene.objects.size());
+  for (int b = 0; b < 2; ++b) {
+    backends[b]->Segment(scene.cloud_C, std::nullopt, &seg);
+    const testing::SegmentationScore score =
+        testing::ScoreSegmentation(scene.labels, num_objects, seg, 0.8);
+    const std::string prefix = b == 0 ? "pcl_" : "organized_";
+    state.counters[prefix + "matched"] = score.matched;
+    state.counters[prefix + "mean_iou"] = score.mean_iou;
+  }
 }
 BENCHMARK(BM_Ratio)->ArgName("width")->Arg(640)->Iterations(7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Ratio)->ArgName("width")->Arg(320)->Iterations(15)->Unit(benchmark::kMillisecond);

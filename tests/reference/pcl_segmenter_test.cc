@@ -6,11 +6,13 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <set>
+#include <span>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "pushgrasp/core/perception/organized_segmenter.h"
+#include "testing/segmentation_score.h"
 #include "testing/synthetic_scene.h"
 
 namespace pushgrasp {
@@ -30,45 +32,24 @@ SyntheticScene Scene(int width, int height, std::uint64_t seed) {
   return MakeSyntheticScene(p);
 }
 
-// The pixel indices of a segment; `to_pixel` maps point indices of a flattened cloud to pixels.
-std::vector<int> SegmentPixels(const SegmentationResult& r, const Segment& s,
-                               const std::vector<int>* to_pixel = nullptr) {
-  std::vector<int> pixels;
-  for (const std::int32_t i : r.SegmentIndices(s)) pixels.push_back(to_pixel ? (*to_pixel)[i] : i);
-  return pixels;
-}
-
-double Iou(const std::vector<int>& a, const std::vector<int>& b) {
-  const std::set<int> sa(a.begin(), a.end());
-  int common = 0;
-  for (const int i : std::set<int>(b.begin(), b.end())) common += static_cast<int>(sa.count(i));
-  return static_cast<double>(common) / static_cast<double>(a.size() + b.size() - common);
+std::string Describe(const testing::SegmentationScore& score) {
+  std::string out;
+  for (const testing::RegionMatch& m : score.matches) {
+    out += "segment " + std::to_string(m.segment_id) + " -> region " + std::to_string(m.region) +
+           " IoU " + std::to_string(m.iou) + "\n";
+  }
+  return out;
 }
 
 // Each segment must match a distinct object of the scene with pixel IoU >= 0.8.
 void ExpectSegmentsMatchObjects(const SyntheticScene& scene, const SegmentationResult& r,
-                                const std::vector<int>* to_pixel = nullptr) {
+                                std::span<const int> to_pixel = {}) {
   ASSERT_EQ(r.status, SegmentationStatus::kOk);
-  ASSERT_EQ(r.segments.size(), scene.objects.size());
-  std::vector<std::vector<int>> object_pixels(scene.objects.size());
-  for (std::size_t i = 0; i < scene.labels.size(); ++i) {
-    if (scene.labels[i] > 0) object_pixels[scene.labels[i] - 1].push_back(static_cast<int>(i));
-  }
-  std::set<int> matched;
-  for (const Segment& s : r.segments) {
-    const std::vector<int> pixels = SegmentPixels(r, s, to_pixel);
-    int best = -1;
-    double best_iou = 0.0;
-    for (std::size_t k = 0; k < object_pixels.size(); ++k) {
-      const double iou = Iou(pixels, object_pixels[k]);
-      if (iou > best_iou) {
-        best_iou = iou;
-        best = static_cast<int>(k);
-      }
-    }
-    EXPECT_GE(best_iou, 0.8) << "segment " << s.id << " best object " << best;
-    EXPECT_TRUE(matched.insert(best).second) << "object " << best << " matched twice";
-  }
+  const int num_objects = static_cast<int>(scene.objects.size());
+  ASSERT_EQ(static_cast<int>(r.segments.size()), num_objects);
+  const testing::SegmentationScore score =
+      testing::ScoreSegmentation(scene.labels, num_objects, r, 0.8, to_pixel);
+  EXPECT_EQ(score.matched, num_objects) << Describe(score);
 }
 
 void ExpectPlaneNear(const Plane& estimate, const Plane& truth) {
@@ -146,7 +127,7 @@ TEST(PclSegmenterTest, UnorganizedCloudWorks) {
   PclSegmenter segmenter;
   SegmentationResult r;
   segmenter.Segment(flat, std::nullopt, &r);
-  ExpectSegmentsMatchObjects(scene, r, &to_pixel);
+  ExpectSegmentsMatchObjects(scene, r, to_pixel);
   ExpectPlaneNear(r.plane_C, scene.plane_C);
   EXPECT_TRUE(r.labels.empty());
 }
@@ -283,23 +264,18 @@ TEST_P(BackendsAgreeTest, SameSegments) {
     ASSERT_EQ(rp.status, SegmentationStatus::kOk);
     ASSERT_EQ(ro.status, SegmentationStatus::kOk);
     ASSERT_EQ(ro.segments.size(), rp.segments.size());
-    std::set<int> matched;
-    for (const Segment& sp : rp.segments) {
-      const std::vector<int> pixels = SegmentPixels(rp, sp);
-      const Segment* best = nullptr;
-      double best_iou = 0.0;
-      for (const Segment& so : ro.segments) {
-        const double iou = Iou(pixels, SegmentPixels(ro, so));
-        if (iou > best_iou) {
-          best_iou = iou;
-          best = &so;
-        }
-      }
-      ASSERT_NE(best, nullptr) << "pcl segment " << sp.id << " overlaps no organized segment";
-      EXPECT_GE(best_iou, 0.8) << "pcl segment " << sp.id << " vs organized " << best->id;
-      EXPECT_LE((best->centroid_C - sp.centroid_C).norm(), 0.005f)
-          << "pcl segment " << sp.id << " vs organized " << best->id;
-      EXPECT_TRUE(matched.insert(best->id).second);
+    const testing::SegmentationScore score =
+        testing::ScoreSegmentation(ro.labels, static_cast<int>(ro.segments.size()), rp, 0.8);
+    EXPECT_EQ(score.matched, score.num_regions) << "regions are organized segments\n"
+                                                << Describe(score);
+    for (std::size_t k = 0; k < rp.segments.size(); ++k) {
+      const int region = score.matches[k].region;
+      if (region == 0) continue;
+      const Segment& so = ro.segments[static_cast<std::size_t>(region - 1)];
+      ASSERT_EQ(so.id, region);
+      EXPECT_LE((so.centroid_C - rp.segments[k].centroid_C).norm(), 0.005f)
+          << "pcl segment " << rp.segments[k].id << " vs organized " << so.id << ", IoU "
+          << score.matches[k].iou;
     }
   }
 }

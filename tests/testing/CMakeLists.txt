@@ -1,5 +1,5 @@
-# Shared fixtures for tests and benchmarks: synthetic scenes built in code.
-add_library(pushgrasp_testing synthetic_scene.cc)
+# Shared fixtures for tests and benchmarks: synthetic scenes built in code and their scoring.
+add_library(pushgrasp_testing synthetic_scene.cc segmentation_score.cc)
 add_library(pushgrasp::testing ALIAS pushgrasp_testing)
 target_include_directories(pushgrasp_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pushgrasp_testing PUBLIC pushgrasp::core)
@@ -7,4 +7,6 @@ pushgrasp_target_defaults(pushgrasp_testing)
 
 if(PUSHGRASP_BUILD_TESTS)
   pushgrasp_add_test(synthetic_scene_test SOURCES synthetic_scene_test.cc DEPS pushgrasp::testing)
+  pushgrasp_add_test(segmentation_score_test SOURCES segmentation_score_test.cc
+    DEPS pushgrasp::testing)
 endif()
