@@ -2,3 +2,8 @@ add_executable(pushgrasp main.cc commands.cc config.cc detect.cc)
 target_link_libraries(pushgrasp PRIVATE pushgrasp::core pushgrasp::io pushgrasp::reference
   pushgrasp::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
 pushgrasp_target_defaults(pushgrasp)
+if(PUSHGRASP_BUILD_SIM)
+  target_sources(pushgrasp PRIVATE sim.cc)
+  target_link_libraries(pushgrasp PRIVATE pushgrasp::sim)
+  target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_WITH_SIM)
+endif()

@@ -7,6 +7,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   pushgrasp::apps::AddDetectCommand(app);
   pushgrasp::apps::AddConfigCommand(app);
+#ifdef PUSHGRASP_WITH_SIM
+  pushgrasp::apps::AddSimCommand(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

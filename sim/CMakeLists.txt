@@ -7,6 +7,8 @@ pushgrasp_add_library(sim
     src/vpg.cc
     src/simulation.cc
     src/renderer.cc
+    src/camera_model.cc
+    src/sim_camera.cc
   PUBLIC_DEPS pushgrasp::core
   PRIVATE_DEPS mujoco::mujoco pushgrasp_osmesa yaml-cpp)
 target_compile_definitions(pushgrasp_sim PRIVATE
