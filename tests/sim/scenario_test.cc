@@ -1,0 +1,126 @@
+#include "pushgrasp/sim/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace pushgrasp::sim {
+namespace {
+
+const std::filesystem::path kScenarioDir = std::filesystem::path(PUSHGRASP_SOURCE_DIR) / "config" / "scenarios";
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ParseScenario(yaml, "test.yaml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, ConfigFilesMatchThePresets) {
+  for (const std::string& name : ScenarioPresetNames()) {
+    const auto file = kScenarioDir / (name + ".yaml");
+    if (!std::filesystem::exists(file)) continue;
+    EXPECT_EQ(LoadScenarioFile(file), ScenarioPreset(name)) << file;
+  }
+  EXPECT_EQ(ScenarioPreset("pile").stones.count, 5);  // the paper's E1
+  EXPECT_EQ(ResolveScenario("pile"), ScenarioPreset("pile"));
+  EXPECT_EQ(ResolveScenario((kScenarioDir / "scatter.yaml").string()), ScenarioPreset("scatter"));
+}
+
+TEST(ScenarioTest, VpgScenarioFileResolvesItsPathRelativeToItself) {
+  const ScenarioParams p = LoadScenarioFile(kScenarioDir / "vpg_test_10_obj_00.yaml");
+  EXPECT_EQ(p.type, ScenarioType::kVpg);
+  EXPECT_TRUE(std::filesystem::exists(p.vpg.file)) << p.vpg.file;
+  const ScenarioParams q = ResolveScenario("vpg:some/case.txt");
+  EXPECT_EQ(q.type, ScenarioType::kVpg);
+  EXPECT_EQ(q.vpg.file, "some/case.txt");
+}
+
+TEST(ScenarioTest, BadFilesGiveClearErrors) {
+  EXPECT_NE(ErrorOf("stones: {count: 3, colour: red}").find("test.yaml: stones.colour: unknown key"),
+            std::string::npos)
+      << ErrorOf("stones: {count: 3, colour: red}");
+  EXPECT_NE(ErrorOf("stone_count: 3").find("stone_count: unknown key"), std::string::npos);
+  EXPECT_NE(ErrorOf("stones: {count: -2}").find("stones.count"), std::string::npos);
+  EXPECT_NE(ErrorOf("stones: {count: many}").find("stones.count: has the wrong type"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("seed: -1").find("seed: must be >= 0"), std::string::npos);
+  const std::string big = ErrorOf("stones: {min_size_m: 0.1, max_size_m: 0.2}");
+  EXPECT_NE(big.find("larger than the pour box"), std::string::npos) << big;
+  const std::string huge = ErrorOf("stones: {min_size_m: 0.1, max_size_m: 0.5}");
+  EXPECT_NE(huge.find("stones.max_size_m"), std::string::npos) << huge;
+  EXPECT_NE(ErrorOf("type: heap").find("unknown scenario type 'heap'"), std::string::npos);
+  EXPECT_NE(ErrorOf("type: boulder\nboulder: {side: left}").find("unknown side 'left'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("type: single\nstones: {count: 2}").find("must be 1"), std::string::npos);
+  EXPECT_NE(ErrorOf("pile: {offset_m: [1]}").find("pile.offset_m"), std::string::npos);
+  EXPECT_NE(ErrorOf("type: vpg").find("vpg.file: is required"), std::string::npos);
+  EXPECT_NE(ErrorOf("stones: [1, 2]").find("stones: must be a mapping"), std::string::npos);
+  EXPECT_NE(ErrorOf("stones: {count: 3").find("YAML syntax error at line"), std::string::npos);
+  EXPECT_THROW(LoadScenarioFile("/nonexistent/scenario.yaml"), ScenarioError);
+  EXPECT_THROW(ResolveScenario("nonsense"), ScenarioError);
+  EXPECT_EQ(ErrorOf(""), "");
+}
+
+TEST(ScenarioTest, TooManyScatteredStonesCannotBePlaced) {
+  ScenarioParams p = ScenarioPreset("scatter");
+  p.stones.count = 50;
+  p.stones.min_size_m = 0.07;
+  p.scatter.min_gap_m = 0.05;
+  EXPECT_THROW(BuildScenarioWorld(p), ScenarioError);
+}
+
+TEST(ScenarioTest, WorldsAreDeterministicAndFollowTheirType) {
+  ScenarioParams p = ScenarioPreset("pile");
+  const WorldSpec a = BuildScenarioWorld(p), b = BuildScenarioWorld(p);
+  EXPECT_EQ(WorldToMjcf(a), WorldToMjcf(b));
+  EXPECT_EQ(a.bed.heights_m, b.bed.heights_m);
+  p.seed = 2;
+  EXPECT_NE(WorldToMjcf(BuildScenarioWorld(p)), WorldToMjcf(a));
+  ASSERT_EQ(a.stones.size(), 5u);
+  ASSERT_TRUE(a.pour_box.has_value());
+  for (const BodySpec& s : a.stones) {
+    const double size = MaxExtent(s.vertices);
+    EXPECT_GE(size, 0.03 - 1e-9);
+    EXPECT_LE(size, 0.08 + 1e-9);
+    const Eigen::Vector3d t = s.X_WB.translation();
+    EXPECT_LE(std::abs(t.x() - a.pour_box->center_xy.x()), 0.5 * a.pour_box->inner_m);
+    EXPECT_LE(std::abs(t.y() - a.pour_box->center_xy.y()), 0.5 * a.pour_box->inner_m);
+  }
+}
+
+TEST(ScenarioTest, BoulderSidesPutTheStoneWhereTheyShould) {
+  const WorldParams w;
+  const Eigen::Vector2d centre(w.bed.center_x_m, w.bed.center_y_m);
+  for (const auto& [name, side] : {std::pair{"boulder_near", BoulderSide::kNear},
+                                   {"boulder_far", BoulderSide::kFar},
+                                   {"boulder_line", BoulderSide::kLine}}) {
+    const WorldSpec s = BuildScenarioWorld(ScenarioPreset(name));
+    ASSERT_TRUE(s.boulder.has_value());
+    const Eigen::Vector2d b = s.boulder->X_WB.translation().head<2>();
+    const Eigen::Vector2d st = s.stones[0].X_WB.translation().head<2>();
+    const Eigen::Vector2d d = st - b;
+    if (side == BoulderSide::kNear) {
+      EXPECT_LT(d.x(), -0.05) << name;  // nearer the robot
+    }
+    if (side == BoulderSide::kFar) {
+      EXPECT_GT(d.x(), 0.05) << name;
+    }
+    if (side == BoulderSide::kLine) {
+      // The boulder lies between the stone and the workspace centre.
+      const Eigen::Vector2d to_centre = centre - st;
+      const double along = (b - st).dot(to_centre.normalized());
+      const double off_line = std::abs(to_centre.normalized().x() * (b - st).y() -
+                                       to_centre.normalized().y() * (b - st).x());
+      EXPECT_GT(along, 0.05) << name;
+      EXPECT_LT(along, to_centre.norm()) << name;
+      EXPECT_LT(off_line, 1e-9) << name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pushgrasp::sim
