@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
 #include "testing/segmentation_score.h"
 #include "testing/synthetic_scene.h"
@@ -268,14 +269,29 @@ TEST_P(BackendsAgreeTest, SameSegments) {
         testing::ScoreSegmentation(ro.labels, static_cast<int>(ro.segments.size()), rp, 0.8);
     EXPECT_EQ(score.matched, score.num_regions) << "regions are organized segments\n"
                                                 << Describe(score);
+    GraspWorkspace ws;
+    GraspResult gp, go;
+    GenerateHypotheses(rp, GraspParams{}, &ws, &gp);
+    GenerateHypotheses(ro, GraspParams{}, &ws, &go);
     for (std::size_t k = 0; k < rp.segments.size(); ++k) {
       const int region = score.matches[k].region;
       if (region == 0) continue;
       const Segment& so = ro.segments[static_cast<std::size_t>(region - 1)];
       ASSERT_EQ(so.id, region);
-      EXPECT_LE((so.centroid_C - rp.segments[k].centroid_C).norm(), 0.005f)
+      // The organized outlier test searches neighbours in a 7x7 pixel window where PCL searches
+      // exactly, so the two keep slightly different rim pixels: allow 5 mm, or 1.5 pixel
+      // footprints at the segment's depth where a pixel is larger (4 mm at 214x160 and 0.8 m).
+      const float pitch = so.centroid_C.z() / static_cast<float>(scene.intrinsics.fx);
+      const float tol = std::max(0.005f, 1.5f * pitch);
+      EXPECT_LE((so.centroid_C - rp.segments[k].centroid_C).norm(), tol)
           << "pcl segment " << rp.segments[k].id << " vs organized " << so.id << ", IoU "
           << score.matches[k].iou;
+      const OrientedBox& bp = gp.boxes[k].trimmed;
+      const OrientedBox& bo = go.boxes[static_cast<std::size_t>(region - 1)].trimmed;
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(bo.size()(a), bp.size()(a), tol) << "box axis " << a << ", segment " << so.id;
+      }
+      EXPECT_EQ(go.boxes[static_cast<std::size_t>(region - 1)].verdict, gp.boxes[k].verdict);
     }
   }
 }
