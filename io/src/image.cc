@@ -229,7 +229,9 @@ std::vector<std::uint16_t> ReadGrey16Tiff(const fs::path& path, int* width, int*
     std::uint32_t tw = 0, th = 0;
     TIFFGetField(tif.get(), TIFFTAG_TILEWIDTH, &tw);
     TIFFGetField(tif.get(), TIFFTAG_TILELENGTH, &th);
-    if (tw == 0 || th == 0) Fail(path, "bad TIFF tile size");
+    if (tw == 0 || th == 0 || 2 * std::size_t{tw} * th > kMaxImageBytes) {
+      Fail(path, "bad TIFF tile size " + std::to_string(tw) + "x" + std::to_string(th));
+    }
     std::vector<std::uint16_t> tile(std::size_t(tw) * th);
     for (std::uint32_t y0 = 0; y0 < h; y0 += th) {
       for (std::uint32_t x0 = 0; x0 < w; x0 += tw) {

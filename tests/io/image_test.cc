@@ -287,6 +287,38 @@ TEST_F(ImageTest, CorruptTruncatedAndMissingFilesAreIoErrors) {
       dir_ / "missing.png", [&] { ReadPngRgb(dir_ / "missing.png"); }, "no such file");
 }
 
+TEST_F(ImageTest, MutatedFilesLoadOrThrowIoErrorButNeverCrash) {
+  const fs::path png = dir_ / "source.png";
+  WriteDepthPng(png, DepthImage{32, 16, std::vector<float>(32 * 16, 0.75f)});
+  const fs::path sources[] = {png, kGrabber / "tiff" / (std::string(kFrames[1]) + "_depth.tiff")};
+  std::uint32_t state = 777;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  int errors = 0;
+  for (const fs::path& source : sources) {
+    const std::string original = ReadBytes(source);
+    const fs::path path = dir_ / ("mutated" + source.extension().string());
+    for (int trial = 0; trial < 150; ++trial) {
+      std::string bytes = original;
+      // The TIFF directory sits at the end of the file, the PNG header at its start.
+      const std::size_t base = source == png ? 0 : original.size() - 800;
+      for (int k = 0; k < 1 + trial % 4; ++k) {
+        bytes[base + next() % 800 % (original.size() - base)] = static_cast<char>(next() >> 24);
+      }
+      WriteBytes(path, bytes);
+      ::testing::internal::CaptureStderr();
+      try {
+        const DepthImage depth = ReadDepthImage(path);
+        EXPECT_EQ(depth.depth_m.size(), std::size_t(depth.width) * depth.height);
+      } catch (const IoError& e) {
+        EXPECT_THAT(e.what(), HasSubstr(path.string()));
+        ++errors;
+      }
+      EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+    }
+  }
+  EXPECT_GT(errors, 50);
+}
+
 TEST_F(ImageTest, BadWritesThrowAndLeaveNoFile) {
   EXPECT_THROW(WriteDepthPng(dir_ / "a.png", DepthImage{3, 3, std::vector<float>(8, 1.0f)}),
                IoError);

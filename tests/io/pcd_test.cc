@@ -256,6 +256,38 @@ TEST_F(PcdTest, InconsistentHeadersAreIoErrors) {
   ExpectIoError(dir_ / "rows.pcd", "2 values, expected 3");
 }
 
+TEST_F(PcdTest, MutatedFilesLoadOrThrowIoErrorButNeverCrash) {
+  // Deterministic byte mutations of the header and the start of the body of each encoding.
+  const fs::path sources[] = {kData / "gpd/krylon.pcd", kData / "pcl/milk.pcd", dir_ / "bin.pcd"};
+  WritePcd(sources[2], ReadPcd(kData / "gpd/krylon.pcd"));
+  const char replacements[] = {'0', '9', ' ', '\n', '-', 'x', '\0', '\xff', '.', 'e'};
+  std::uint32_t state = 12345;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  int errors = 0;
+  for (const fs::path& source : sources) {
+    const std::string original = ReadBytes(source);
+    const std::size_t span = original.find("DATA") + 64;
+    for (int trial = 0; trial < 150; ++trial) {
+      std::string bytes = original;
+      for (int k = 0; k < 1 + trial % 3; ++k) {
+        bytes[next() % span] = replacements[next() % sizeof(replacements)];
+      }
+      const fs::path path = dir_ / "mutated.pcd";
+      WriteBytes(path, bytes);
+      ::testing::internal::CaptureStderr();
+      try {
+        const PointCloud cloud = ReadPcd(path);
+        EXPECT_EQ(cloud.points.size(), std::size_t(cloud.width) * cloud.height);
+      } catch (const IoError& e) {
+        EXPECT_THAT(e.what(), HasSubstr(path.string()));
+        ++errors;
+      }
+      EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << bytes.substr(0, span);
+    }
+  }
+  EXPECT_GT(errors, 100);
+}
+
 TEST_F(PcdTest, DoubleFieldsAreRead) {
   WriteBytes(dir_ / "double.pcd",
              "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\n"
