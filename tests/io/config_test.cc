@@ -219,6 +219,30 @@ TEST(ConfigTest, YamlSyntaxErrorIsAnIoErrorWithTheLine) {
               AllOf(HasSubstr("test.yaml:3:"), HasSubstr("syntax")));
 }
 
+TEST(ConfigTest, MutatedTextGivesAConfigOrAnIoOrConfigError) {
+  const std::string original = ConfigToYaml(NonDefaultConfig());
+  const char replacements[] = {':', ' ', '\n', '-', '[', '{', '&', '*', '#', '"', 'x', '\t'};
+  std::uint32_t state = 99;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  int errors = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    std::string text = original;
+    for (int k = 0; k < 1 + trial % 3; ++k) {
+      text[next() % text.size()] = replacements[next() % sizeof(replacements)];
+    }
+    try {
+      ParseConfig(text, "fuzz.yaml");
+    } catch (const IoError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("fuzz.yaml"));
+      ++errors;
+    } catch (const ConfigError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("fuzz.yaml"));
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 250);
+}
+
 TEST(ConfigTest, LoadConfigReadsFilesAndNamesThem) {
   const fs::path dir =
       fs::temp_directory_path() / ("pushgrasp_config_test_" + std::to_string(getpid()));
