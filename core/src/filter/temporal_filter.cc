@@ -1,6 +1,7 @@
 #include "pushgrasp/core/filter/temporal_filter.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -102,45 +103,64 @@ void FilterHypotheses(const TemporalFilterParams& params, TemporalFilterState* s
   });
   auto key_at = [&](int k) { return s.cell_keys[s.cell_keys_order[k]]; };
 
-  s.support.assign(n, 0);
+  s.support.assign(n, 1);  // theta_g holds g itself
   s.spread.assign(n, 0.0f);
   s.parent.resize(n);
   std::iota(s.parent.begin(), s.parent.end(), 0);
   const float eps_t2 = static_cast<float>(params.eps_T_m * params.eps_T_m);
   const float eps_a = static_cast<float>(params.eps_A_rad);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3f p = s.all[i]->X_FG.translation();
-    const Eigen::Matrix3f R = s.all[i]->X_FG.linear();
-    const Eigen::Vector3i c = cell_of(i);
+  const float inv_eps_t = static_cast<float>(1.0 / params.eps_T_m);
+  // Walk the occupied cells in key order; each looks up its 27 neighbour cells once, and each
+  // pair of hypotheses is compared once (from the one earlier in key order).
+  std::array<std::pair<int, int>, 27> ranges;
+  for (int run = 0; run < n;) {
+    int run_end = run + 1;
+    while (run_end < n && key_at(run_end) == key_at(run)) ++run_end;
+    const Eigen::Vector3i c = cell_of(s.cell_keys_order[run]);
+    int num_ranges = 0;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
           const long long key = CellKey(c.x() + dx, c.y() + dy, c.z() + dz);
-          int lo = 0, hi = n;
+          if (key < key_at(run)) continue;  // that cell compares with this one itself
+          int lo = run, hi = n;
           while (lo < hi) {
             const int mid = (lo + hi) / 2;
-            if (key_at(mid) < key)
+            if (key_at(mid) < key) {
               lo = mid + 1;
-            else
+            } else {
               hi = mid;
+            }
           }
-          for (int k = lo; k < n && key_at(k) == key; ++k) {
-            const int j = s.cell_keys_order[k];
-            const float dt2 = (s.all[j]->X_FG.translation() - p).squaredNorm();
-            if (dt2 >= eps_t2) continue;
-            const float da =
-                j == i ? 0.0f
-                       : AngularDistance(R, s.all[j]->X_FG.linear(), params.half_turn_symmetric);
-            if (da >= eps_a) continue;
-            ++s.support[i];
-            s.spread[i] += std::sqrt(dt2) / static_cast<float>(params.eps_T_m) + da / eps_a;
-            const int ri = Find(s.parent, i);
-            const int rj = Find(s.parent, j);
-            if (ri != rj) s.parent[std::max(ri, rj)] = std::min(ri, rj);
-          }
+          int end = lo;
+          while (end < n && key_at(end) == key) ++end;
+          if (end > lo) ranges[num_ranges++] = {lo, end};
         }
       }
     }
+    for (int ki = run; ki < run_end; ++ki) {
+      const int i = s.cell_keys_order[ki];
+      const Eigen::Vector3f p = s.all[i]->X_FG.translation();
+      const Eigen::Matrix3f R = s.all[i]->X_FG.linear();
+      for (int r = 0; r < num_ranges; ++r) {
+        for (int kj = std::max(ranges[r].first, ki + 1); kj < ranges[r].second; ++kj) {
+          const int j = s.cell_keys_order[kj];
+          const float dt2 = (s.all[j]->X_FG.translation() - p).squaredNorm();
+          if (dt2 >= eps_t2) continue;
+          const float da = AngularDistance(R, s.all[j]->X_FG.linear(), params.half_turn_symmetric);
+          if (da >= eps_a) continue;
+          const float w = std::sqrt(dt2) * inv_eps_t + da / eps_a;
+          ++s.support[i];
+          ++s.support[j];
+          s.spread[i] += w;
+          s.spread[j] += w;
+          const int ri = Find(s.parent, i);
+          const int rj = Find(s.parent, j);
+          if (ri != rj) s.parent[std::max(ri, rj)] = std::min(ri, rj);
+        }
+      }
+    }
+    run = run_end;
   }
 
   s.best.assign(n, -1);
@@ -162,10 +182,11 @@ void FilterHypotheses(const TemporalFilterParams& params, TemporalFilterState* s
     if (b < 0 || s.support[b] < params.l_min) continue;
     out->push_back({*s.all[b], s.support[b], cluster_size[r], s.age[b]});
   }
-  std::stable_sort(out->begin(), out->end(), [](const FilteredHypothesis& a, const FilteredHypothesis& b) {
-    if (a.support != b.support) return a.support > b.support;
-    return a.frame_age < b.frame_age;
-  });
+  std::stable_sort(out->begin(), out->end(),
+                   [](const FilteredHypothesis& a, const FilteredHypothesis& b) {
+                     if (a.support != b.support) return a.support > b.support;
+                     return a.frame_age < b.frame_age;
+                   });
 }
 
 }  // namespace pushgrasp
