@@ -19,8 +19,10 @@ struct RgbImage {
 };
 
 /// Reads a single-channel 16-bit PNG or TIFF depth image (by extension or signature) and converts
-/// it to metres with `depth_scale` metres per unit (0.001 for millimetres). 0 becomes invalid (0
-/// m). Throws IoError naming the file for missing, corrupt or non-16-bit-grey images.
+/// it to metres with `depth_scale` metres per unit (0.001 for millimetres); 0 stays 0 (invalid).
+/// Throws IoError naming the file for missing, corrupt or non-16-bit-grey images, and
+/// std::invalid_argument for a depth_scale that is not finite and > 0. libpng and libtiff print
+/// nothing: their messages become the IoError's.
 DepthImage ReadDepthImage(const std::filesystem::path& path, double depth_scale = 0.001);
 
 /// Writes depth as a 16-bit PNG in millimetres (rounded; invalid and out-of-range → 0).

@@ -12,7 +12,7 @@ namespace pushgrasp {
 /// Reads x, y, z of a PCD file. Throws IoError naming the file if it is missing, truncated,
 /// corrupt or has no x/y/z fields. The header and the body length are checked before PCL reads the
 /// file. The first call sets PCL's console verbosity to L_ALWAYS, process-wide, so PCL prints no
-/// warnings or errors (they become the IoError instead).
+/// warnings or errors; problems are reported only through the IoError.
 PointCloud ReadPcd(const std::filesystem::path& path);
 
 /// Writes a cloud as binary PCD (organized if cloud.organized()), atomically: a failure leaves no
