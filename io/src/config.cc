@@ -1,9 +1,11 @@
 #include "pushgrasp/io/config.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <set>
 #include <sstream>
+#include <string>
 #include <string_view>
 #include <variant>
 #include <vector>
@@ -14,7 +16,7 @@
 namespace pushgrasp {
 namespace {
 
-using FieldRef = std::variant<bool*, int*, double*, std::uint64_t*>;
+using FieldRef = std::variant<bool*, int*, double*, std::uint64_t*>;  // order as in TypeName
 
 struct Field {
   std::string_view key;  // the member path inside Config, which is also the YAML key path
@@ -118,7 +120,12 @@ std::string UnknownKey(const std::string& source, const std::string& prefix,
     const std::size_t d = EditDistance(key, name);
     if (d < best_distance) best = name, best_distance = d;
   }
-  if (!best.empty()) message += " (did you mean '" + prefix + std::string(best) + "'?)";
+  if (!best.empty()) return message + " (did you mean '" + prefix + std::string(best) + "'?)";
+  for (const Field& f : kFields) {  // the right name at the wrong level
+    if (f.key.starts_with(prefix) && f.key.ends_with("." + key)) {
+      return message + " (did you mean '" + std::string(f.key) + "'?)";
+    }
+  }
   return message;
 }
 

@@ -176,6 +176,8 @@ TEST(ConfigTest, UnknownKeysAreErrorsWithSuggestions) {
             HasSubstr("did you mean 'segmentation.cluster.tolerance_m'")));
   EXPECT_THAT(ErrorOf<ConfigError>("filtre:\n  kappa: 3\n"),
               AllOf(HasSubstr("unknown key 'filtre'"), HasSubstr("'filter'")));
+  EXPECT_THAT(ErrorOf<ConfigError>("segmentation:\n  tolerance_m: 0.02\n"),
+              HasSubstr("did you mean 'segmentation.cluster.tolerance_m'"));
   EXPECT_THAT(
       ErrorOf<ConfigError>("grasp:\n  hand:\n    colour: red\n"),
       AllOf(HasSubstr("unknown key 'grasp.hand.colour'"), ::testing::Not(HasSubstr("mean"))));
