@@ -1,6 +1,7 @@
 #include "pushgrasp/core/grasp/box_fit.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -34,20 +35,60 @@ float WrapAxisAngle(float yaw) {
 
 void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>* hull) {
   hull->clear();
-  std::sort(points.begin(), points.end(), [](const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+  std::size_t n = points.size();
+  if (n == 0) return;
+  // Akl-Toussaint: points strictly inside the octagon of the extremes along x, y, x+y and x-y
+  // cannot be hull vertices; drop them before sorting.
+  if (n > 64) {
+    std::array<std::size_t, 8> ext{};
+    const auto key = [](const Eigen::Vector2f& p, int k) {
+      switch (k) {
+        case 0:
+          return p.x();
+        case 1:
+          return p.x() + p.y();
+        case 2:
+          return p.y();
+        case 3:
+          return p.y() - p.x();
+        case 4:
+          return -p.x();
+        case 5:
+          return -p.x() - p.y();
+        case 6:
+          return -p.y();
+        default:
+          return p.x() - p.y();
+      }
+    };
+    for (std::size_t i = 1; i < n; ++i) {
+      for (int k = 0; k < 8; ++k) {
+        if (key(points[i], k) > key(points[ext[k]], k)) ext[k] = i;
+      }
+    }
+    std::array<Eigen::Vector2f, 8> oct;
+    for (int k = 0; k < 8; ++k) oct[k] = points[ext[k]];
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      bool inside = true;
+      for (int k = 0; k < 8 && inside; ++k) inside = Cross(oct[k], oct[(k + 1) % 8], points[i]) > 0;
+      if (!inside) points[kept++] = points[i];
+    }
+    n = kept;
+  }
+  const auto pts = points.first(n);
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
-  const std::size_t n = points.size();
-  if (n == 0) return;
   hull->resize(2 * n);
   std::size_t k = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    while (k >= 2 && Cross((*hull)[k - 2], (*hull)[k - 1], points[i]) <= 0) --k;
-    (*hull)[k++] = points[i];
+    while (k >= 2 && Cross((*hull)[k - 2], (*hull)[k - 1], pts[i]) <= 0) --k;
+    (*hull)[k++] = pts[i];
   }
   for (std::size_t i = n - 1, lower = k + 1; i > 0; --i) {
-    while (k >= lower && Cross((*hull)[k - 2], (*hull)[k - 1], points[i - 1]) <= 0) --k;
-    (*hull)[k++] = points[i - 1];
+    while (k >= lower && Cross((*hull)[k - 2], (*hull)[k - 1], pts[i - 1]) <= 0) --k;
+    (*hull)[k++] = pts[i - 1];
   }
   hull->resize(k > 1 ? k - 1 : k);
   if (hull->size() == 2 && (*hull)[0] == (*hull)[1]) hull->resize(1);

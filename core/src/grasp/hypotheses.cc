@@ -59,10 +59,30 @@ OrientedBox FitBox(std::vector<Eigen::Vector2f>& projected, float height,
   return box;
 }
 
-// The value of the given rank in `values` (reordered).
-float Quantile(std::vector<float>& values, std::size_t rank) {
-  std::nth_element(values.begin(), values.begin() + rank, values.end());
-  return values[rank];
+// The range [lo, hi] that drops about `cut` of `values` at each end (at the top only when
+// `top_only`), from a histogram: a value is dropped only when its whole bin lies beyond the cut, so
+// the range is at most one bin (1/1024 of the extent) wider than the exact order statistic.
+std::pair<float, float> TrimRange(const std::vector<float>& values, std::size_t cut, bool top_only,
+                                  std::vector<int>* bins) {
+  constexpr int kBins = 1024;
+  const auto [mn, mx] = std::minmax_element(values.begin(), values.end());
+  const float lo = *mn, hi = *mx;
+  if (!(hi > lo)) return {lo, hi};
+  const float scale = static_cast<float>(kBins) / (hi - lo);
+  bins->assign(kBins, 0);
+  for (const float x : values) ++(*bins)[std::min(kBins - 1, static_cast<int>((x - lo) * scale))];
+  auto edge = [&](int b) { return lo + static_cast<float>(b) / scale; };
+  float out_lo = lo;
+  if (!top_only) {
+    std::size_t below = 0;
+    int b = 0;
+    while (below + static_cast<std::size_t>((*bins)[b]) <= cut) below += (*bins)[b++];
+    out_lo = edge(b);
+  }
+  std::size_t above = 0;
+  int b = kBins - 1;
+  while (above + static_cast<std::size_t>((*bins)[b]) <= cut) above += (*bins)[b--];
+  return {out_lo, b == kBins - 1 ? hi : edge(b + 1)};
 }
 
 BoxVerdict Judge(const OrientedBox& box, const HandParams& hand) {
@@ -121,18 +141,13 @@ SegmentBox FitSegmentBox(int segment_id, std::span<const Eigen::Vector3f> points
       ws->v[i] = q.dot(b);
       ws->h[i] = points_P[i].z();
     }
-    const float u_lo = Quantile(ws->u, cut);
-    const float u_hi = Quantile(ws->u, n - 1 - cut);
-    const float v_lo = Quantile(ws->v, cut);
-    const float v_hi = Quantile(ws->v, n - 1 - cut);
-    const float h_hi = Quantile(ws->h, n - 1 - cut);
+    const auto [u_lo, u_hi] = TrimRange(ws->u, cut, false, &ws->bins);
+    const auto [v_lo, v_hi] = TrimRange(ws->v, cut, false, &ws->bins);
+    const float h_hi = TrimRange(ws->h, cut, true, &ws->bins).second;
     ws->projected.clear();
     float kept_h = 0.0f;
     for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2f q = points_P[i].head<2>() - r.center;
-      const float u = q.dot(a);
-      const float v = q.dot(b);
-      const float h = points_P[i].z();
+      const float u = ws->u[i], v = ws->v[i], h = ws->h[i];
       if (u < u_lo || u > u_hi || v < v_lo || v > v_hi || h > h_hi) continue;
       ws->projected.push_back(points_P[i].head<2>());
       kept_h = std::max(kept_h, h);

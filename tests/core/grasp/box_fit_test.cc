@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -58,6 +59,33 @@ TEST(ConvexHullTest, DegenerateInputs) {
   EXPECT_NEAR(r.length, std::sqrt(8.0f), 1e-5f);
   EXPECT_NEAR(r.width, 0.0f, 1e-6f);
   EXPECT_NEAR(r.yaw, std::numbers::pi_v<float> / 4, 1e-5f);
+}
+
+TEST(ConvexHullTest, LargeSetsAreEnclosedByAConvexHullOfInputPoints) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<float> N(0.0f, 1.0f);
+  for (int n : {65, 500, 20000}) {
+    std::vector<Eigen::Vector2f> pts;
+    for (int i = 0; i < n; ++i) pts.emplace_back(0.05f * N(rng), 0.02f * N(rng) + 0.01f * N(rng));
+    const std::vector<Eigen::Vector2f> copy = pts;
+    std::vector<Eigen::Vector2f> hull;
+    ConvexHull(pts, &hull);
+    ASSERT_GE(hull.size(), 3u);
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2f& a = hull[i];
+      const Eigen::Vector2f& b = hull[(i + 1) % hull.size()];
+      const Eigen::Vector2f& c = hull[(i + 2) % hull.size()];
+      EXPECT_GT((b - a).x() * (c - b).y() - (b - a).y() * (c - b).x(), 0.0f);  // strictly convex
+      EXPECT_NE(std::find(copy.begin(), copy.end(), a), copy.end());
+    }
+    for (const auto& p : copy) {
+      for (std::size_t i = 0; i < hull.size(); ++i) {
+        const Eigen::Vector2f& a = hull[i];
+        const Eigen::Vector2f& b = hull[(i + 1) % hull.size()];
+        ASSERT_GE((b - a).x() * (p - a).y() - (b - a).y() * (p - a).x(), -1e-9f);
+      }
+    }
+  }
 }
 
 TEST(MinAreaRectangleTest, RecoversRotatedRectangles) {

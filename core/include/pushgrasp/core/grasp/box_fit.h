@@ -20,7 +20,8 @@ struct Rectangle2 {
 float WrapAxisAngle(float yaw);
 
 /// Convex hull (Andrew's monotone chain) of `points`, counter-clockwise, no collinear vertices.
-/// Sorts `points` in place and writes into `hull` (its storage is reused). Fewer than 3
+/// Reorders `points` (interior points are discarded first, Akl-Toussaint, then the rest sorted)
+/// and writes into `hull` (its storage is reused). Fewer than 3
 /// non-collinear points give a degenerate hull of 0, 1 or 2 vertices.
 void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>* hull);
 

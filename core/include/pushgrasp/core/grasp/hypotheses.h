@@ -90,6 +90,7 @@ struct GraspWorkspace {
   std::vector<Eigen::Vector2f> projected;
   std::vector<Eigen::Vector2f> hull;
   std::vector<float> u, v, h;
+  std::vector<int> bins;
   std::vector<Eigen::Vector3f> kept;
 };
 
