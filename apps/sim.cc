@@ -45,7 +45,8 @@ RgbImage DepthPreview(const DepthImage& d) {
     if (!IsValidDepth(d.depth_m[i])) continue;
     const float t = std::clamp((d.depth_m[i] - lo) / std::max(hi - lo, 1e-6f), 0.0f, 1.0f);
     const float h = 4.0f * t;  // red → yellow → green → cyan → blue
-    const float r = std::clamp(2.0f - h, 0.0f, 1.0f), g = std::clamp(h < 2 ? h : 4.0f - h, 0.0f, 1.0f),
+    const float r = std::clamp(2.0f - h, 0.0f, 1.0f),
+                g = std::clamp(h < 2 ? h : 4.0f - h, 0.0f, 1.0f),
                 b = std::clamp(h - 2.0f, 0.0f, 1.0f);
     img.rgb[3 * i] = static_cast<std::uint8_t>(std::lround(255 * r));
     img.rgb[3 * i + 1] = static_cast<std::uint8_t>(std::lround(255 * g));
@@ -101,8 +102,8 @@ int RunRender(const RenderOptions& o) {
   const fs::path out(o.out);
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   fs::create_directories(parent);
-  const fs::path tmp = parent / ("." + out.filename().string() + ".partial-" +
-                                 std::to_string(::getpid()));
+  const fs::path tmp =
+      parent / ("." + out.filename().string() + ".partial-" + std::to_string(::getpid()));
   fs::remove_all(tmp);
   fs::create_directories(tmp);
   try {
@@ -119,7 +120,8 @@ int RunRender(const RenderOptions& o) {
     WritePngRgb(tmp / "preview.png", DepthPreview(frame.depth));
     WriteTextFile(tmp / "truth.yaml", TruthYaml(p, simulation.Truth(), report.dropped));
     if (fs::exists(out) && !fs::is_empty(out)) {
-      for (const auto& e : fs::directory_iterator(tmp)) fs::rename(e.path(), out / e.path().filename());
+      for (const auto& e : fs::directory_iterator(tmp))
+        fs::rename(e.path(), out / e.path().filename());
       fs::remove(tmp);
     } else {
       if (fs::exists(out)) fs::remove(out);
@@ -129,17 +131,17 @@ int RunRender(const RenderOptions& o) {
     fs::remove_all(tmp);
     throw;
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.quiet) {
     std::printf("sim render: %s (%s, seed %llu), %d stones, camera %s %dx%d -> %s\n",
                 p.name.c_str(), ToString(p.type).c_str(), static_cast<unsigned long long>(p.seed),
                 simulation.num_stones(), model.name.c_str(), model.width, model.height,
                 out.string().c_str());
-    std::printf("  settled %.2f s simulated (%s, max speed %.4f m/s), render %.1f ms, noise %.1f ms, "
-                "total %.2f s\n",
-                settle.sim_time_s, settle.at_rest ? "at rest" : "NOT at rest",
-                settle.max_speed_mps, frame.render_ms, frame.noise_ms, wall);
+    std::printf(
+        "  settled %.2f s simulated (%s, max speed %.4f m/s), render %.1f ms, noise %.1f ms, "
+        "total %.2f s\n",
+        settle.sim_time_s, settle.at_rest ? "at rest" : "NOT at rest", settle.max_speed_mps,
+        frame.render_ms, frame.noise_ms, wall);
   }
   return kExitOk;
 }
@@ -147,19 +149,22 @@ int RunRender(const RenderOptions& o) {
 }  // namespace
 
 void AddSimCommand(CLI::App& app) {
-  CLI::App* sim = app.add_subcommand("sim", "Simulated world: render scenarios with the paper's cameras");
+  CLI::App* sim =
+      app.add_subcommand("sim", "Simulated world: render scenarios with the paper's cameras");
   sim->require_subcommand(1);
   auto opt = std::make_shared<RenderOptions>();
   CLI::App* render = sim->add_subcommand(
       "render",
       "Build and settle a scenario, render one depth frame from the head camera, and write "
-      "depth.png (16-bit mm, 0 = invalid), intrinsics.yaml (with X_WC), labels.png (16-bit: 0 none, "
+      "depth.png (16-bit mm, 0 = invalid), intrinsics.yaml (with X_WC), labels.png (16-bit: 0 "
+      "none, "
       "1 bed, 2 boulder, 3 other, 100+i stone i), cloud.pcd (camera frame), preview.png and "
       "truth.yaml (ground truth for scoring) into --out. `pushgrasp detect DIR` reads the result.");
   std::string presets;
   for (const auto& n : sim::ScenarioPresetNames()) presets += (presets.empty() ? "" : ", ") + n;
-  render->add_option("--scenario", opt->scenario,
-                     "preset (" + presets + "), a scenario .yaml file, or vpg:FILE")
+  render
+      ->add_option("--scenario", opt->scenario,
+                   "preset (" + presets + "), a scenario .yaml file, or vpg:FILE")
       ->capture_default_str();
   render->add_option("--camera", opt->camera, "camera model: A, S_H, S_M or S_L")
       ->capture_default_str();

@@ -32,8 +32,8 @@ void CorrelatedField(Rng& rng, int w, int h, int r, std::vector<double>* out) {
   auto S = [&](int x, int y) -> double& { return sum[static_cast<std::size_t>(y) * (w + 1) + x]; };
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      S(x + 1, y + 1) = white[static_cast<std::size_t>(y) * w + x] + S(x, y + 1) + S(x + 1, y) -
-                        S(x, y);
+      S(x + 1, y + 1) =
+          white[static_cast<std::size_t>(y) * w + x] + S(x, y + 1) + S(x + 1, y) - S(x, y);
   for (int y = 0; y < h; ++y) {
     const int y0 = std::max(0, y - r), y1 = std::min(h, y + r + 1);
     for (int x = 0; x < w; ++x) {
@@ -97,7 +97,7 @@ CameraModelParams CameraPreset(const std::string& name) {
     p.disparity_step_px = 0.125;
     p.correlation_radius_px = 1;
     p.min_range_m = 0.35;
-    p.max_range_m = 1.5;  // Carmine 1.09 is specified to 1.4 m; the bed's far corner is at 1.35 m
+    p.max_range_m = 1.5;   // Carmine 1.09 is specified to 1.4 m; the bed's far corner is at 1.35 m
     p.edge_dropout = 0.6;  // projector shadows at jumps
     p.flying_prob = 0.2;
     p.speckle_prob = 0.001;
@@ -184,9 +184,6 @@ DepthImage ApplyDepthNoise(const DepthImage& exact, const CameraIntrinsics& K,
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      // Draw the same number of variates for every pixel: the streams stay aligned.
-      const double u_steep = rng.Uniform(), u_edge = rng.Uniform(), u_fly = rng.Uniform(),
-                   u_mix = rng.Uniform(), u_speckle = rng.Uniform(), n_speckle = rng.Normal();
       if (!valid(u, v)) continue;
       double zz = at(u, v);
       // Incidence angle from the exact surface, using the smoother side in each direction.
@@ -194,7 +191,8 @@ DepthImage ApplyDepthNoise(const DepthImage& exact, const CameraIntrinsics& K,
       auto tangent = [&](int du, int dv) -> std::optional<Eigen::Vector3d> {
         const bool a = valid(u + du, v + dv), c = valid(u - du, v - dv);
         if (a && c) {
-          const double da = std::abs(at(u + du, v + dv) - zz), dc = std::abs(at(u - du, v - dv) - zz);
+          const double da = std::abs(at(u + du, v + dv) - zz),
+                       dc = std::abs(at(u - du, v - dv) - zz);
           return da <= dc ? point(u + du, v + dv) - p : p - point(u - du, v - dv);
         }
         if (a) return point(u + du, v + dv) - p;
@@ -208,19 +206,20 @@ DepthImage ApplyDepthNoise(const DepthImage& exact, const CameraIntrinsics& K,
           const double c = std::abs(nrm.normalized().dot(p.normalized()));
           if (c < cos_start) {
             const double frac = cos_start > cos_max ? (cos_start - c) / (cos_start - cos_max) : 1.0;
-            if (u_steep < frac) continue;
+            if (rng.Uniform() < frac) continue;
           }
         }
       }
-      if (band[i] && u_edge < model.edge_dropout) continue;
-      if (far[i] > zz && u_fly < model.flying_prob) zz += u_mix * (far[i] - zz);
+      if (band[i] && rng.Uniform() < model.edge_dropout) continue;
+      if (far[i] > zz && rng.Uniform() < model.flying_prob) zz += rng.Uniform() * (far[i] - zz);
       double d = fb / zz + model.disparity_sigma_px * field[i];
-      if (model.disparity_step_px > 0) d = std::round(d / model.disparity_step_px) * model.disparity_step_px;
+      if (model.disparity_step_px > 0)
+        d = std::round(d / model.disparity_step_px) * model.disparity_step_px;
       if (d <= 0) continue;
       zz = fb / d;
-      if (u_speckle < model.speckle_prob) {
+      if (const double u_speckle = rng.Uniform(); u_speckle < model.speckle_prob) {
         if (u_speckle < 0.5 * model.speckle_prob) continue;
-        zz += model.speckle_sigma_m * n_speckle;
+        zz += model.speckle_sigma_m * rng.Normal();
       }
       if (zz < model.min_range_m || zz > model.max_range_m) continue;
       out.depth_m[i] = static_cast<float>(zz);

@@ -19,8 +19,7 @@ namespace {
 int TypeSize(const std::string& t) {
   if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
   if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
-      t == "float32")
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32")
     return 4;
   if (t == "double" || t == "float64") return 8;
   return 0;
@@ -138,7 +137,8 @@ Vertices ReadPlyVertices(const std::filesystem::path& path) {
         for (std::size_t i = 0; i < e.props.size(); ++i) {
           if (e.props[i].is_list) {
             const double n = ReadBinary(in, e.props[i].count_type, swap, path);
-            for (int k = 0; k < static_cast<int>(n); ++k) ReadBinary(in, e.props[i].type, swap, path);
+            for (int k = 0; k < static_cast<int>(n); ++k)
+              ReadBinary(in, e.props[i].type, swap, path);
           } else {
             values[i] = ReadBinary(in, e.props[i].type, swap, path);
           }

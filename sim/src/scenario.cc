@@ -148,20 +148,28 @@ double HorizontalRadius(const Vertices& v, const Eigen::Matrix3d& R) {
 
 std::string ToString(ScenarioType type) {
   switch (type) {
-    case ScenarioType::kPile: return "pile";
-    case ScenarioType::kScatter: return "scatter";
-    case ScenarioType::kBoulder: return "boulder";
-    case ScenarioType::kSingle: return "single";
-    case ScenarioType::kVpg: return "vpg";
+    case ScenarioType::kPile:
+      return "pile";
+    case ScenarioType::kScatter:
+      return "scatter";
+    case ScenarioType::kBoulder:
+      return "boulder";
+    case ScenarioType::kSingle:
+      return "single";
+    case ScenarioType::kVpg:
+      return "vpg";
   }
   return "?";
 }
 
 std::string ToString(BoulderSide side) {
   switch (side) {
-    case BoulderSide::kNear: return "near";
-    case BoulderSide::kFar: return "far";
-    case BoulderSide::kLine: return "line";
+    case BoulderSide::kNear:
+      return "near";
+    case BoulderSide::kFar:
+      return "far";
+    case BoulderSide::kLine:
+      return "line";
   }
   return "?";
 }
@@ -263,8 +271,8 @@ ScenarioParams ParseScenario(const std::string& yaml_text, const std::string& so
   ScenarioParams p;
   if (!root || root.IsNull()) return p;
   const Reader r(root, "", source_name);
-  r.Keys({"name", "type", "seed", "settle_time_s", "max_settle_time_s", "rest_speed_mps",
-          "stones", "pile", "scatter", "boulder", "vpg"});
+  r.Keys({"name", "type", "seed", "settle_time_s", "max_settle_time_s", "rest_speed_mps", "stones",
+          "pile", "scatter", "boulder", "vpg"});
   r.Get("name", &p.name);
   if (r.Has("type")) {
     std::string t;
@@ -361,7 +369,8 @@ ScenarioParams ResolveScenario(const std::string& s) {
     return p;
   }
   const std::filesystem::path path(s);
-  if (path.extension() == ".yaml" || path.extension() == ".yml" || std::filesystem::is_regular_file(path))
+  if (path.extension() == ".yaml" || path.extension() == ".yml" ||
+      std::filesystem::is_regular_file(path))
     return LoadScenarioFile(path);
   return ScenarioPreset(s);
 }
@@ -384,9 +393,9 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
 
   if (params.type == ScenarioType::kVpg) {
     const std::filesystem::path file(params.vpg.file);
-    const std::filesystem::path mesh_dir =
-        params.vpg.mesh_dir.empty() ? file.parent_path() / ".." / "blocks"
-                                    : std::filesystem::path(params.vpg.mesh_dir);
+    const std::filesystem::path mesh_dir = params.vpg.mesh_dir.empty()
+                                               ? file.parent_path() / ".." / "blocks"
+                                               : std::filesystem::path(params.vpg.mesh_dir);
     VpgPlacement placed = PlaceVpgObjects(ReadVpgTestCase(file), mesh_dir, world, spec.bed,
                                           params.stones.density_kg_m3);
     spec.stones = std::move(placed.bodies);
@@ -411,7 +420,8 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
     b.density_kg_m3 = params.stones.density_kg_m3;
     const double size = rng.Uniform(params.stones.min_size_m, params.stones.max_size_m);
     const bool is_scanned = i < params.stones.num_scanned;
-    b.vertices = is_scanned ? Normalized(scanned, size) : RandomStone(rng, size, params.stones.shape);
+    b.vertices =
+        is_scanned ? Normalized(scanned, size) : RandomStone(rng, size, params.stones.shape);
     b.X_WB.linear() = (tumble || is_scanned) ? RandomRotation(rng) : RandomYaw(rng);
     spec.stones.push_back(std::move(b));
   }
@@ -485,7 +495,8 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
       box.lift_height_m = params.pile.lift_height_m;
       const double a = 0.5 * box.inner_m;
       box.bottom_z_m = SupportHeight(world, spec.bed, box.center_xy, a * 1.42) + 0.002;
-      // Stones are stacked into the box as if poured: each at the lowest free height, spheres apart.
+      // Stones are stacked into the box as if poured: each at the lowest free height, spheres
+      // apart.
       struct Ball {
         Eigen::Vector3d c;
         double r;
@@ -500,9 +511,8 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
           for (int attempt = 0; attempt < 40 && !ok; ++attempt) {
             const Eigen::Vector3d c(box.center_xy.x() + rng.Uniform(-a + hr, a - hr),
                                     box.center_xy.y() + rng.Uniform(-a + hr, a - hr), z);
-            ok = std::all_of(balls.begin(), balls.end(), [&](const Ball& o) {
-              return (o.c - c).norm() >= o.r + r + 0.002;
-            });
+            ok = std::all_of(balls.begin(), balls.end(),
+                             [&](const Ball& o) { return (o.c - c).norm() >= o.r + r + 0.002; });
             if (ok) {
               balls.push_back({c, r});
               b.X_WB.translation() = c;
@@ -510,8 +520,8 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
           }
         }
         if (!ok)
-          throw ScenarioError("scenario '" + params.name + "': " +
-                              std::to_string(params.stones.count) +
+          throw ScenarioError("scenario '" + params.name +
+                              "': " + std::to_string(params.stones.count) +
                               " stones do not fit the pour box; raise pile.box_height_m or "
                               "lower stones.count");
       }

@@ -87,8 +87,7 @@ double Simulation::MaxStoneSpeed() const {
 SettleReport Simulation::Settle(double settle_s, double max_s, double rest_speed_mps) {
   SettleReport r;
   const double t0 = data_->time;
-  const double script_end =
-      spec_.pour_box ? spec_.pour_box->hold_s + spec_.pour_box->lift_s : 0.0;
+  const double script_end = spec_.pour_box ? spec_.pour_box->hold_s + spec_.pour_box->lift_s : 0.0;
   const double dt = model_->opt.timestep;
   while (data_->time < std::max(script_end, t0) + settle_s - 0.5 * dt) {
     Step();
@@ -135,8 +134,8 @@ GroundTruth Simulation::Truth() const {
     s.clearance_above_bed_m = clearance;
     const Eigen::Vector3d& t = s.X_WS.translation();
     s.in_container = std::abs(t.x() - c.center_x_m) <= 0.5 * c.inner_x_m &&
-                     std::abs(t.y() - c.center_y_m) <= 0.5 * c.inner_y_m &&
-                     t.z() >= c.floor_z_m && t.z() <= c.floor_z_m + c.inner_z_m + 0.05;
+                     std::abs(t.y() - c.center_y_m) <= 0.5 * c.inner_y_m && t.z() >= c.floor_z_m &&
+                     t.z() <= c.floor_z_m + c.inner_z_m + 0.05;
     s.in_workspace = !s.in_container && std::abs(t.x() - bed.center_x_m) <= 0.5 * bed.length_m &&
                      std::abs(t.y() - bed.center_y_m) <= 0.5 * bed.width_m &&
                      t.z() > spec_.bed.z0_m - 0.05 && t.z() < bed.surface_z_m + 0.3;

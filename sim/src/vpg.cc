@@ -92,7 +92,8 @@ VpgPlacement PlaceVpgObjects(const std::vector<VpgObject>& objects,
     c.z() = 0.0;
     Eigen::Vector3d p = Rz_pi * (o.position - c) + ours;
     if (std::abs(p.x() - ours.x()) > half_l || std::abs(p.y() - ours.y()) > half_w) {
-      out.dropped.push_back("line " + std::to_string(o.line) + ": " + o.mesh + " maps outside the bed");
+      out.dropped.push_back("line " + std::to_string(o.line) + ": " + o.mesh +
+                            " maps outside the bed");
       continue;
     }
     BodySpec b;

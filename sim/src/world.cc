@@ -44,8 +44,8 @@ std::string MeshAsset(const std::string& name, const Vertices& v) {
   return s + "\"/>\n";
 }
 
-std::string Box(const std::string& name, const Eigen::Vector3d& centre,
-                const Eigen::Vector3d& half, const std::string& extra) {
+std::string Box(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& half,
+                const std::string& extra) {
   return "    <geom name=\"" + name + "\" type=\"box\" pos=\"" +
          Vec({centre.x(), centre.y(), centre.z()}) + "\" size=\"" +
          Vec({half.x(), half.y(), half.z()}) + "\" " + extra + "/>\n";
@@ -110,7 +110,8 @@ Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
 }
 
 Eigen::Isometry3d HeadCameraPose(const WorldParams& world) {
-  return LookAt({0.1, 0.0, 1.6}, {world.bed.center_x_m, world.bed.center_y_m, world.bed.surface_z_m});
+  return LookAt({0.1, 0.0, 1.6},
+                {world.bed.center_x_m, world.bed.center_y_m, world.bed.surface_z_m});
 }
 
 double Heightfield::HeightAt(const BedParams& bed, double x, double y) const {

@@ -89,7 +89,8 @@ TEST(CameraModelTest, SteepSurfacesLosePixels) {
     DepthImage d = Constant(K, 0);
     for (int v = 0; v < K.height; ++v)
       for (int u = 0; u < K.width; ++u)
-        d.depth_m[v * K.width + u] = static_cast<float>(1.0 / (1.0 - std::tan(tilt) * (u - K.cx) / K.fx));
+        d.depth_m[v * K.width + u] =
+            static_cast<float>(1.0 / (1.0 - std::tan(tilt) * (u - K.cx) / K.fx));
     const DepthImage noisy = ApplyDepthNoise(d, K, m, 5);
     int n = 0, c = 0;
     for (int v = 0; v < K.height; ++v) {

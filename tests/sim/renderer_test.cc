@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "pushgrasp/sim/camera_model.h"
 #include "pushgrasp/sim/world.h"
 
 namespace pushgrasp::sim {
@@ -73,6 +74,43 @@ TEST(DepthRendererTest, FlatPlaneHasExactMetricDepthAndTheBoxIsWhereItShouldBe) 
   EXPECT_LT(max_err, 1e-4);
 }
 
+// A rendered floor at 0.8 m and 1.2 m: exact metric depth everywhere, and each camera model's
+// measured noise on it matches its stated sigma within 20 %.
+TEST(DepthRendererTest, RenderedPlaneHasMetricDepthAndEachCamerasNoise) {
+  ModelPtr m = LoadMjcf(R"(
+<mujoco>
+  <visual><global offwidth="640" offheight="480"/><quality offsamples="0"/></visual>
+  <worldbody><geom name="floor" type="plane" size="5 5 0.1"/></worldbody>
+</mujoco>)");
+  DataPtr d(mj_makeData(m.get()));
+  mj_forward(m.get(), d.get());
+  DepthRenderer r(m.get());
+  for (const std::string& name : CameraPresetNames()) {
+    const CameraModelParams model = CameraPreset(name);
+    const CameraIntrinsics K = model.Intrinsics();
+    for (double z : {0.8, 1.2}) {
+      DepthImage exact;
+      std::vector<int> ids;
+      r.Render(m.get(), d.get(), K, DownCamera(z), &exact, &ids);
+      double max_err = 0;
+      for (float e : exact.depth_m) max_err = std::max(max_err, std::abs(e - z));
+      EXPECT_LT(max_err, 1e-4) << name << " at " << z;
+      const DepthImage noisy = ApplyDepthNoise(exact, K, model, 17);
+      const double sigma = model.DepthSigma(z);
+      double s = 0, s2 = 0;
+      int n = 0;
+      for (std::size_t i = 0; i < exact.depth_m.size(); ++i) {
+        const double e = noisy.depth_m[i] - exact.depth_m[i];
+        if (!IsValidDepth(noisy.depth_m[i]) || std::abs(e) > 6 * sigma) continue;  // speckle
+        s += e, s2 += e * e, ++n;
+      }
+      const double measured = std::sqrt(s2 / n - (s / n) * (s / n));
+      EXPECT_NEAR(measured, sigma, 0.2 * sigma) << name << " at " << z;
+      EXPECT_GT(n, 0.98 * K.width * K.height) << name << " at " << z;
+    }
+  }
+}
+
 TEST(DepthRendererTest, OffCentrePrincipalPointAndRenderTime) {
   ModelPtr m = LoadMjcf(kScene);
   DataPtr d(mj_makeData(m.get()));
@@ -97,8 +135,9 @@ TEST(DepthRendererTest, OffCentrePrincipalPointAndRenderTime) {
     const auto t0 = std::chrono::steady_clock::now();
     constexpr int kFrames = 5;
     for (int k = 0; k < kFrames; ++k) r.Render(m.get(), d.get(), Ki, DownCamera(1.0), &depth, &ids);
-    const double ms = std::chrono::duration<double, std::milli>(
-                          std::chrono::steady_clock::now() - t0).count() / kFrames;
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+        kFrames;
     std::printf("render %dx%d: %.1f ms per frame\n", w, h, ms);
   }
 }

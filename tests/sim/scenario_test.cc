@@ -8,7 +8,8 @@
 namespace pushgrasp::sim {
 namespace {
 
-const std::filesystem::path kScenarioDir = std::filesystem::path(PUSHGRASP_SOURCE_DIR) / "config" / "scenarios";
+const std::filesystem::path kScenarioDir =
+    std::filesystem::path(PUSHGRASP_SOURCE_DIR) / "config" / "scenarios";
 
 std::string ErrorOf(const std::string& yaml) {
   try {
@@ -40,8 +41,9 @@ TEST(ScenarioTest, VpgScenarioFileResolvesItsPathRelativeToItself) {
 }
 
 TEST(ScenarioTest, BadFilesGiveClearErrors) {
-  EXPECT_NE(ErrorOf("stones: {count: 3, colour: red}").find("test.yaml: stones.colour: unknown key"),
-            std::string::npos)
+  EXPECT_NE(
+      ErrorOf("stones: {count: 3, colour: red}").find("test.yaml: stones.colour: unknown key"),
+      std::string::npos)
       << ErrorOf("stones: {count: 3, colour: red}");
   EXPECT_NE(ErrorOf("stone_count: 3").find("stone_count: unknown key"), std::string::npos);
   EXPECT_NE(ErrorOf("stones: {count: -2}").find("stones.count"), std::string::npos);

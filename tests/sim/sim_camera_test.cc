@@ -43,10 +43,11 @@ TEST(SimCameraTest, StoneLabelsLieOnValidDepthAboveTheBed) {
     EXPECT_GT(bed_px, K.width * K.height / 4) << cam;
     EXPECT_EQ(static_cast<int>(per_stone.size()), sim.num_stones()) << cam << ": a stone unseen";
     EXPECT_GT(noisy_valid, 0.8 * stone_px) << cam;
-    std::printf("%-3s %dx%d: %d stone pixels, %.1f %% valid after noise, render %.1f ms, noise "
-                "%.1f ms\n",
-                cam.c_str(), K.width, K.height, stone_px, 100.0 * noisy_valid / stone_px,
-                f.render_ms, f.noise_ms);
+    std::printf(
+        "%-3s %dx%d: %d stone pixels, %.1f %% valid after noise, render %.1f ms, noise "
+        "%.1f ms\n",
+        cam.c_str(), K.width, K.height, stone_px, 100.0 * noisy_valid / stone_px, f.render_ms,
+        f.noise_ms);
   }
 }
 

@@ -1,6 +1,7 @@
 #include "pushgrasp/sim/simulation.h"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <chrono>
 #include <cstdio>
@@ -54,13 +55,50 @@ TEST(SimulationTest, PileLeavesTouchingAndSeparatedStones) {
     std::vector<int> contacts(gt.stones.size(), 0);
     for (auto [i, j] : gt.touching) ++contacts[i], ++contacts[j];
     const int separated = static_cast<int>(std::count(contacts.begin(), contacts.end(), 0));
-    std::printf("pile seed %d: %zu touching pairs, %d separated stones\n", seed,
-                gt.touching.size(), separated);
+    std::printf("pile seed %d: %zu touching pairs, %d separated stones\n", seed, gt.touching.size(),
+                separated);
     seeds_with_touching += gt.touching.empty() ? 0 : 1;
     seeds_with_separated += separated > 0 ? 1 : 0;
   }
   EXPECT_GE(seeds_with_touching, kSeeds - 1);
   EXPECT_GE(seeds_with_separated, kSeeds / 2);
+}
+
+TEST(SimulationTest, GroundTruthKnowsWorkspaceAndContainer) {
+  WorldSpec spec;
+  spec.bed = MakeGravelBed(spec.params.bed, 1);
+  Rng rng(1);
+  const ContainerParams& c = spec.params.container;
+  for (int i = 0; i < 3; ++i) {
+    BodySpec b;
+    b.name = "stone_" + std::to_string(i);
+    b.vertices = RandomStone(rng, 0.05);
+    spec.stones.push_back(b);
+  }
+  spec.stones[0].X_WB.translation() = Eigen::Vector3d(0.75, 0.1, 0.8);             // over the bed
+  spec.stones[1].X_WB.translation() = Eigen::Vector3d(c.center_x_m, c.center_y_m,  // in the bin
+                                                      c.floor_z_m + 0.04);
+  spec.stones[2].X_WB.translation() = Eigen::Vector3d(0.2, 0.5, 0.3);  // fell off
+  Simulation sim(spec);
+  sim.Settle(0.5, 2.0, 0.005);
+  const GroundTruth gt = sim.Truth();
+  EXPECT_TRUE(gt.stones[0].in_workspace);
+  EXPECT_FALSE(gt.stones[0].in_container);
+  EXPECT_TRUE(gt.stones[1].in_container);
+  EXPECT_FALSE(gt.stones[1].in_workspace);
+  EXPECT_FALSE(gt.stones[2].in_workspace);
+  EXPECT_FALSE(gt.stones[2].in_container);
+  EXPECT_EQ(sim.GeomLabels()[mj_name2id(sim.model(), mjOBJ_GEOM, "stone_1")], kLabelStoneBase + 1);
+  EXPECT_EQ(sim.GeomLabels()[mj_name2id(sim.model(), mjOBJ_GEOM, "bed")], kLabelBed);
+  EXPECT_EQ(sim.GeomLabels()[mj_name2id(sim.model(), mjOBJ_GEOM, "wall_far")], kLabelOther);
+}
+
+TEST(SimulationTest, BoulderIsStaticAndLabelled) {
+  Simulation sim = Simulation::FromScenario(ScenarioPreset("boulder_line"));
+  const int g = mj_name2id(sim.model(), mjOBJ_GEOM, "boulder");
+  ASSERT_GE(g, 0);
+  EXPECT_EQ(sim.GeomLabels()[g], kLabelBoulder);
+  EXPECT_EQ(sim.model()->body_jntnum[sim.model()->geom_bodyid[g]], 0);  // no joint: immovable
 }
 
 }  // namespace

@@ -58,7 +58,8 @@ TEST(VpgTest, UpstreamLayoutIsTurnedSoFarStaysFar) {
 }
 
 TEST(VpgTest, ScenarioLoadsSettlesAndReportsDrops) {
-  ScenarioParams p = ResolveScenario("vpg:" + (kVpg / "test-cases" / "test-10-obj-07.txt").string());
+  ScenarioParams p =
+      ResolveScenario("vpg:" + (kVpg / "test-cases" / "test-10-obj-07.txt").string());
   ScenarioReport report;
   Simulation sim(BuildScenarioWorld(p, {}, &report));
   const SettleReport r = sim.Settle(p);
@@ -79,17 +80,20 @@ TEST(VpgTest, MalformedCasesGiveClearErrors) {
     }
     return "";
   };
-  EXPECT_NE(error(WriteTemp("short.txt", "0.obj 1 0 0 -0.5 0 0.02\n")).find(":1: expected 10 fields"),
-            std::string::npos);
-  EXPECT_NE(error(WriteTemp("nan.txt", "0.obj 1 0 0 -0.5 0 0.02 0 0 0\n1.obj 1 0 0 x 0 0.02 0 0 0\n"))
-                .find(":2: field 5 ('x') is not a finite number"),
-            std::string::npos);
+  EXPECT_NE(
+      error(WriteTemp("short.txt", "0.obj 1 0 0 -0.5 0 0.02\n")).find(":1: expected 10 fields"),
+      std::string::npos);
+  EXPECT_NE(
+      error(WriteTemp("nan.txt", "0.obj 1 0 0 -0.5 0 0.02 0 0 0\n1.obj 1 0 0 x 0 0.02 0 0 0\n"))
+          .find(":2: field 5 ('x') is not a finite number"),
+      std::string::npos);
   EXPECT_NE(error(WriteTemp("empty.txt", "\n")).find("has no objects"), std::string::npos);
   EXPECT_NE(error("/nonexistent/case.txt").find("cannot open"), std::string::npos);
   const auto missing_mesh = WriteTemp("mesh.txt", "99.obj 1 0 0 -0.5 0 0.02 0 0 0\n");
   const WorldParams w;
   try {
-    PlaceVpgObjects(ReadVpgTestCase(missing_mesh), kVpg / "blocks", w, MakeGravelBed(w.bed, 1), 2600);
+    PlaceVpgObjects(ReadVpgTestCase(missing_mesh), kVpg / "blocks", w, MakeGravelBed(w.bed, 1),
+                    2600);
     FAIL();
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("99.obj"), std::string::npos) << e.what();

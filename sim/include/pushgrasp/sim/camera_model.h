@@ -38,8 +38,8 @@ namespace pushgrasp::sim {
 
 struct CameraModelParams {
   std::string name = "S_M";
-  bool active = false;               ///< structured light (quantised disparity) vs passive stereo
-  int width = 320;                   ///< pixels, > 0
+  bool active = false;  ///< structured light (quantised disparity) vs passive stereo
+  int width = 320;      ///< pixels, > 0
   int height = 240;
   double hfov_rad = 1.0647;          ///< horizontal field of view (61 deg), in (0, pi)
   double fps = 15.0;                 ///< frame rate, > 0

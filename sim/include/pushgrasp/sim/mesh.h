@@ -25,10 +25,10 @@ Vertices ReadObjVertices(const std::filesystem::path& path);
 /// [min_ratio, 1] (middle axis) and [min_ratio * flat, middle] (short axis, z), so stones tend to
 /// rest flat as real ones do.
 struct RandomStoneParams {
-  int num_points = 24;        ///< hull points, >= 8
-  double min_ratio = 0.55;    ///< smallest middle/long axis ratio, in (0, 1]
-  double flatness = 0.8;      ///< extra factor on the short axis, in (0, 1]
-  double jitter = 0.15;       ///< radial jitter fraction, in [0, 0.5)
+  int num_points = 24;      ///< hull points, >= 8
+  double min_ratio = 0.55;  ///< smallest middle/long axis ratio, in (0, 1]
+  double flatness = 0.8;    ///< extra factor on the short axis, in (0, 1]
+  double jitter = 0.15;     ///< radial jitter fraction, in [0, 0.5)
   void Validate() const;
   bool operator==(const RandomStoneParams&) const = default;
 };

@@ -38,41 +38,41 @@ enum class ScenarioType { kPile, kScatter, kBoulder, kSingle, kVpg };
 enum class BoulderSide { kNear, kFar, kLine };
 
 struct StoneSetParams {
-  int count = 5;                  ///< number of stones, in [0, 50] (single: 1)
-  double min_size_m = 0.03;       ///< longest extent drawn in [min_size_m, max_size_m], > 0
+  int count = 5;             ///< number of stones, in [0, 50] (single: 1)
+  double min_size_m = 0.03;  ///< longest extent drawn in [min_size_m, max_size_m], > 0
   double max_size_m = 0.08;
   double density_kg_m3 = 2600.0;  ///< granite-like, > 0
   /// How many of the stones take the scanned shape (stone_0.ply of the augmented-stacking data,
   /// scaled to their size, random orientation), the first ones; in [0, count].
   int num_scanned = 1;
-  RandomStoneParams shape;        ///< random convex-hull stones
+  RandomStoneParams shape;  ///< random convex-hull stones
   bool operator==(const StoneSetParams&) const = default;
 };
 
 /// The paper's pouring: stones dropped into an upturned box resting on the gravel, which is then
 /// lifted away so the pile slumps and some stones roll off.
 struct PileParams {
-  double box_inner_m = 0.16;      ///< inner side of the square box, > stones.max_size_m
-  double box_height_m = 0.3;      ///< > 0
+  double box_inner_m = 0.16;                  ///< inner side of the square box, > stones.max_size_m
+  double box_height_m = 0.3;                  ///< > 0
   std::vector<double> offset_m = {0.0, 0.0};  ///< box centre relative to the bed centre (x, y)
-  double hold_s = 0.6;            ///< time before lifting, >= 0
-  double lift_s = 0.5;            ///< duration of the lift, > 0
-  double lift_height_m = 0.3;     ///< > 0; the box is then parked out of sight
+  double hold_s = 0.6;                        ///< time before lifting, >= 0
+  double lift_s = 0.5;                        ///< duration of the lift, > 0
+  double lift_height_m = 0.3;                 ///< > 0; the box is then parked out of sight
   bool operator==(const PileParams&) const = default;
 };
 
 struct ScatterParams {
-  double min_gap_m = 0.04;   ///< clearance between stone bounding spheres, >= 0
-  double margin_m = 0.06;    ///< clearance from the walls, >= 0
+  double min_gap_m = 0.04;  ///< clearance between stone bounding spheres, >= 0
+  double margin_m = 0.06;   ///< clearance from the walls, >= 0
   bool operator==(const ScatterParams&) const = default;
 };
 
 struct BoulderParams {
   BoulderSide side = BoulderSide::kNear;
-  double size_m = 0.2;        ///< boulder longest extent, > stones.max_size_m
+  double size_m = 0.2;                         ///< boulder longest extent, > stones.max_size_m
   std::vector<double> offset_m = {0.0, 0.12};  ///< boulder centre relative to the bed centre
-  double gap_m = 0.01;        ///< clearance between boulder and stone footprints, >= 0
-  double sink_m = 0.03;       ///< how deep the (static) boulder sits in the gravel, >= 0
+  double gap_m = 0.01;   ///< clearance between boulder and stone footprints, >= 0
+  double sink_m = 0.03;  ///< how deep the (static) boulder sits in the gravel, >= 0
   bool operator==(const BoulderParams&) const = default;
 };
 

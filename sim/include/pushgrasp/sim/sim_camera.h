@@ -18,14 +18,14 @@ struct SimFrame {
   CameraModelParams model;
   CameraIntrinsics intrinsics;
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  double time_s = 0.0;             ///< simulation time of the frame
-  DepthImage depth;                ///< with the camera's noise (what the pipeline gets)
-  DepthImage exact_depth;          ///< noise-free render
+  double time_s = 0.0;     ///< simulation time of the frame
+  DepthImage depth;        ///< with the camera's noise (what the pipeline gets)
+  DepthImage exact_depth;  ///< noise-free render
   /// Ground truth per pixel of the exact render, see Label (0 none, 1 bed, 2 boulder, 3 other,
   /// 100 + i stone i). Never an input to the pipeline's decisions.
   std::vector<std::uint16_t> labels;
-  double render_ms = 0.0;          ///< wall time of the OpenGL render and readback
-  double noise_ms = 0.0;           ///< wall time of the noise model
+  double render_ms = 0.0;  ///< wall time of the OpenGL render and readback
+  double noise_ms = 0.0;   ///< wall time of the noise model
 };
 
 class SimCamera {

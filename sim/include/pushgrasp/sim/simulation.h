@@ -15,11 +15,11 @@ namespace pushgrasp::sim {
 
 /// Ground-truth labels of the rendered pixels (labels.png).
 enum Label : std::uint16_t {
-  kLabelNone = 0,       ///< background or nothing rendered
-  kLabelBed = 1,        ///< the gravel heightfield
+  kLabelNone = 0,  ///< background or nothing rendered
+  kLabelBed = 1,   ///< the gravel heightfield
   kLabelBoulder = 2,
-  kLabelOther = 3,      ///< walls, table, container, anything else
-  kLabelStoneBase = 100 ///< stone i is kLabelStoneBase + i
+  kLabelOther = 3,       ///< walls, table, container, anything else
+  kLabelStoneBase = 100  ///< stone i is kLabelStoneBase + i
 };
 
 /// One stone's ground truth. Never an input to the pipeline's decisions.
@@ -27,13 +27,13 @@ struct StoneTruth {
   int index = 0;
   std::string name;
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  ///< body frame (the vertex frame)
-  double speed_mps = 0.0;        ///< linear speed of the body origin
+  double speed_mps = 0.0;                                  ///< linear speed of the body origin
   double angular_speed_rps = 0.0;
-  double size_m = 0.0;           ///< longest bounding-box extent of its vertices
+  double size_m = 0.0;  ///< longest bounding-box extent of its vertices
   /// Height of the lowest vertex above the gravel directly below it (negative: sunk in).
   double clearance_above_bed_m = 0.0;
-  bool in_workspace = false;     ///< centre over the bed's inner area and not in the container
-  bool in_container = false;     ///< centre inside the container's inner volume
+  bool in_workspace = false;  ///< centre over the bed's inner area and not in the container
+  bool in_container = false;  ///< centre inside the container's inner volume
 };
 
 struct GroundTruth {
@@ -44,9 +44,9 @@ struct GroundTruth {
 };
 
 struct SettleReport {
-  double sim_time_s = 0.0;    ///< simulated during Settle
-  double max_speed_mps = 0.0; ///< fastest stone at the end
-  bool at_rest = false;       ///< max speed below the scenario's rest_speed_mps
+  double sim_time_s = 0.0;     ///< simulated during Settle
+  double max_speed_mps = 0.0;  ///< fastest stone at the end
+  bool at_rest = false;        ///< max speed below the scenario's rest_speed_mps
   int steps = 0;
   /// MuJoCo warnings during the run: contact or constraint buffers full (contacts were lost).
   int buffer_overflows = 0;

@@ -20,11 +20,11 @@
 namespace pushgrasp::sim {
 
 struct VpgObject {
-  std::string mesh;            ///< mesh file name as written in the test case
-  Eigen::Vector3d rgb;         ///< colour (unused: depth only)
-  Eigen::Vector3d position;    ///< upstream world, metres
-  Eigen::Vector3d euler_rad;   ///< rx, ry, rz
-  int line = 0;                ///< 1-based line in the file
+  std::string mesh;           ///< mesh file name as written in the test case
+  Eigen::Vector3d rgb;        ///< colour (unused: depth only)
+  Eigen::Vector3d position;   ///< upstream world, metres
+  Eigen::Vector3d euler_rad;  ///< rx, ry, rz
+  int line = 0;               ///< 1-based line in the file
 };
 
 /// Reads a test case. Throws ScenarioError naming the file and line for a missing file, a line
@@ -38,8 +38,8 @@ struct VpgWorkspace {
 };
 
 struct VpgPlacement {
-  std::vector<BodySpec> bodies;       ///< kept objects, named "stone_<k>", posed in W
-  std::vector<std::string> dropped;   ///< "line 8: 6.obj at (...) is outside the workspace"
+  std::vector<BodySpec> bodies;      ///< kept objects, named "stone_<k>", posed in W
+  std::vector<std::string> dropped;  ///< "line 8: 6.obj at (...) is outside the workspace"
 };
 
 /// Maps the objects onto our bed. Meshes are read from `mesh_dir` (their vertices; MuJoCo collides

@@ -29,30 +29,30 @@ namespace pushgrasp::sim {
 
 /// The gravel bed: a heightfield of pebbles filling the inner area of a walled box.
 struct BedParams {
-  double center_x_m = 0.75;       ///< bed centre in W
+  double center_x_m = 0.75;  ///< bed centre in W
   double center_y_m = 0.0;
-  double length_m = 0.6;          ///< inner size along x, > 0
-  double width_m = 0.8;           ///< inner size along y, > 0
-  double surface_z_m = 0.75;      ///< mean height of the gravel top in W, > 0
-  double cell_m = 0.005;          ///< heightfield cell; 5 mm (smaller cells overflow MuJoCo's
-                                  ///< 50 contacts per pair, larger ones lose the pebbles)
-  double pebble_min_m = 0.005;    ///< pebble diameters drawn in [pebble_min_m, pebble_max_m]
+  double length_m = 0.6;        ///< inner size along x, > 0
+  double width_m = 0.8;         ///< inner size along y, > 0
+  double surface_z_m = 0.75;    ///< mean height of the gravel top in W, > 0
+  double cell_m = 0.005;        ///< heightfield cell; 5 mm (smaller cells overflow MuJoCo's
+                                ///< 50 contacts per pair, larger ones lose the pebbles)
+  double pebble_min_m = 0.005;  ///< pebble diameters drawn in [pebble_min_m, pebble_max_m]
   double pebble_max_m = 0.015;
-  double pebble_flatness = 0.6;   ///< pebble cap height / pebble radius, in (0, 1.5]
-  double pebble_jitter_m = 0.006; ///< random height offset of each pebble, >= 0
-  double pebble_coverage = 3.0;   ///< pebble footprint area / bed area (layers), > 0
-  double wall_height_m = 0.06;    ///< wall top above surface_z_m, > 0
-  double wall_thickness_m = 0.02; ///< > 0
-  double friction = 0.8;          ///< sliding friction of bed and walls, > 0
+  double pebble_flatness = 0.6;    ///< pebble cap height / pebble radius, in (0, 1.5]
+  double pebble_jitter_m = 0.006;  ///< random height offset of each pebble, >= 0
+  double pebble_coverage = 3.0;    ///< pebble footprint area / bed area (layers), > 0
+  double wall_height_m = 0.06;     ///< wall top above surface_z_m, > 0
+  double wall_thickness_m = 0.02;  ///< > 0
+  double friction = 0.8;           ///< sliding friction of bed and walls, > 0
   void Validate() const;
 };
 
 /// The sample container: an open static bin. Stones inside it count as collected.
 struct ContainerParams {
-  double center_x_m = 0.25;   ///< floor centre in W
+  double center_x_m = 0.25;  ///< floor centre in W
   double center_y_m = -0.6;
   double floor_z_m = 0.75;
-  double inner_x_m = 0.2;     ///< inner size, > 0
+  double inner_x_m = 0.2;  ///< inner size, > 0
   double inner_y_m = 0.2;
   double inner_z_m = 0.12;
   void Validate() const;
@@ -60,9 +60,9 @@ struct ContainerParams {
 
 /// Solver settings (MJCF <option>); defaults are the measured ones of the 2.2.2 notes.
 struct PhysicsParams {
-  double timestep_s = 0.002;  ///< > 0
-  double impratio = 10.0;     ///< elliptic-cone impedance ratio, >= 1
-  int iterations = 50;        ///< Newton iterations, >= 1
+  double timestep_s = 0.002;    ///< > 0
+  double impratio = 10.0;       ///< elliptic-cone impedance ratio, >= 1
+  int iterations = 50;          ///< Newton iterations, >= 1
   double stone_friction = 0.8;  ///< sliding friction of stones; torsion 0.01, rolling 0.001
   /// Contact time constant of stone contacts (solref[0], s); >= 2 * timestep_s.
   double stone_solref_s = 0.01;
@@ -102,7 +102,7 @@ Heightfield MakeGravelBed(const BedParams& bed, std::uint64_t seed);
 /// What a stone (or any free body) is.
 struct BodySpec {
   std::string name;
-  Vertices vertices;                  ///< hull points in the body frame, metres
+  Vertices vertices;  ///< hull points in the body frame, metres
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< initial pose
   double density_kg_m3 = 2600.0;
 };
@@ -111,7 +111,7 @@ struct BodySpec {
 /// mocap body: held for hold_s, lifted by lift_height_m over lift_s, then parked out of sight.
 struct PourBoxSpec {
   Eigen::Vector2d center_xy = {0.75, 0.0};
-  double inner_m = 0.16;   ///< inner side
+  double inner_m = 0.16;  ///< inner side
   double height_m = 0.3;
   double bottom_z_m = 0.75;
   double hold_s = 0.6;
