@@ -40,39 +40,40 @@ void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>*
   // Akl-Toussaint: points strictly inside the octagon of the extremes along x, y, x+y and x-y
   // cannot be hull vertices; drop them before sorting.
   if (n > 64) {
-    std::array<std::size_t, 8> ext{};
-    const auto key = [](const Eigen::Vector2f& p, int k) {
-      switch (k) {
-        case 0:
-          return p.x();
-        case 1:
-          return p.x() + p.y();
-        case 2:
-          return p.y();
-        case 3:
-          return p.y() - p.x();
-        case 4:
-          return -p.x();
-        case 5:
-          return -p.x() - p.y();
-        case 6:
-          return -p.y();
-        default:
-          return p.x() - p.y();
-      }
+    std::size_t e[8] = {};  // extremes of x, x+y, y, y-x, -x, -x-y, -y, x-y: counter-clockwise
+    float best[8];
+    const auto keys = [](const Eigen::Vector2f& p, float* k) {
+      k[0] = p.x();
+      k[1] = p.x() + p.y();
+      k[2] = p.y();
+      k[3] = p.y() - p.x();
+      k[4] = -k[0];
+      k[5] = -k[1];
+      k[6] = -k[2];
+      k[7] = -k[3];
     };
+    keys(points[0], best);
     for (std::size_t i = 1; i < n; ++i) {
-      for (int k = 0; k < 8; ++k) {
-        if (key(points[i], k) > key(points[ext[k]], k)) ext[k] = i;
+      float k[8];
+      keys(points[i], k);
+      for (int d = 0; d < 8; ++d) {
+        if (k[d] > best[d]) best[d] = k[d], e[d] = i;
       }
     }
-    std::array<Eigen::Vector2f, 8> oct;
-    for (int k = 0; k < 8; ++k) oct[k] = points[ext[k]];
+    Eigen::Vector2f oct[8];
+    for (int d = 0; d < 8; ++d) oct[d] = points[e[d]];
+    // Inside the octagon <=> inside its inscribed axis-aligned box, or all 8 edge tests pass.
+    const float box_x0 = std::max({oct[3].x(), oct[4].x(), oct[5].x()});
+    const float box_x1 = std::min({oct[7].x(), oct[0].x(), oct[1].x()});
+    const float box_y0 = std::max({oct[5].y(), oct[6].y(), oct[7].y()});
+    const float box_y1 = std::min({oct[1].y(), oct[2].y(), oct[3].y()});
     std::size_t kept = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2f& p = points[i];
+      if (p.x() > box_x0 && p.x() < box_x1 && p.y() > box_y0 && p.y() < box_y1) continue;
       bool inside = true;
-      for (int k = 0; k < 8 && inside; ++k) inside = Cross(oct[k], oct[(k + 1) % 8], points[i]) > 0;
-      if (!inside) points[kept++] = points[i];
+      for (int d = 0; d < 8 && inside; ++d) inside = Cross(oct[d], oct[(d + 1) % 8], p) > 0;
+      if (!inside) points[kept++] = p;
     }
     n = kept;
   }
