@@ -70,8 +70,8 @@ Frame LoadFrame(const fs::path& input, const std::string& intrinsics_path) {
   std::optional<CameraInfo> camera;
   if (!camera_path.empty()) camera = ReadCameraInfo(camera_path);
   if (camera) f.X_WC = camera->X_WC;
-  if (HasExtension(depth_path, {".pcd"})) {
-    f.cloud_C = ReadPcd(depth_path);
+  if (HasExtension(depth_path, {".pcd", ".ply"})) {
+    f.cloud_C = ReadPointCloud(depth_path);
     if (camera && camera->intrinsics.width > 0) f.intrinsics = camera->intrinsics;
     if (!f.intrinsics) f.intrinsics = FitIntrinsics(f.cloud_C);
     return f;
@@ -295,12 +295,13 @@ void AddDetectCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "detect",
       "Segment depth frames (S1) and generate grasp hypotheses (S2).\n"
-      "INPUT is a PCD cloud, a 16-bit depth PNG/TIFF in millimetres (with --intrinsics), or a\n"
+      "INPUT is a PCD or PLY cloud, a 16-bit depth PNG/TIFF in millimetres (with --intrinsics), or "
+      "a\n"
       "`pushgrasp sim render` folder. Several INPUTs form a stream: the temporal filter runs over\n"
       "them and the report adds `filtered_hypotheses`.\n"
       "Exit codes: 0 done (even if nothing was found), 1 unexpected failure, 2 bad command line\n"
       "or config, 3 unreadable or malformed input, 4 input without any valid depth.");
-  cmd->add_option("INPUT", opt->inputs, "depth frame(s): .pcd, .png, .tif/.tiff or a folder")
+  cmd->add_option("INPUT", opt->inputs, "depth frame(s): .pcd, .ply, .png, .tif/.tiff or a folder")
       ->required();
   cmd->add_option("--intrinsics", opt->intrinsics,
                   "camera file: YAML (fx, fy, cx, cy, width, height, depth_scale, X_WC) or PCL "

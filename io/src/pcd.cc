@@ -4,7 +4,9 @@
 #include <pcl/console/print.h>
 #include <pcl/exceptions.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
 
+#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -211,6 +213,82 @@ void Preflight(const fs::path& path) {
   }
 }
 
+PointCloud FromCloud2(const fs::path& path, const pcl::PCLPointCloud2& cloud) {
+  const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
+  for (const auto& f : cloud.fields) {
+    if (f.name.size() == 1 && f.name[0] >= 'x' && f.name[0] <= 'z') xyz[f.name[0] - 'x'] = &f;
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (xyz[i] == nullptr) Fail(path, std::string("no '") + char('x' + i) + "' field");
+    const std::size_t size = ScalarSize(xyz[i]->datatype);
+    if (size == 0 || xyz[i]->offset + size > cloud.point_step) {
+      Fail(path, std::string("field '") + char('x' + i) + "' has an unsupported type");
+    }
+  }
+  const std::uint64_t n = std::uint64_t{cloud.width} * cloud.height;
+  if (cloud.data.size() < n * cloud.point_step)
+    Fail(path, "corrupt cloud: data shorter than header");
+
+  PointCloud out;
+  out.width = static_cast<int>(cloud.width);
+  out.height = static_cast<int>(cloud.height);
+  out.points.resize(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = cloud.data.data() + i * cloud.point_step;
+    for (int k = 0; k < 3; ++k) out.points[i][k] = LoadScalar(p + xyz[k]->offset, xyz[k]->datatype);
+  }
+  return out;
+}
+
+// Checks a PLY header, and for binary files that the vertex block is complete, before PCL (whose
+// reader does not notice truncated files) sees it.
+void PreflightPly(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot open");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) Fail(path, "not a PLY file");
+  std::string format;
+  std::uint64_t vertices = 0, stride = 0;
+  bool in_vertex = false, first_element = true, vertex_first = false, list_in_vertex = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (word == "format") {
+      words >> format;
+    } else if (word == "element") {
+      std::string name;
+      words >> name;
+      in_vertex = name == "vertex";
+      if (in_vertex) {
+        if (!(words >> vertices)) Fail(path, "bad vertex count");
+        vertex_first = first_element;
+      }
+      first_element = false;
+    } else if (word == "property" && in_vertex) {
+      std::string type;
+      words >> type;
+      static const std::pair<const char*, int> kSizes[] = {
+          {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+          {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+          {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+      int size = 0;
+      for (const auto& [t, n] : kSizes) size = type == t ? n : size;
+      if (type == "list") list_in_vertex = true;
+      stride += static_cast<std::uint64_t>(size);
+    } else if (word == "end_header") {
+      if (format.empty()) Fail(path, "PLY header without a format line");
+      if (vertices == 0) Fail(path, "PLY file without vertices");
+      if (format != "ascii" && vertex_first && !list_in_vertex) {
+        const auto body = static_cast<std::uint64_t>(in.tellg());
+        if (fs::file_size(path) < body + vertices * stride) Fail(path, "truncated PLY data");
+      }
+      return;
+    }
+  }
+  Fail(path, "PLY header without end_header");
+}
 }  // namespace
 
 PointCloud ReadPcd(const fs::path& path) {
@@ -228,29 +306,30 @@ PointCloud ReadPcd(const fs::path& path) {
     Fail(path, std::string("corrupt PCD: ") + e.what());
   }
 
-  const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
-  for (const auto& f : cloud.fields) {
-    if (f.name.size() == 1 && f.name[0] >= 'x' && f.name[0] <= 'z') xyz[f.name[0] - 'x'] = &f;
-  }
-  for (int i = 0; i < 3; ++i) {
-    if (xyz[i] == nullptr) Fail(path, std::string("no '") + char('x' + i) + "' field");
-    const std::size_t size = ScalarSize(xyz[i]->datatype);
-    if (size == 0 || xyz[i]->offset + size > cloud.point_step) {
-      Fail(path, std::string("field '") + char('x' + i) + "' has an unsupported type");
-    }
-  }
-  const std::uint64_t n = std::uint64_t{cloud.width} * cloud.height;
-  if (cloud.data.size() < n * cloud.point_step) Fail(path, "corrupt PCD: data shorter than header");
+  return FromCloud2(path, cloud);
+}
 
-  PointCloud out;
-  out.width = static_cast<int>(cloud.width);
-  out.height = static_cast<int>(cloud.height);
-  out.points.resize(n);
-  for (std::uint64_t i = 0; i < n; ++i) {
-    const std::uint8_t* p = cloud.data.data() + i * cloud.point_step;
-    for (int k = 0; k < 3; ++k) out.points[i][k] = LoadScalar(p + xyz[k]->offset, xyz[k]->datatype);
+PointCloud ReadPly(const fs::path& path) {
+  SilencePcl();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) Fail(path, "no such file");
+  PreflightPly(path);
+  pcl::PLYReader reader;
+  pcl::PCLPointCloud2 cloud;
+  try {
+    if (reader.read(path.string(), cloud) < 0) Fail(path, "corrupt PLY data");
+  } catch (const pcl::PCLException& e) {
+    Fail(path, std::string("corrupt PLY: ") + e.what());
   }
-  return out;
+  return FromCloud2(path, cloud);
+}
+
+PointCloud ReadPointCloud(const fs::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".pcd") return ReadPcd(path);
+  if (ext == ".ply") return ReadPly(path);
+  Fail(path, "unknown point cloud type '" + ext + "' (expected .pcd or .ply)");
 }
 
 void WritePcd(const fs::path& path, const PointCloud& cloud) {

@@ -137,6 +137,30 @@ TEST(DetectTest, EveryRealCloudLoadsAndUnorganizedOnesUseThePclBackend) {
   }
 }
 
+TEST(DetectTest, EveryRealFileGivesAResultOrAClearErrorNeverACrash) {
+  int clouds = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kData)) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path& p = entry.path();
+    const std::string ext = p.extension().string();
+    if (ext == ".txt") continue;  // VPG scene descriptions, not sensor data
+    std::string args = p.string();
+    if (ext == ".tiff") {  // the grabber frames with their camera file
+      std::string xml = p.filename().string();
+      xml = xml.substr(0, xml.find("_depth")) + ".xml";
+      args += " --intrinsics " + (p.parent_path().parent_path() / "intrinsics" / xml).string();
+    }
+    const CliRun r = Detect(args + " --json");
+    const bool cloud = ext == ".pcd" || ext == ".ply" || ext == ".tiff";
+    EXPECT_EQ(r.code, cloud ? 0 : 3) << p;
+    if (cloud && r.code == 0) {
+      EXPECT_TRUE(json::accept(r.out)) << p;
+      ++clouds;
+    }
+  }
+  EXPECT_EQ(clouds, 15);  // 8 PCD, 4 PLY, 3 TIFF
+}
+
 TEST(DetectTest, BothBackendsAgreeOnTheMug) {
   const std::string mug = kData + "/pcl/table_scene_mug_stereo_textured.pcd";
   const auto a = Segments(DetectJson(mug + " --backend organized"), 3000);

@@ -323,3 +323,48 @@ TEST_F(PcdTest, FailedWriteKeepsThePreviousFile) {
 
 }  // namespace
 }  // namespace pushgrasp
+
+namespace pushgrasp {
+namespace {
+
+class PlyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("pushgrasp_ply_test_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(PlyTest, RealMeshesAndCloudsLoadTheirVertices) {
+  const PointCloud stone = ReadPly(kData / "augmented_stacking/stone_0.ply");  // ascii mesh
+  EXPECT_EQ(stone.size(), 162u);
+  EXPECT_EQ(stone.height, 1);
+  Eigen::Vector3f lo = stone.points[0], hi = stone.points[0];
+  for (const auto& p : stone.points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  EXPECT_NEAR(hi.x() - lo.x(), 0.149, 0.002);  // SOURCES.md: 0.149 x 0.214 x 0.147 m
+  EXPECT_NEAR(hi.y() - lo.y(), 0.214, 0.002);
+  EXPECT_NEAR(hi.z() - lo.z(), 0.147, 0.002);
+  const PointCloud grid = ReadPointCloud(kData / "augmented_stacking/tempcloud.ply");  // binary
+  EXPECT_EQ(grid.size(), 120000u);
+  EXPECT_EQ(CountValid(grid), 120000);
+}
+
+TEST_F(PlyTest, TruncatedAndForeignFilesAreIoErrors) {
+  const std::string bytes = ReadBytes(kData / "augmented_stacking/tempcloud.ply");
+  WriteBytes(dir_ / "cut.ply", bytes.substr(0, bytes.size() / 2));
+  EXPECT_THROW(ReadPly(dir_ / "cut.ply"), IoError);
+  WriteBytes(dir_ / "header.ply", bytes.substr(0, 60));
+  EXPECT_THROW(ReadPly(dir_ / "header.ply"), IoError);
+  WriteBytes(dir_ / "garbage.ply", "hello\n");
+  EXPECT_THROW(ReadPly(dir_ / "garbage.ply"), IoError);
+  EXPECT_THROW(ReadPly(dir_ / "missing.ply"), IoError);
+  EXPECT_THROW(ReadPointCloud(kData / "vpg/blocks/0.obj"), IoError);
+}
+
+}  // namespace
+}  // namespace pushgrasp

@@ -1,5 +1,5 @@
 #pragma once
-// PCD point clouds through PCL: organized and unorganized, NaN holes, ascii / binary /
+// Point clouds through PCL, PCD and PLY. PCD: organized and unorganized, NaN holes, ascii / binary /
 // binary_compressed, old headers (VERSION .7, integer rgb, no VIEWPOINT). Only x y z are read;
 // the VIEWPOINT is not applied (points stay in the frame they were stored in).
 
@@ -14,6 +14,13 @@ namespace pushgrasp {
 /// file. The first call sets PCL's console verbosity to L_ALWAYS, process-wide, so PCL prints no
 /// warnings or errors; problems are reported only through the IoError.
 PointCloud ReadPcd(const std::filesystem::path& path);
+
+/// Reads the vertices of a PLY file (a point cloud or a mesh; ascii or binary) as an unorganized
+/// cloud. Throws IoError naming the file if it is missing, truncated or corrupt.
+PointCloud ReadPly(const std::filesystem::path& path);
+
+/// ReadPcd or ReadPly by the file's extension; IoError for any other extension.
+PointCloud ReadPointCloud(const std::filesystem::path& path);
 
 /// Writes a cloud as binary PCD (organized if cloud.organized()), atomically: a failure leaves no
 /// partial file behind. Throws IoError.
