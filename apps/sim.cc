@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "pushgrasp/io/atomic_file.h"
@@ -29,6 +30,8 @@ struct RenderOptions {
   std::string camera = "S_M";
   std::int64_t seed = -1;
   std::string out;
+  std::vector<double> eye;     // camera position in W; empty: the head camera
+  std::vector<double> target;  // point the camera looks at; empty: the bed centre
   bool quiet = false;
 };
 
@@ -96,7 +99,21 @@ int RunRender(const RenderOptions& o) {
   sim::Simulation simulation(sim::BuildScenarioWorld(p, {}, &report));
   for (const auto& d : report.dropped) std::fprintf(stderr, "dropped VPG object: %s\n", d.c_str());
   const sim::SettleReport settle = simulation.Settle(p);
-  sim::SimCamera camera(simulation, model, sim::HeadCameraPose());
+  Eigen::Isometry3d X_WC = sim::HeadCameraPose();
+  if (!o.eye.empty() || !o.target.empty()) {
+    const sim::BedParams& bed = simulation.spec().params.bed;
+    const Eigen::Vector3d eye =
+        o.eye.empty() ? X_WC.translation() : Eigen::Vector3d(o.eye[0], o.eye[1], o.eye[2]);
+    const Eigen::Vector3d target =
+        o.target.empty() ? Eigen::Vector3d(bed.center_x_m, bed.center_y_m, bed.surface_z_m)
+                         : Eigen::Vector3d(o.target[0], o.target[1], o.target[2]);
+    try {
+      X_WC = sim::LookAt(eye, target);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(std::string("--eye/--target: ") + e.what());
+    }
+  }
+  sim::SimCamera camera(simulation, model, X_WC);
   const sim::SimFrame frame = camera.Capture(simulation, sim::DeriveSeed(p.seed, 0xca3e7a));
 
   const fs::path out(o.out);
@@ -170,6 +187,16 @@ void AddSimCommand(CLI::App& app) {
       ->capture_default_str();
   render->add_option("--seed", opt->seed, "seed (default: the scenario's)");
   render->add_option("--out", opt->out, "output folder (written atomically)")->required();
+  render
+      ->add_option("--eye", opt->eye,
+                   "camera position x,y,z in the world frame [m] (default 0.1,0,1.6)")
+      ->expected(3)
+      ->delimiter(',');
+  render
+      ->add_option("--target", opt->target,
+                   "point the camera looks at, x,y,z [m] (default: bed centre)")
+      ->expected(3)
+      ->delimiter(',');
   render->add_flag("--quiet", opt->quiet, "no summary on stdout");
   render->callback([opt] { RunCommand("sim render", [&] { return RunRender(*opt); }); });
 }

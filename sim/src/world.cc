@@ -98,8 +98,8 @@ Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
   const Eigen::Vector3d z = target - eye;
   if (z.norm() < 1e-9) throw std::invalid_argument("LookAt: eye == target");
   const Eigen::Vector3d zc = z.normalized();
-  const Eigen::Vector3d xr = zc.cross(Eigen::Vector3d::UnitZ());
-  if (xr.norm() < 1e-6) throw std::invalid_argument("LookAt: vertical view has no horizontal x");
+  Eigen::Vector3d xr = zc.cross(Eigen::Vector3d::UnitZ());
+  if (xr.norm() < 1e-6) xr = zc.cross(Eigen::Vector3d::UnitX());  // vertical view
   const Eigen::Vector3d xc = xr.normalized();
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear().col(0) = xc;

@@ -4,3 +4,8 @@ foreach(name random mesh world scenario vpg simulation renderer camera_model sim
     pushgrasp_add_test(sim_${name}_test SOURCES ${name}_test.cc DEPS pushgrasp::sim)
   endif()
 endforeach()
+
+# `pushgrasp sim render` end to end (apps/sim.cc), kept here beside the other sim tests.
+pushgrasp_add_test(sim_cli_test SOURCES sim_cli_test.cc DEPS pushgrasp::sim pushgrasp::io)
+target_compile_definitions(sim_cli_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
+add_dependencies(sim_cli_test pushgrasp)

@@ -69,7 +69,11 @@ TEST(WorldTest, HeadCameraLooksAtTheBedCentre) {
   EXPECT_NEAR(X.linear().col(0).dot(Eigen::Vector3d(0, -1, 0)), 1.0, 1e-12);  // image x: right
   EXPECT_LT(X.linear().col(1).z(), 0.0);                                      // image y: down
   EXPECT_NEAR(X.linear().determinant(), 1.0, 1e-12);
-  EXPECT_THROW(LookAt({0, 0, 1}, {0, 0, 0}), std::invalid_argument);
+  const Eigen::Isometry3d down = LookAt({0.7, 0, 1.5}, {0.7, 0, 0.75});
+  EXPECT_TRUE(down.linear().col(2).isApprox(Eigen::Vector3d(0, 0, -1)));
+  EXPECT_TRUE(down.linear().col(0).isApprox(Eigen::Vector3d(0, -1, 0)));
+  EXPECT_NEAR(down.linear().determinant(), 1.0, 1e-12);
+  EXPECT_THROW(LookAt({0, 0, 1}, {0, 0, 1}), std::invalid_argument);
 }
 
 TEST(WorldTest, ParamsValidateNamingTheField) {

@@ -79,8 +79,9 @@ struct WorldParams {
 /// The default head-camera pose: at (0.1, 0, 1.6) m looking at the bed centre, image x to the
 /// robot's right. Optical frame convention of core/types.h (z forward, y down).
 Eigen::Isometry3d HeadCameraPose(const WorldParams& world = {});
-/// Camera pose at `eye` looking at `target`, image x horizontal (camera roll 0). Throws
-/// std::invalid_argument when the view is vertical (no horizontal reference), eye == target.
+/// Camera pose at `eye` looking at `target`, image x horizontal (camera roll 0); for a vertical view
+/// image x is z_C x x_W (looking down: the robot's right, -y). Throws std::invalid_argument when
+/// eye == target.
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
 
 /// A heightfield: heights in metres above the bed's lowest point z0_m, row-major, row r at
