@@ -203,7 +203,7 @@ std::string WorldToMjcf(const WorldSpec& spec) {
     << "\" size=\"" << Vec({0.5 * bed.length_m, 0.5 * bed.width_m, elev, kBedBase}) << "\"/>\n";
   for (const auto& s : spec.stones) x << MeshAsset(s.name, s.vertices);
   if (spec.boulder) x << MeshAsset("boulder", spec.boulder->vertices);
-  x << "  </asset>\n  <worldbody>\n"
+  x << spec.extra_assets << "  </asset>\n  <worldbody>\n"
     << "    <light pos=\"0.5 0 3\" dir=\"0 0 -1\" directional=\"true\"/>\n";
 
   const double z0 = spec.bed.z0_m, table_top = z0 - kBedBase;
@@ -262,7 +262,7 @@ std::string WorldToMjcf(const WorldSpec& spec) {
     x << Box("pour_box_top", {0, 0, 2 * h + pt}, {a + 2 * pt, a + 2 * pt, pt}, cls);
     x << "    </body>\n";
   }
-  x << "  </worldbody>\n</mujoco>\n";
+  x << spec.extra_worldbody << "  </worldbody>\n" << spec.extra_sections << "</mujoco>\n";
   return x.str();
 }
 

@@ -76,6 +76,18 @@ TEST(WorldTest, HeadCameraLooksAtTheBedCentre) {
   EXPECT_THROW(LookAt({0, 0, 1}, {0, 0, 1}), std::invalid_argument);
 }
 
+TEST(WorldTest, ExtraMjcfIsSplicedIn) {
+  WorldSpec spec;
+  spec.bed = MakeGravelBed(spec.params.bed, 1);
+  spec.extra_assets = R"(<mesh name="tool" vertex="0 0 0  0.01 0 0  0 0.01 0  0 0 0.01"/>)";
+  spec.extra_worldbody = R"(<body name="robot_rod" pos="0.5 0 1.2"><joint name="rod_z"
+    type="slide" axis="0 0 1"/><geom type="mesh" mesh="tool" mass="0.1"/></body>)";
+  spec.extra_sections = R"(<actuator><position name="rod" joint="rod_z" kp="100"/></actuator>)";
+  ModelPtr m = LoadWorld(spec);
+  EXPECT_GE(mj_name2id(m.get(), mjOBJ_BODY, "robot_rod"), 0);
+  EXPECT_EQ(m->nu, 1);
+}
+
 TEST(WorldTest, ParamsValidateNamingTheField) {
   WorldParams w;
   w.bed.cell_m = 0;

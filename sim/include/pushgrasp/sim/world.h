@@ -126,6 +126,12 @@ struct WorldSpec {
   std::vector<BodySpec> stones;
   std::optional<BodySpec> boulder;  ///< static (immovable); density unused
   std::optional<PourBoxSpec> pour_box;
+  /// MJCF fragments spliced in verbatim (the robot issue adds its model here): inside <asset>,
+  /// inside <worldbody>, and top-level sections after </worldbody> (<actuator>, <sensor>,
+  /// <tendon>, <equality>, <contact>). Their geoms are labelled kLabelOther.
+  std::string extra_assets;
+  std::string extra_worldbody;
+  std::string extra_sections;
 };
 
 /// MJCF text of the world (heightfield values are filled after loading, see LoadWorld).
