@@ -199,29 +199,33 @@ void ScenarioParams::Validate(const WorldParams& world) const {
   Require(max_settle_time_s >= settle_time_s, "max_settle_time_s", "must be >= settle_time_s");
   Require(rest_speed_mps > 0, "rest_speed_mps", "must be > 0");
 
-  Require(pile.box_inner_m > s.max_size_m, "pile.box_inner_m",
-          "stones.max_size_m (" + std::to_string(s.max_size_m) +
-              " m) is larger than the pour box (" + std::to_string(pile.box_inner_m) + " m)");
-  Require(pile.box_inner_m + 0.02 < bed_min, "pile.box_inner_m", "the pour box must fit the bed");
-  Require(pile.box_height_m > s.max_size_m, "pile.box_height_m", "must be > stones.max_size_m");
-  Require(IsPair(pile.offset_m), "pile.offset_m", "must be two finite numbers [x, y]");
-  Require(pile.hold_s >= 0, "pile.hold_s", "must be >= 0");
-  Require(pile.lift_s > 0, "pile.lift_s", "must be > 0");
-  Require(pile.lift_height_m > 0, "pile.lift_height_m", "must be > 0");
-
+  // Sizes are checked against the parts of the scenario that its type uses.
+  if (type == ScenarioType::kPile) {
+    Require(pile.box_inner_m > s.max_size_m, "pile.box_inner_m",
+            "stones.max_size_m (" + std::to_string(s.max_size_m) +
+                " m) is larger than the pour box (" + std::to_string(pile.box_inner_m) + " m)");
+    Require(pile.box_inner_m + 0.02 < bed_min, "pile.box_inner_m", "the pour box must fit the bed");
+    Require(pile.box_height_m > s.max_size_m, "pile.box_height_m", "must be > stones.max_size_m");
+    Require(IsPair(pile.offset_m), "pile.offset_m", "must be two finite numbers [x, y]");
+    Require(pile.hold_s >= 0, "pile.hold_s", "must be >= 0");
+    Require(pile.lift_s > 0, "pile.lift_s", "must be > 0");
+    Require(pile.lift_height_m > 0, "pile.lift_height_m", "must be > 0");
+  }
   Require(scatter.min_gap_m >= 0, "scatter.min_gap_m", "must be >= 0");
   Require(scatter.margin_m >= 0 && 2 * scatter.margin_m + s.max_size_m < bed_min,
           "scatter.margin_m", "must be >= 0 and leave room for a stone");
 
-  Require(boulder.size_m > s.max_size_m, "boulder.size_m", "must be > stones.max_size_m");
-  Require(boulder.size_m < 0.5 * bed_min, "boulder.size_m", "must be < half the bed");
-  Require(IsPair(boulder.offset_m), "boulder.offset_m", "must be two finite numbers [x, y]");
-  if (type == ScenarioType::kBoulder && boulder.side == BoulderSide::kLine)
-    Require(std::hypot(boulder.offset_m[0], boulder.offset_m[1]) > 1e-3, "boulder.offset_m",
-            "must be off the workspace centre for side: line");
-  Require(boulder.gap_m >= 0, "boulder.gap_m", "must be >= 0");
-  Require(boulder.sink_m >= 0 && boulder.sink_m < 0.5 * boulder.size_m, "boulder.sink_m",
-          "must be in [0, boulder.size_m / 2)");
+  if (type == ScenarioType::kBoulder) {
+    Require(boulder.size_m > s.max_size_m, "boulder.size_m", "must be > stones.max_size_m");
+    Require(boulder.size_m < 0.5 * bed_min, "boulder.size_m", "must be < half the bed");
+    Require(IsPair(boulder.offset_m), "boulder.offset_m", "must be two finite numbers [x, y]");
+    if (boulder.side == BoulderSide::kLine)
+      Require(std::hypot(boulder.offset_m[0], boulder.offset_m[1]) > 1e-3, "boulder.offset_m",
+              "must be off the workspace centre for side: line");
+    Require(boulder.gap_m >= 0, "boulder.gap_m", "must be >= 0");
+    Require(boulder.sink_m >= 0 && boulder.sink_m < 0.5 * boulder.size_m, "boulder.sink_m",
+            "must be in [0, boulder.size_m / 2)");
+  }
   if (type == ScenarioType::kVpg) Require(!vpg.file.empty(), "vpg.file", "is required");
 }
 

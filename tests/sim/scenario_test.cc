@@ -54,6 +54,10 @@ TEST(ScenarioTest, BadFilesGiveClearErrors) {
   EXPECT_NE(big.find("larger than the pour box"), std::string::npos) << big;
   const std::string huge = ErrorOf("stones: {min_size_m: 0.1, max_size_m: 0.5}");
   EXPECT_NE(huge.find("stones.max_size_m"), std::string::npos) << huge;
+  EXPECT_EQ(ErrorOf("type: scatter\nstones: {min_size_m: 0.1, max_size_m: 0.2}"), "");
+  EXPECT_NE(ErrorOf("type: boulder\nstones: {count: 1, min_size_m: 0.1, max_size_m: 0.21}")
+                .find("boulder.size_m"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("type: heap").find("unknown scenario type 'heap'"), std::string::npos);
   EXPECT_NE(ErrorOf("type: boulder\nboulder: {side: left}").find("unknown side 'left'"),
             std::string::npos);
