@@ -22,7 +22,7 @@ TEST(SegmentationParamsTest, ErrorsNameTheField) {
   p.cluster.tolerance_m = -0.01;
   EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("cluster.tolerance_m"), std::string::npos);
   p = {};
-  p.outlier.mean_k = 30;  // more than a 5x5 window holds
+  p.outlier.mean_k = 60;  // more than the 7x7 window holds
   EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("outlier.mean_k"), std::string::npos);
   p = {};
   p.plane.max_iterations = 0;
