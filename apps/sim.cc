@@ -135,6 +135,10 @@ int RunRender(const RenderOptions& o) {
     DepthToCloud(frame.depth, frame.intrinsics, &cloud);
     WritePcd(tmp / "cloud.pcd", cloud);
     WritePngRgb(tmp / "preview.png", DepthPreview(frame.depth));
+    sim::ScenarioParams resolved = p;
+    for (std::string* f : {&resolved.vpg.file, &resolved.vpg.mesh_dir})
+      if (!f->empty()) *f = fs::absolute(*f).lexically_normal().string();
+    WriteTextFile(tmp / "scenario.yaml", sim::ScenarioToYaml(resolved));
     WriteTextFile(tmp / "truth.yaml", TruthYaml(p, simulation.Truth(), report.dropped));
     if (fs::exists(out) && !fs::is_empty(out)) {
       for (const auto& e : fs::directory_iterator(tmp))
@@ -175,8 +179,9 @@ void AddSimCommand(CLI::App& app) {
       "Build and settle a scenario, render one depth frame from the head camera, and write "
       "depth.png (16-bit mm, 0 = invalid), intrinsics.yaml (with X_WC), labels.png (16-bit: 0 "
       "none, "
-      "1 bed, 2 boulder, 3 other, 100+i stone i), cloud.pcd (camera frame), preview.png and "
-      "truth.yaml (ground truth for scoring) into --out. `pushgrasp detect DIR` reads the result.");
+      "1 bed, 2 boulder, 3 other, 100+i stone i), cloud.pcd (camera frame), preview.png, "
+      "scenario.yaml (the resolved scenario) and truth.yaml (ground truth for scoring) into --out. "
+      "`pushgrasp detect DIR` reads the result.");
   std::string presets;
   for (const auto& n : sim::ScenarioPresetNames()) presets += (presets.empty() ? "" : ", ") + n;
   render

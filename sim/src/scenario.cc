@@ -362,6 +362,63 @@ ScenarioParams LoadScenarioFile(const std::filesystem::path& path) {
   return p;
 }
 
+std::string ScenarioToYaml(const ScenarioParams& p) {
+  YAML::Emitter y;
+  y.SetDoublePrecision(17);
+  auto pair = [&](const std::vector<double>& v) {
+    y << YAML::Flow << YAML::BeginSeq;
+    for (double x : v) y << x;
+    y << YAML::EndSeq;
+  };
+  y << YAML::BeginMap;
+  y << YAML::Key << "name" << YAML::Value << p.name;
+  y << YAML::Key << "type" << YAML::Value << ToString(p.type);
+  y << YAML::Key << "seed" << YAML::Value << p.seed;
+  y << YAML::Key << "settle_time_s" << YAML::Value << p.settle_time_s;
+  y << YAML::Key << "max_settle_time_s" << YAML::Value << p.max_settle_time_s;
+  y << YAML::Key << "rest_speed_mps" << YAML::Value << p.rest_speed_mps;
+  const StoneSetParams& st = p.stones;
+  y << YAML::Key << "stones" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "count" << YAML::Value << st.count;
+  y << YAML::Key << "min_size_m" << YAML::Value << st.min_size_m;
+  y << YAML::Key << "max_size_m" << YAML::Value << st.max_size_m;
+  y << YAML::Key << "density_kg_m3" << YAML::Value << st.density_kg_m3;
+  y << YAML::Key << "num_scanned" << YAML::Value << st.num_scanned;
+  y << YAML::Key << "shape" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "num_points" << YAML::Value << st.shape.num_points;
+  y << YAML::Key << "min_ratio" << YAML::Value << st.shape.min_ratio;
+  y << YAML::Key << "flatness" << YAML::Value << st.shape.flatness;
+  y << YAML::Key << "jitter" << YAML::Value << st.shape.jitter;
+  y << YAML::EndMap << YAML::EndMap;
+  y << YAML::Key << "pile" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "box_inner_m" << YAML::Value << p.pile.box_inner_m;
+  y << YAML::Key << "box_height_m" << YAML::Value << p.pile.box_height_m;
+  y << YAML::Key << "offset_m" << YAML::Value;
+  pair(p.pile.offset_m);
+  y << YAML::Key << "hold_s" << YAML::Value << p.pile.hold_s;
+  y << YAML::Key << "lift_s" << YAML::Value << p.pile.lift_s;
+  y << YAML::Key << "lift_height_m" << YAML::Value << p.pile.lift_height_m;
+  y << YAML::EndMap;
+  y << YAML::Key << "scatter" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "min_gap_m" << YAML::Value << p.scatter.min_gap_m;
+  y << YAML::Key << "margin_m" << YAML::Value << p.scatter.margin_m;
+  y << YAML::EndMap;
+  y << YAML::Key << "boulder" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "side" << YAML::Value << ToString(p.boulder.side);
+  y << YAML::Key << "size_m" << YAML::Value << p.boulder.size_m;
+  y << YAML::Key << "offset_m" << YAML::Value;
+  pair(p.boulder.offset_m);
+  y << YAML::Key << "gap_m" << YAML::Value << p.boulder.gap_m;
+  y << YAML::Key << "sink_m" << YAML::Value << p.boulder.sink_m;
+  y << YAML::EndMap;
+  y << YAML::Key << "vpg" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "file" << YAML::Value << p.vpg.file;
+  y << YAML::Key << "mesh_dir" << YAML::Value << p.vpg.mesh_dir;
+  y << YAML::EndMap;
+  y << YAML::EndMap;
+  return std::string(y.c_str()) + "\n";
+}
+
 ScenarioParams ResolveScenario(const std::string& s) {
   if (s.rfind("vpg:", 0) == 0) {
     ScenarioParams p;

@@ -40,6 +40,19 @@ TEST(ScenarioTest, VpgScenarioFileResolvesItsPathRelativeToItself) {
   EXPECT_EQ(q.vpg.file, "some/case.txt");
 }
 
+TEST(ScenarioTest, YamlRoundTripsEveryValue) {
+  for (const std::string& name : ScenarioPresetNames()) {
+    const ScenarioParams p = ScenarioPreset(name);
+    EXPECT_EQ(ParseScenario(ScenarioToYaml(p), name), p) << ScenarioToYaml(p);
+  }
+  ScenarioParams odd = ScenarioPreset("boulder_line");
+  odd.seed = 18446744073709551615ull;
+  odd.stones.min_size_m = 0.1 / 3;
+  odd.boulder.offset_m = {0.1, -0.05};
+  odd.vpg.mesh_dir = "/some/dir with spaces";
+  EXPECT_EQ(ParseScenario(ScenarioToYaml(odd), "odd"), odd) << ScenarioToYaml(odd);
+}
+
 TEST(ScenarioTest, BadFilesGiveClearErrors) {
   EXPECT_NE(
       ErrorOf("stones: {count: 3, colour: red}").find("test.yaml: stones.colour: unknown key"),

@@ -53,8 +53,8 @@ TEST(SimCliTest, RenderWritesEveryOutputThatDetectReads) {
   const fs::path out = TempDir("scatter");
   const CliRun r = Cli("sim render --scenario scatter --camera S_M --seed 2 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  for (const char* f :
-       {"depth.png", "intrinsics.yaml", "labels.png", "cloud.pcd", "preview.png", "truth.yaml"})
+  for (const char* f : {"depth.png", "intrinsics.yaml", "labels.png", "cloud.pcd", "preview.png",
+                        "truth.yaml", "scenario.yaml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const CameraInfo info = ReadCameraInfo(out / "intrinsics.yaml");
   EXPECT_EQ(info.intrinsics.width, 320);
@@ -82,6 +82,9 @@ TEST(SimCliTest, RenderWritesEveryOutputThatDetectReads) {
   EXPECT_EQ(cloud.width, 320);
   EXPECT_EQ(cloud.height, 240);
   EXPECT_NE(Slurp(out / "truth.yaml").find("in_workspace: true"), std::string::npos);
+  ScenarioParams expected = ScenarioPreset("scatter");
+  expected.seed = 2;
+  EXPECT_EQ(LoadScenarioFile(out / "scenario.yaml"), expected);
   const CliRun d = Cli("detect " + out.string());
   EXPECT_EQ(d.exit_code, 0) << d.out;
 }

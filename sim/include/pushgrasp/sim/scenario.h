@@ -113,6 +113,9 @@ std::vector<std::string> ScenarioPresetNames();
 ScenarioParams ParseScenario(const std::string& yaml_text, const std::string& source_name,
                              const std::filesystem::path& base_dir = {});
 ScenarioParams LoadScenarioFile(const std::filesystem::path& path);
+/// Every value of the scenario as YAML that ParseScenario reads back to the same params (vpg paths
+/// as given; make them absolute first if the text is stored elsewhere).
+std::string ScenarioToYaml(const ScenarioParams& params);
 /// NAME (a preset), FILE (.yaml/.yml) or vpg:FILE (a VPG test case with default settings).
 ScenarioParams ResolveScenario(const std::string& name_or_file);
 
