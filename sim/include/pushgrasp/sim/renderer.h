@@ -19,6 +19,8 @@ namespace pushgrasp::sim {
 inline constexpr double kRenderNear = 0.05;
 inline constexpr double kRenderFar = 10.0;
 
+/// Owns one OSMesa context; each Render makes it current on the calling thread, so use a renderer
+/// from one thread at a time (one renderer per thread for parallel rendering).
 class DepthRenderer {
  public:
   /// Creates an OSMesa context and MuJoCo's render context for `m` (uploads its meshes and
