@@ -32,7 +32,9 @@ struct StoneTruth {
   double size_m = 0.0;  ///< longest bounding-box extent of its vertices
   /// Height of the lowest vertex above the gravel directly below it (negative: sunk in).
   double clearance_above_bed_m = 0.0;
-  bool in_workspace = false;  ///< centre over the bed's inner area and not in the container
+  /// Centre over the bed's inner area, at most 0.3 m above the gravel, not in the container (a
+  /// stone carried by the hand is in neither).
+  bool in_workspace = false;
   bool in_container = false;  ///< centre inside the container's inner volume
 };
 
