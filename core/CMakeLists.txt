@@ -3,7 +3,11 @@ pushgrasp_add_library(core
     src/types.cc
     src/perception/segmentation.cc
     src/perception/organized_segmenter.cc
+    src/perception/pixel_outliers.cc
     src/grasp/box_fit.cc
     src/grasp/hypotheses.cc
     src/filter/temporal_filter.cc
   PUBLIC_DEPS Eigen3::Eigen)
+# The per-pixel kernels are written to vectorize; ask for it on that file only.
+set_source_files_properties(src/perception/pixel_outliers.cc PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-fno-math-errno>")

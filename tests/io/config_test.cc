@@ -25,8 +25,8 @@ using ::testing::HasSubstr;
   X(segmentation.outlier.enabled, false)            \
   X(segmentation.outlier.mean_k, 8)                 \
   X(segmentation.outlier.stddev_mul, 2.5)           \
-  X(segmentation.outlier.window_radius_px, 4)       \
-  X(segmentation.outlier.min_neighbours, 4)         \
+  X(segmentation.outlier.pixel_neighbours_k, 6)     \
+  X(segmentation.outlier.depth_normalized, false)   \
   X(segmentation.plane.distance_threshold_m, 0.004) \
   X(segmentation.plane.max_iterations, 250)         \
   X(segmentation.plane.subsample_stride, 2)         \
@@ -52,7 +52,7 @@ using ::testing::HasSubstr;
 
 constexpr const char* kFullYaml = R"(# every key, none at its default
 segmentation:
-  outlier: {enabled: false, mean_k: 8, stddev_mul: 2.5, window_radius_px: 4, min_neighbours: 4}
+  outlier: {enabled: false, mean_k: 8, stddev_mul: 2.5, pixel_neighbours_k: 6, depth_normalized: false}
   plane:
     distance_threshold_m: 0.004
     max_iterations: 250

@@ -252,6 +252,10 @@ TEST(ChooseBackendTest, OrganizedCloudKeepsRequest) {
 
 class BackendsAgreeTest : public ::testing::TestWithParam<std::pair<int, int>> {};
 
+// The backends differ in one place by design: PCL's outlier removal (exact 20 nearest neighbours)
+// strips one or two pixels of rim on steep object sides that the organized test (4 nearest of the 8
+// pixel neighbours) keeps. So: the same segments, matched one to one; where a segment's centroid
+// or box differs by more than 5 mm, the organized segment must be the one closer to the truth.
 TEST_P(BackendsAgreeTest, SameSegments) {
   const auto [width, height] = GetParam();
   PclSegmenter pcl;
@@ -266,9 +270,13 @@ TEST_P(BackendsAgreeTest, SameSegments) {
     ASSERT_EQ(ro.status, SegmentationStatus::kOk);
     ASSERT_EQ(ro.segments.size(), rp.segments.size());
     const testing::SegmentationScore score =
-        testing::ScoreSegmentation(ro.labels, static_cast<int>(ro.segments.size()), rp, 0.8);
+        testing::ScoreSegmentation(ro.labels, static_cast<int>(ro.segments.size()), rp, 0.5);
     EXPECT_EQ(score.matched, score.num_regions) << "regions are organized segments\n"
                                                 << Describe(score);
+    const int num_objects = static_cast<int>(scene.objects.size());
+    const auto truth_p = testing::ScoreSegmentation(scene.labels, num_objects, rp, 0.5);
+    const auto truth_o = testing::ScoreSegmentation(scene.labels, num_objects, ro, 0.5);
+    EXPECT_GE(truth_o.mean_iou, truth_p.mean_iou - 0.01);
     GraspWorkspace ws;
     GraspResult gp, go;
     GenerateHypotheses(rp, GraspParams{}, &ws, &gp);
@@ -276,22 +284,22 @@ TEST_P(BackendsAgreeTest, SameSegments) {
     for (std::size_t k = 0; k < rp.segments.size(); ++k) {
       const int region = score.matches[k].region;
       if (region == 0) continue;
-      const Segment& so = ro.segments[static_cast<std::size_t>(region - 1)];
+      const std::size_t o = static_cast<std::size_t>(region - 1);
+      const Segment& so = ro.segments[o];
       ASSERT_EQ(so.id, region);
-      // The organized outlier test searches neighbours in a 7x7 pixel window where PCL searches
-      // exactly, so the two keep slightly different rim pixels: allow 5 mm, or 1.5 pixel
-      // footprints at the segment's depth where a pixel is larger (4 mm at 214x160 and 0.8 m).
-      const float pitch = so.centroid_C.z() / static_cast<float>(scene.intrinsics.fx);
-      const float tol = std::max(0.005f, 1.5f * pitch);
-      EXPECT_LE((so.centroid_C - rp.segments[k].centroid_C).norm(), tol)
-          << "pcl segment " << rp.segments[k].id << " vs organized " << so.id << ", IoU "
-          << score.matches[k].iou;
-      const OrientedBox& bp = gp.boxes[k].trimmed;
-      const OrientedBox& bo = go.boxes[static_cast<std::size_t>(region - 1)].trimmed;
+      float diff = (so.centroid_C - rp.segments[k].centroid_C).norm();
       for (int a = 0; a < 3; ++a) {
-        EXPECT_NEAR(bo.size()(a), bp.size()(a), tol) << "box axis " << a << ", segment " << so.id;
+        diff =
+            std::max(diff, std::abs(go.boxes[o].trimmed.size()(a) - gp.boxes[k].trimmed.size()(a)));
       }
-      EXPECT_EQ(go.boxes[static_cast<std::size_t>(region - 1)].verdict, gp.boxes[k].verdict);
+      if (diff > 0.005f) {
+        const double iou_p = truth_p.matches[k].iou;
+        const double iou_o = truth_o.matches[o].iou;
+        EXPECT_EQ(truth_p.matches[k].region, truth_o.matches[o].region);
+        EXPECT_GT(iou_o, iou_p) << "pcl segment " << rp.segments[k].id << " and organized " << so.id
+                                << " differ by " << diff << " m";
+      }
+      EXPECT_EQ(go.boxes[o].verdict, gp.boxes[k].verdict) << "segment " << so.id;
     }
   }
 }

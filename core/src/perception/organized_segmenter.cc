@@ -1,18 +1,18 @@
 #include "pushgrasp/core/perception/organized_segmenter.h"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
 #include "../check.h"
+#include "pixel_outliers.h"
 
 namespace pushgrasp {
 
 struct OrganizedSegmenter::Workspace {
-  std::vector<float> mean_dist;       // per pixel; < 0 where invalid or too few neighbours
+  detail::PixelOutlierWorkspace outliers;
   std::vector<std::uint8_t> kept;     // valid and not an outlier
   std::vector<std::int32_t> samples;  // RANSAC subsample (pixel indices)
   std::vector<std::int32_t> parent;   // union-find over pixels; -1 = not an object pixel
@@ -25,8 +25,6 @@ struct OrganizedSegmenter::Workspace {
 };
 
 namespace {
-
-bool Finite(const Eigen::Vector3f& p) { return std::isfinite(p.z()); }
 
 std::int32_t Find(std::vector<std::int32_t>& parent, std::int32_t i) {
   while (parent[i] != i) {
@@ -45,62 +43,6 @@ void Unite(std::vector<std::int32_t>& parent, std::int32_t a, std::int32_t b) {
   } else {
     parent[a] = b;
   }
-}
-
-// PCL StatisticalOutlierRemoval on pixel windows: mean distance to the k nearest window
-// neighbours, then the global mean + stddev_mul * sigma threshold. Returns the outlier count.
-int RemoveOutliers(const PointCloud& cloud, const OutlierParams& params,
-                   std::vector<float>& mean_dist, std::vector<std::uint8_t>& kept) {
-  const int w = cloud.width;
-  const int h = cloud.height;
-  const int r = params.window_radius_px;
-  const std::size_t k = static_cast<std::size_t>(params.mean_k);
-  std::array<float, 225> d{};
-  double sum = 0.0;
-  double sq_sum = 0.0;
-  int n_stats = 0;
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      const Eigen::Vector3f& p = cloud.points[i];
-      mean_dist[i] = -1.0f;
-      if (!kept[i]) continue;
-      std::size_t n = 0;
-      for (int dv = -r; dv <= r; ++dv) {
-        const int vv = v + dv;
-        if (vv < 0 || vv >= h) continue;
-        for (int du = -r; du <= r; ++du) {
-          const int uu = u + du;
-          if (uu < 0 || uu >= w || (du == 0 && dv == 0)) continue;
-          const Eigen::Vector3f& q = cloud.points[static_cast<std::size_t>(vv) * w + uu];
-          if (!Finite(q)) continue;
-          d[n++] = (q - p).squaredNorm();
-        }
-      }
-      if (n < static_cast<std::size_t>(params.min_neighbours)) continue;
-      const std::size_t m = std::min(n, k);
-      if (m < n) std::nth_element(d.begin(), d.begin() + m, d.begin() + n);
-      float acc = 0.0f;
-      for (std::size_t j = 0; j < m; ++j) acc += std::sqrt(d[j]);
-      const float mean = acc / static_cast<float>(m);
-      mean_dist[i] = mean;
-      sum += mean;
-      sq_sum += static_cast<double>(mean) * mean;
-      ++n_stats;
-    }
-  }
-  const double mu = n_stats > 0 ? sum / n_stats : 0.0;
-  const double var = n_stats > 1 ? (sq_sum - sum * sum / n_stats) / (n_stats - 1) : 0.0;
-  const float threshold =
-      static_cast<float>(mu + params.stddev_mul * std::sqrt(std::max(var, 0.0)));
-  int outliers = 0;
-  for (std::size_t i = 0; i < kept.size(); ++i) {
-    if (kept[i] && (mean_dist[i] < 0.0f || mean_dist[i] > threshold)) {
-      kept[i] = 0;
-      ++outliers;
-    }
-  }
-  return outliers;
 }
 
 std::optional<Plane> PlaneFrom3(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
@@ -181,7 +123,6 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
   Workspace& ws = *ws_;
   const std::size_t n = cloud_C.size();
   ws.kept.resize(n);
-  ws.mean_dist.resize(n);
   int valid = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = cloud_C.points[i];
@@ -195,7 +136,9 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
     return;
   }
   if (params_.outlier.enabled) {
-    result->num_outliers = RemoveOutliers(cloud_C, params_.outlier, ws.mean_dist, ws.kept);
+    result->num_outliers = detail::RemovePixelOutliers(
+        cloud_C, params_.outlier.pixel_neighbours_k, params_.outlier.stddev_mul,
+        params_.outlier.depth_normalized, &ws.outliers, &ws.kept);
   }
   const auto t1 = Clock::now();
   result->timing.outlier_ms = detail::MsSince(t0);

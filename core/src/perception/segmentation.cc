@@ -12,12 +12,8 @@ using detail::Finite;
 void OutlierParams::Validate() const {
   Check(mean_k >= 1, "mean_k", "must be >= 1", mean_k);
   Check(Finite(stddev_mul) && stddev_mul > 0, "stddev_mul", "must be finite and > 0", stddev_mul);
-  Check(window_radius_px >= 1 && window_radius_px <= 7, "window_radius_px", "must be in [1, 7]",
-        window_radius_px);
-  const int window = (2 * window_radius_px + 1) * (2 * window_radius_px + 1) - 1;
-  Check(mean_k <= window, "mean_k", "must not exceed the (2r+1)^2 - 1 window neighbours", mean_k);
-  Check(min_neighbours >= 1 && min_neighbours <= window, "min_neighbours",
-        "must be in [1, window neighbours]", min_neighbours);
+  Check(pixel_neighbours_k >= 1 && pixel_neighbours_k <= 8, "pixel_neighbours_k",
+        "must be in [1, 8]", pixel_neighbours_k);
 }
 
 void PlaneParams::Validate() const {

@@ -22,8 +22,8 @@ TEST(SegmentationParamsTest, ErrorsNameTheField) {
   p.cluster.tolerance_m = -0.01;
   EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("cluster.tolerance_m"), std::string::npos);
   p = {};
-  p.outlier.mean_k = 60;  // more than the 7x7 window holds
-  EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("outlier.mean_k"), std::string::npos);
+  p.outlier.pixel_neighbours_k = 9;  // more than the 8 pixel neighbours
+  EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("outlier.pixel_neighbours_k"), std::string::npos);
   p = {};
   p.plane.max_iterations = 0;
   EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("plane.max_iterations"), std::string::npos);

@@ -16,24 +16,25 @@
 
 namespace pushgrasp {
 
-/// Statistical outlier removal, PCL's StatisticalOutlierRemoval semantics: for every valid point
-/// the mean distance to its `mean_k` nearest neighbours; a point is an outlier when that mean
-/// exceeds mu + stddev_mul * sigma of all the means in the frame.
+/// Statistical outlier removal. PCL backend: PCL's StatisticalOutlierRemoval, for every valid point
+/// the mean distance to its `mean_k` nearest neighbours (exact search); a point is an outlier when
+/// that mean exceeds mu + stddev_mul * sigma of all the means in the frame. Organized backend: the
+/// same test with the neighbours taken from the image, the `pixel_neighbours_k` nearest of the 8
+/// pixel neighbours (a point with fewer valid neighbours is an outlier), optionally measured in
+/// units of the pixel's depth.
 struct OutlierParams {
   bool enabled = true;
-  /// Neighbours per point, >= 1. Not given by the paper; 20 is a common PCL setting for depth
-  /// frames.
+  /// PCL backend: neighbours per point, >= 1. Not given by the paper; 20 is a common PCL setting.
   int mean_k = 20;
   /// Threshold in standard deviations of the mean-distance distribution, > 0.
   double stddev_mul = 1.0;
-  /// Organized backend only: neighbours are searched in a (2r+1)x(2r+1) pixel window, r in [1, 7],
-  /// with (2r+1)^2 - 1 >= mean_k. A point with fewer than mean_k valid window neighbours uses the
-  /// ones it has; one with fewer than `min_neighbours` is an outlier. r = 3 (48 candidates for the
-  /// 20 nearest) matches PCL's exact k-nearest search at object rims, where a 5x5 window is forced
-  /// to count ground pixels and strips the rims of small stones at low resolution.
-  int window_radius_px = 3;
-  /// Organized backend only: minimum number of valid window neighbours to keep a point, >= 1.
-  int min_neighbours = 3;
+  /// Organized backend: the k nearest of the 8 pixel neighbours, in [1, 8]. 4 keeps the rims of
+  /// objects (at a straight depth edge 5 of the 8 neighbours lie on the same surface) and the
+  /// corners of 3 cm stones at 214x160, where a larger k or window strips them.
+  int pixel_neighbours_k = 4;
+  /// Organized backend: divide each mean distance by the pixel's depth, so that one global
+  /// threshold treats near and far pixels alike (their spacing grows with depth).
+  bool depth_normalized = true;
 
   void Validate() const;
 };
