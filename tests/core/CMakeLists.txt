@@ -6,3 +6,5 @@ pushgrasp_add_test(box_fit_test SOURCES grasp/box_fit_test.cc DEPS pushgrasp::co
 pushgrasp_add_test(hypotheses_test SOURCES grasp/hypotheses_test.cc
   DEPS pushgrasp::core pushgrasp::testing)
 pushgrasp_add_test(temporal_filter_test SOURCES filter/temporal_filter_test.cc DEPS pushgrasp::core)
+pushgrasp_add_test(pixel_outliers_test SOURCES perception/pixel_outliers_test.cc DEPS pushgrasp::core)
+target_include_directories(pixel_outliers_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

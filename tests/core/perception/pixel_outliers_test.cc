@@ -1,0 +1,108 @@
+#include "perception/pixel_outliers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace pushgrasp::detail {
+namespace {
+
+// A fronto-parallel plane at depth z with a square step `step` metres nearer in the middle.
+PointCloud Plane(int w, int h, float z, float step = 0.0f) {
+  PointCloud cloud{w, h, {}};
+  const float f = 500.0f;
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const bool inner = u >= w / 4 && u < 3 * w / 4 && v >= h / 4 && v < 3 * h / 4;
+      const float d = z - (inner ? step : 0.0f);
+      cloud.points.emplace_back((u - w / 2) * d / f, (v - h / 2) * d / f, d);
+    }
+  }
+  return cloud;
+}
+
+std::vector<std::uint8_t> Valid(const PointCloud& c) {
+  std::vector<std::uint8_t> k;
+  for (const auto& p : c.points) k.push_back(std::isfinite(p.z()));
+  return k;
+}
+
+TEST(PixelOutliersTest, RemovesFlyingPixelsAndKeepsStepEdges) {
+  PointCloud cloud = Plane(64, 48, 1.0f, 0.05f);
+  const std::size_t flying[] = {5 * 64 + 5, 40 * 64 + 60, 24 * 64 + 32};
+  for (std::size_t i : flying) cloud.points[i] *= 0.9f;  // 10 cm toward the camera
+  auto kept = Valid(cloud);
+  PixelOutlierWorkspace ws;
+  const int removed = RemovePixelOutliers(cloud, 4, 1.0, true, &ws, &kept);
+  for (std::size_t i : flying) EXPECT_EQ(kept[i], 0) << i;
+  // The rim of the 5 cm step stays but for its 4 convex corners, which (like the 4 image corners)
+  // have only 3 neighbours on their own surface, fewer than k = 4.
+  EXPECT_EQ(removed, 3 + 4 + 4);
+  for (int u = 64 / 4 + 1; u < 3 * 64 / 4 - 1; ++u) {
+    EXPECT_EQ(kept[48 / 4 * 64 + u], 1) << u;
+    EXPECT_EQ(kept[(48 / 4 - 1) * 64 + u], 1) << u;  // just outside the step
+  }
+}
+
+TEST(PixelOutliersTest, PixelsWithoutKValidNeighboursAreOutliers) {
+  PointCloud cloud = Plane(16, 16, 1.0f);
+  for (auto& p : cloud.points) p = Eigen::Vector3f::Constant(NAN);
+  cloud.points[8 * 16 + 8] = {0, 0, 1};  // an isolated point...
+  cloud.points[8 * 16 + 9] = {0.002f, 0, 1};
+  cloud.points[9 * 16 + 8] = {0, 0.002f, 1};
+  cloud.points[9 * 16 + 9] = {0.002f, 0.002f, 1};  // ...in a block of four: 3 neighbours each
+  auto kept = Valid(cloud);
+  PixelOutlierWorkspace ws;
+  EXPECT_EQ(RemovePixelOutliers(cloud, 3, 1.0, true, &ws, &kept), 0);
+  kept = Valid(cloud);
+  EXPECT_EQ(RemovePixelOutliers(cloud, 4, 1.0, true, &ws, &kept), 4);
+}
+
+TEST(PixelOutliersTest, DepthNormalisationTreatsNearAndFarAlike) {
+  // Two fronto-parallel planes with 0.5 % depth noise, at 0.5 m (the left 3/4) and 2 m: the far
+  // one's pixels are 4 times as far apart.
+  PointCloud cloud{80, 60, {}};
+  std::uint64_t state = 1;
+  for (int v = 0; v < 60; ++v) {
+    for (int u = 0; u < 80; ++u) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      const float noise = static_cast<float>(state >> 40) / static_cast<float>(1 << 24) - 0.5f;
+      const float z = (u < 60 ? 0.5f : 2.0f) * (1.0f + 0.01f * noise);
+      const bool hole = (u == 59 || u == 60) && (v == 0 || v == 59);
+      cloud.points.emplace_back(
+          hole ? Eigen::Vector3f::Constant(NAN)
+               : Eigen::Vector3f((u - 40) * z / 300.0f, (v - 30) * z / 300.0f, z));
+    }
+  }
+  // (The holes where the depth edge meets the border leave every pixel next to it 4 neighbours on
+  // its own surface, so no gross outlier inflates sigma.)
+  auto removed_far = [&](bool normalized, int* removed_near) {
+    PixelOutlierWorkspace ws;
+    auto kept = Valid(cloud);
+    RemovePixelOutliers(cloud, 4, 1.0, normalized, &ws, &kept);
+    int far = 0;
+    *removed_near = 0;
+    for (int v = 1; v < 59; ++v) {
+      for (int u = 1; u < 79; ++u) {
+        const bool gone = !kept[v * 80 + u] && std::isfinite(cloud.points[v * 80 + u].z());
+        (u < 60 ? *removed_near : far) += gone;
+      }
+    }
+    return far;
+  };
+  int near = 0;
+  const int far = removed_far(true, &near);
+  EXPECT_LT(far / (19.0 * 58), 2.0 * near / (59.0 * 58) + 0.05) << far << " " << near;
+  EXPECT_GT(removed_far(false, &near), 0.95 * 19 * 58);  // unnormalised: the far plane goes
+}
+
+TEST(PixelOutliersTest, OnlyKeptPixelsAreConsidered) {
+  PointCloud cloud = Plane(32, 32, 1.0f);
+  std::vector<std::uint8_t> kept(cloud.size(), 0);
+  PixelOutlierWorkspace ws;
+  EXPECT_EQ(RemovePixelOutliers(cloud, 4, 1.0, true, &ws, &kept), 0);
+  for (auto k : kept) EXPECT_EQ(k, 0);
+}
+
+}  // namespace
+}  // namespace pushgrasp::detail
