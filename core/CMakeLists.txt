@@ -1,10 +1,14 @@
 pushgrasp_add_library(core
   SOURCES
     src/types.cc
+    src/random.cc
     src/perception/segmentation.cc
     src/perception/organized_segmenter.cc
     src/perception/pixel_outliers.cc
     src/grasp/box_fit.cc
+    src/action/selection.cc
+    src/push/push.cc
+    src/pipeline/pipeline.cc
     src/grasp/hypotheses.cc
     src/filter/temporal_filter.cc
   PUBLIC_DEPS Eigen3::Eigen)

@@ -1,6 +1,5 @@
 pushgrasp_add_library(sim
   SOURCES
-    src/random.cc
     src/mesh.cc
     src/world.cc
     src/scenario.cc

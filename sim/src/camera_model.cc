@@ -6,7 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "pushgrasp/sim/random.h"
+#include "pushgrasp/core/random.h"
 
 namespace pushgrasp::sim {
 namespace {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "pushgrasp/sim/random.h"
+#include "pushgrasp/core/random.h"
 
 namespace pushgrasp::sim {
 

@@ -1,9 +1,9 @@
-#include "pushgrasp/sim/random.h"
+#include "pushgrasp/core/random.h"
 
 #include <cmath>
 #include <numbers>
 
-namespace pushgrasp::sim {
+namespace pushgrasp {
 
 double Rng::Normal() {
   if (has_spare_) {
@@ -26,4 +26,4 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
-}  // namespace pushgrasp::sim
+}  // namespace pushgrasp

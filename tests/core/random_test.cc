@@ -1,11 +1,11 @@
-#include "pushgrasp/sim/random.h"
+#include "pushgrasp/core/random.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 
-namespace pushgrasp::sim {
+namespace pushgrasp {
 namespace {
 
 TEST(RngTest, UniformAndNormalHaveTheRightMoments) {
@@ -43,4 +43,4 @@ TEST(RngTest, SameSeedSameStreamAndDerivedSeedsDiffer) {
 }
 
 }  // namespace
-}  // namespace pushgrasp::sim
+}  // namespace pushgrasp

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <random>
 
-namespace pushgrasp::sim {
+namespace pushgrasp {
 
 class Rng {
  public:
@@ -31,4 +31,4 @@ class Rng {
 /// Mixes a base seed with a stream number (splitmix64), so derived seeds do not collide.
 std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t stream);
 
-}  // namespace pushgrasp::sim
+}  // namespace pushgrasp

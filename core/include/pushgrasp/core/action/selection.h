@@ -1,0 +1,68 @@
+#pragma once
+// S3 and the grasp choice of S4 (paper III-C, III-D): which elements of the filtered set theta'
+// are executable, and which one to grasp.
+//
+// theta_exec = theta' minus the hypotheses within eps_discard of any failed grasp, minus the
+// kinematically unreachable ones. theta_exec splits into theta_noreloc (reachable from the current
+// base pose) and theta_reloc (reachable after a base move); theta_reloc is considered only when
+// theta_noreloc is empty, and within the considered set the hypothesis with the largest distance
+// to the joint limits along its whole trajectory wins.
+
+#include <Eigen/Geometry>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "pushgrasp/core/filter/temporal_filter.h"
+
+namespace pushgrasp {
+
+/// What the robot side knows about one grasp pose (the kinematics live outside core).
+struct Reachability {
+  bool reachable = false;         ///< from the current base pose
+  bool needs_relocation = false;  ///< reachable only after moving the base
+  /// Minimum over the grasp trajectory of the normalised distance to the joint limits (0 at a
+  /// limit, 0.5 at mid-range); larger is smoother.
+  double limit_distance = 0.0;
+};
+
+/// The robot's answer to "can the hand reach this grasp pose X_WG?".
+class ReachabilityModel {
+ public:
+  virtual ~ReachabilityModel() = default;
+  virtual Reachability Check(const Eigen::Isometry3d& X_WG) const = 0;
+};
+
+struct SelectionParams {
+  /// The paper's eps_discard: hypotheses closer than this to a failed grasp are not executed
+  /// again, metres, >= 0.
+  double eps_discard_m = 0.05;
+  void Validate() const;
+};
+
+enum class CandidateStatus {
+  kExecutable,
+  kNearFailed,   ///< within eps_discard of an element of theta_failed
+  kUnreachable,  ///< neither from here nor after a base move
+};
+std::string_view ToString(CandidateStatus status);
+
+struct Candidate {
+  FilteredHypothesis hypothesis;  ///< pose in W
+  CandidateStatus status = CandidateStatus::kUnreachable;
+  Reachability reach;  ///< filled for the hypotheses not near a failed grasp
+};
+
+struct GraspSelection {
+  std::vector<Candidate> candidates;  ///< theta', in its order, annotated
+  int chosen = -1;                    ///< index into candidates; -1 when theta_exec is empty
+  int num_executable = 0;             ///< |theta_exec|
+  int num_reachability_checks = 0;
+};
+
+/// S3 + S4's choice over theta' (poses in W). `failed_W` holds the positions of theta_failed.
+GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
+                           std::span<const Eigen::Vector3d> failed_W,
+                           const ReachabilityModel& reachability, const SelectionParams& params);
+
+}  // namespace pushgrasp

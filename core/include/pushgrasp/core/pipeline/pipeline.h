@@ -1,0 +1,116 @@
+#pragma once
+// The pipeline's decision state machine (paper Fig. 2): a pure "observe -> decide" step. Frames
+// (after S1 and S2) and action outcomes go in, the next action comes out; the loop that carries
+// the actions out through the robot interfaces lives in robot/. Every decision carries its reason.
+//
+// Choices where the paper is silent:
+// - The kappa-frame buffer is cleared after every action (grasps that fail usually move the
+//   stone too), and a decision waits for `fresh_frames` new frames, so theta' only ever holds
+//   hypotheses of the current scene.
+// - Segments are matched across frames by their box centres in W (within `heavy_match_m`): that
+//   is how a segment marked too heavy is recognised and avoided later.
+// - "Too large to grasp" (case 2) means a box verdict of too_wide or too_tall; too_small boxes are
+//   noise and count as no segment.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pushgrasp/core/action/selection.h"
+#include "pushgrasp/core/filter/temporal_filter.h"
+#include "pushgrasp/core/grasp/hypotheses.h"
+#include "pushgrasp/core/push/push.h"
+#include "pushgrasp/core/random.h"
+
+namespace pushgrasp {
+
+struct PipelineParams {
+  TemporalFilterParams filter;
+  SelectionParams selection;
+  PushPlannerParams push;
+  /// New frames a decision waits for after an action, >= 1; kappa by default (a full buffer).
+  int fresh_frames = 10;
+  /// Stop after this many grasp and push actions, >= 1.
+  int max_actions = 40;
+  /// Stop after this many samples; 0 = until the workspace is empty.
+  int target_samples = 0;
+  /// Views the scanning strategy has (>= 1): the workspace is empty when all of them were seen
+  /// without a segment since the last action.
+  int num_views = 1;
+  bool allow_push = true;       ///< ablation "no pushing" when false
+  bool border_push = true;      ///< ablation "no border push" when false
+  bool failure_memory = true;   ///< ablation "no failure memory" when false (theta_failed unused)
+  double heavy_match_m = 0.04;  ///< a segment this close to a too-heavy one is that one, > 0
+  /// Centre of the workspace in W: pushes go toward it.
+  Eigen::Vector3d workspace_centre_W = {0.75, 0.0, 0.75};
+  std::uint64_t seed = 1;
+  void Validate() const;
+};
+
+/// One perceived frame, after S1 and S2, with everything in or convertible to W.
+struct Observation {
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  const SegmentationResult* segmentation = nullptr;  ///< required
+  const GraspResult* grasps = nullptr;               ///< required, poses in the camera frame
+  int view = 0;                                      ///< which scanning view it came from
+};
+
+enum class ActionType { kObserve, kGrasp, kPush, kScan, kStop };
+enum class StopReason { kNone, kTargetReached, kWorkspaceEmpty, kActionBudget, kNothingToDo };
+std::string_view ToString(ActionType type);
+std::string_view ToString(StopReason reason);
+
+struct Decision {
+  ActionType type = ActionType::kObserve;
+  StopReason stop = StopReason::kNone;
+  std::string reason;
+  GraspHypothesis grasp;     ///< kGrasp: pose X_FG in W
+  PushPlan push;             ///< kPush
+  int next_view = 0;         ///< kScan: the view to move to
+  GraspSelection selection;  ///< the S3 result the decision came from (kGrasp, kPush)
+};
+
+enum class GraspOutcome { kCollected, kFailed };
+enum class PushOutcome { kDone, kTooHeavy };
+
+/// The pipeline's mutable state, explicit.
+struct PipelineState {
+  TemporalFilterState filter;
+  std::vector<Eigen::Vector3d> failed_W;     ///< theta_failed (grasp positions)
+  std::vector<Eigen::Vector3d> too_heavy_W;  ///< box centres of segments marked too heavy
+  std::vector<PushTarget> targets;           ///< the newest frame's segments, in W
+  std::vector<BoxVerdict> verdicts;          ///< their box verdicts
+  std::optional<PushTarget> border_pending;  ///< a first push on this segment failed
+  int fresh_frames = 0;
+  int actions = 0;
+  int grasps = 0;
+  int grasp_failures = 0;
+  int pushes = 0;
+  int push_failures = 0;
+  int samples = 0;
+  int views_seen_empty = 0;
+  int current_view = 0;
+  Rng rng{1};
+};
+
+/// A fresh state for `params` (seeded RNG).
+PipelineState MakePipelineState(const PipelineParams& params);
+
+/// Takes one frame: S2's hypotheses (moved to W) into the temporal filter, the segments as push
+/// targets. Throws std::invalid_argument when the observation lacks its results.
+void Observe(const Observation& obs, const PipelineParams& params, PipelineState* state);
+
+/// The next action, from the state only (S3, S4's choice, S5 planning, scanning, stopping).
+Decision Decide(const PipelineParams& params, const ReachabilityModel& reachability,
+                PipelineState* state);
+
+/// Outcomes of the actions Decide asked for.
+void ReportGrasp(const GraspHypothesis& grasp_W, GraspOutcome outcome, const PipelineParams& params,
+                 PipelineState* state);
+void ReportPush(const PushPlan& plan, PushOutcome outcome, const PipelineParams& params,
+                PipelineState* state);
+/// The robot moved to `view` (after a kScan).
+void ReportScan(int view, PipelineState* state);
+
+}  // namespace pushgrasp

@@ -1,0 +1,66 @@
+#pragma once
+// S5: pushing actions toward the workspace centre (paper III-E).
+//
+// Case 1 (theta' non-empty, theta_exec empty): push the segment of a random element of theta'
+// through its box centre, toward the centre, to move and turn it. Case 2 (segments too large to
+// grasp): push through a random point of a random segment, toward the centre, to split a pile.
+// After a push aborted on force: a second push on the same segment that only crosses its border.
+// All three are straight strokes of the rod tip just above the support plane, starting outside
+// the segment's footprint.
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "pushgrasp/core/grasp/box_fit.h"
+#include "pushgrasp/core/random.h"
+
+namespace pushgrasp {
+
+/// A segment as S5 sees it.
+struct PushTarget {
+  int segment_id = 0;
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  ///< its support-plane frame in W
+  OrientedBox box;                                         ///< its box in P
+  /// A sample of its points projected on the plane (x, y in P): where case 2 may push through.
+  std::vector<Eigen::Vector2f> footprint_P;
+};
+
+/// Not given by the paper; chosen for 3–8 cm stones and a rod of about 1 cm.
+struct PushPlannerParams {
+  /// Stroke beyond the point pushed through, metres, > 0: a stone of 8 cm moves clear of a pile.
+  double push_length_m = 0.10;
+  /// The stroke starts this far outside the footprint, so the rod comes down on free gravel, > 0.
+  double approach_m = 0.04;
+  /// Rod-tip height above the support plane, metres, >= 0: below the 1.2 cm of the smallest
+  /// stones' half height, above most pebbles.
+  double tip_height_m = 0.01;
+  /// The border push overlaps the footprint by this much, metres, > 0 (a stone's half width).
+  double border_depth_m = 0.02;
+  /// A segment closer than this to the workspace centre is pushed in a random direction, metres.
+  double centre_tolerance_m = 0.03;
+  void Validate() const;
+};
+
+enum class PushKind {
+  kMoveObject,  ///< case 1, through the box centre
+  kSplit,       ///< case 2, through a random point of the segment
+  kBorder,      ///< the second push after a force abort: only the segment's border
+};
+std::string_view ToString(PushKind kind);
+
+struct PushPlan {
+  PushKind kind = PushKind::kMoveObject;
+  int segment_id = 0;
+  Eigen::Vector3d start_W = Eigen::Vector3d::Zero();    ///< rod-tip start
+  Eigen::Vector3d end_W = Eigen::Vector3d::Zero();      ///< rod-tip end
+  Eigen::Vector3d through_W = Eigen::Vector3d::Zero();  ///< the point of the segment aimed at
+};
+
+/// Plans one push of `target` toward `centre_W` (projected on the segment's plane). Random choices
+/// (the point for kSplit, the side for kBorder, the direction near the centre) come from `rng`.
+PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d& centre_W,
+                  const PushPlannerParams& params, Rng* rng);
+
+}  // namespace pushgrasp

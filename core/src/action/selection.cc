@@ -1,0 +1,62 @@
+#include "pushgrasp/core/action/selection.h"
+
+#include "../check.h"
+
+namespace pushgrasp {
+
+void SelectionParams::Validate() const {
+  detail::Check(detail::Finite(eps_discard_m) && eps_discard_m >= 0, "eps_discard_m",
+                "must be finite and >= 0", eps_discard_m);
+}
+
+std::string_view ToString(CandidateStatus status) {
+  switch (status) {
+    case CandidateStatus::kExecutable:
+      return "executable";
+    case CandidateStatus::kNearFailed:
+      return "near_failed";
+    case CandidateStatus::kUnreachable:
+      return "unreachable";
+  }
+  return "unknown";
+}
+
+GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
+                           std::span<const Eigen::Vector3d> failed_W,
+                           const ReachabilityModel& reachability, const SelectionParams& params) {
+  params.Validate();
+  GraspSelection out;
+  const double eps2 = params.eps_discard_m * params.eps_discard_m;
+  int best = -1;
+  bool best_reloc = true;
+  for (const FilteredHypothesis& h : theta_prime_W) {
+    Candidate c;
+    c.hypothesis = h;
+    const Eigen::Vector3d p = h.hypothesis.X_FG.translation().cast<double>();
+    bool near_failed = false;
+    for (const Eigen::Vector3d& f : failed_W) near_failed |= (p - f).squaredNorm() < eps2;
+    if (near_failed) {
+      c.status = CandidateStatus::kNearFailed;
+    } else {
+      c.reach = reachability.Check(h.hypothesis.X_FG.cast<double>());
+      ++out.num_reachability_checks;
+      c.status = c.reach.reachable || c.reach.needs_relocation ? CandidateStatus::kExecutable
+                                                               : CandidateStatus::kUnreachable;
+    }
+    out.candidates.push_back(c);
+    if (c.status != CandidateStatus::kExecutable) continue;
+    ++out.num_executable;
+    const int i = static_cast<int>(out.candidates.size()) - 1;
+    const bool reloc = !c.reach.reachable;
+    if (best < 0 || (best_reloc && !reloc) ||
+        (reloc == best_reloc &&
+         c.reach.limit_distance > out.candidates[best].reach.limit_distance)) {
+      best = i;
+      best_reloc = reloc;
+    }
+  }
+  out.chosen = best;
+  return out;
+}
+
+}  // namespace pushgrasp

@@ -1,0 +1,281 @@
+#include "pushgrasp/core/pipeline/pipeline.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "../check.h"
+
+namespace pushgrasp {
+
+using detail::Check;
+
+void PipelineParams::Validate() const {
+  detail::WithPrefix("filter.", [&] { filter.Validate(); });
+  detail::WithPrefix("selection.", [&] { selection.Validate(); });
+  detail::WithPrefix("push.", [&] { push.Validate(); });
+  Check(fresh_frames >= 1, "fresh_frames", "must be >= 1", fresh_frames);
+  Check(max_actions >= 1, "max_actions", "must be >= 1", max_actions);
+  Check(target_samples >= 0, "target_samples", "must be >= 0", target_samples);
+  Check(num_views >= 1, "num_views", "must be >= 1", num_views);
+  Check(detail::Finite(heavy_match_m) && heavy_match_m > 0, "heavy_match_m",
+        "must be finite and > 0", heavy_match_m);
+  Check(workspace_centre_W.allFinite(), "workspace_centre_W", "must be finite", 0);
+}
+
+std::string_view ToString(ActionType type) {
+  switch (type) {
+    case ActionType::kObserve:
+      return "observe";
+    case ActionType::kGrasp:
+      return "grasp";
+    case ActionType::kPush:
+      return "push";
+    case ActionType::kScan:
+      return "scan";
+    case ActionType::kStop:
+      return "stop";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNone:
+      return "none";
+    case StopReason::kTargetReached:
+      return "target_reached";
+    case StopReason::kWorkspaceEmpty:
+      return "workspace_empty";
+    case StopReason::kActionBudget:
+      return "action_budget";
+    case StopReason::kNothingToDo:
+      return "nothing_to_do";
+  }
+  return "unknown";
+}
+
+PipelineState MakePipelineState(const PipelineParams& params) {
+  params.Validate();
+  PipelineState state;
+  state.rng = Rng(params.seed);
+  return state;
+}
+
+namespace {
+
+constexpr int kFootprintSample = 64;
+
+Eigen::Vector3d BoxCentreW(const PushTarget& t) { return t.X_WP * t.box.center_P().cast<double>(); }
+
+bool IsTooHeavy(const PushTarget& t, const PipelineParams& params, const PipelineState& state) {
+  const Eigen::Vector3d c = BoxCentreW(t);
+  for (const Eigen::Vector3d& h : state.too_heavy_W) {
+    if ((c - h).head<2>().norm() < params.heavy_match_m) return true;
+  }
+  return false;
+}
+
+// The newest frame's segment a hypothesis (in W) belongs to: the one whose box centre is nearest.
+int SegmentOf(const GraspHypothesis& g_W, const PipelineState& state) {
+  int best = -1;
+  double best_d = 1e30;
+  for (std::size_t i = 0; i < state.targets.size(); ++i) {
+    const double d = (BoxCentreW(state.targets[i]) - g_W.X_FG.translation().cast<double>()).norm();
+    if (d < best_d) best_d = d, best = static_cast<int>(i);
+  }
+  return best;
+}
+
+void AfterAction(PipelineState* state) {
+  ClearFrames(&state->filter);
+  state->fresh_frames = 0;
+  state->views_seen_empty = 0;
+  ++state->actions;
+}
+
+Decision Stop(StopReason reason, std::string why) {
+  Decision d;
+  d.type = ActionType::kStop;
+  d.stop = reason;
+  d.reason = std::move(why);
+  return d;
+}
+
+}  // namespace
+
+void Observe(const Observation& obs, const PipelineParams& params, PipelineState* state) {
+  if (!obs.segmentation || !obs.grasps) {
+    throw std::invalid_argument("Observe needs the frame's segmentation and grasp results");
+  }
+  const Eigen::Isometry3f X_WC = obs.X_WC.cast<float>();
+  std::vector<GraspHypothesis> hyps_W;
+  hyps_W.reserve(obs.grasps->hypotheses.size());
+  for (const GraspHypothesis& g : obs.grasps->hypotheses) {
+    hyps_W.push_back(TransformHypothesis(X_WC, g));
+  }
+  PushFrame(hyps_W, params.filter, &state->filter);
+  ++state->fresh_frames;
+  state->current_view = obs.view;
+
+  const SegmentationResult& seg = *obs.segmentation;
+  state->targets.clear();
+  state->verdicts.clear();
+  const Eigen::Isometry3d X_WP = obs.X_WC * seg.X_CP.cast<double>();
+  for (std::size_t i = 0; i < seg.segments.size(); ++i) {
+    const Segment& s = seg.segments[i];
+    PushTarget t;
+    t.segment_id = s.id;
+    t.X_WP = X_WP;
+    const SegmentBox* box = nullptr;
+    for (const SegmentBox& b : obs.grasps->boxes) {
+      if (b.segment_id == s.id) box = &b;
+    }
+    if (!box || box->verdict == BoxVerdict::kTooFewPoints) continue;
+    t.box = box->trimmed;
+    const auto pts = seg.SegmentPoints(s);
+    const std::size_t step = std::max<std::size_t>(1, pts.size() / kFootprintSample);
+    for (std::size_t k = 0; k < pts.size(); k += step) t.footprint_P.push_back(pts[k].head<2>());
+    state->targets.push_back(std::move(t));
+    state->verdicts.push_back(box->verdict);
+  }
+}
+
+Decision Decide(const PipelineParams& params, const ReachabilityModel& reachability,
+                PipelineState* state) {
+  params.Validate();
+  if (params.target_samples > 0 && state->samples >= params.target_samples) {
+    return Stop(StopReason::kTargetReached, "collected the requested samples");
+  }
+  if (state->actions >= params.max_actions) {
+    return Stop(StopReason::kActionBudget, "the action budget is used up");
+  }
+  if (state->fresh_frames < params.fresh_frames) {
+    Decision d;
+    d.reason = "waiting for fresh frames after the last action";
+    return d;
+  }
+  Decision d;
+  if (state->border_pending) {
+    d.type = ActionType::kPush;
+    d.push = PlanPush(*state->border_pending, PushKind::kBorder, params.workspace_centre_W,
+                      params.push, &state->rng);
+    d.reason = "the first push on this segment hit a high force: push only its border";
+    return d;
+  }
+
+  std::vector<FilteredHypothesis> theta_prime;
+  FilterHypotheses(params.filter, &state->filter, &theta_prime);
+  const std::span<const Eigen::Vector3d> failed =
+      params.failure_memory ? std::span<const Eigen::Vector3d>(state->failed_W)
+                            : std::span<const Eigen::Vector3d>();
+  d.selection = SelectGrasp(theta_prime, failed, reachability, params.selection);
+  if (d.selection.chosen >= 0) {
+    d.type = ActionType::kGrasp;
+    d.grasp =
+        d.selection.candidates[static_cast<std::size_t>(d.selection.chosen)].hypothesis.hypothesis;
+    d.reason = "theta_exec holds " + std::to_string(d.selection.num_executable) +
+               " hypotheses; grasp the one farthest from the joint limits" +
+               (d.selection.candidates[static_cast<std::size_t>(d.selection.chosen)].reach.reachable
+                    ? ""
+                    : " (after a base move)");
+    return d;
+  }
+
+  std::vector<int> pushable;  // indices into targets, not too heavy
+  std::vector<int> too_large;
+  bool any_segment = false;
+  for (std::size_t i = 0; i < state->targets.size(); ++i) {
+    if (state->verdicts[i] == BoxVerdict::kTooSmall) continue;
+    any_segment = true;
+    if (IsTooHeavy(state->targets[i], params, *state)) continue;
+    pushable.push_back(static_cast<int>(i));
+    if (state->verdicts[i] == BoxVerdict::kTooWide || state->verdicts[i] == BoxVerdict::kTooTall) {
+      too_large.push_back(static_cast<int>(i));
+    }
+  }
+
+  if (params.allow_push && !theta_prime.empty()) {
+    // Case 1: a random element of theta' whose segment is not too heavy.
+    std::vector<int> choices;
+    for (std::size_t k = 0; k < theta_prime.size(); ++k) {
+      const int s = SegmentOf(theta_prime[k].hypothesis, *state);
+      if (s >= 0 && std::find(pushable.begin(), pushable.end(), s) != pushable.end()) {
+        choices.push_back(s);
+      }
+    }
+    if (!choices.empty()) {
+      const int s = choices[state->rng.Index(choices.size())];
+      d.type = ActionType::kPush;
+      d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], PushKind::kMoveObject,
+                        params.workspace_centre_W, params.push, &state->rng);
+      d.reason = "theta' holds " + std::to_string(theta_prime.size()) +
+                 " hypotheses but none is executable: push one's segment toward the centre";
+      return d;
+    }
+  }
+  if (params.allow_push && !too_large.empty()) {
+    // Case 2: a random segment too large to grasp, through a random part of it.
+    const int s = too_large[state->rng.Index(too_large.size())];
+    d.type = ActionType::kPush;
+    d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], PushKind::kSplit,
+                      params.workspace_centre_W, params.push, &state->rng);
+    d.reason = "segments too large to grasp: push through a random part of one to split it";
+    return d;
+  }
+  if (!any_segment) {
+    ++state->views_seen_empty;
+    if (state->views_seen_empty >= params.num_views) {
+      return Stop(StopReason::kWorkspaceEmpty, "every view of the workspace is empty");
+    }
+    d.type = ActionType::kScan;
+    d.next_view = (state->current_view + 1) % params.num_views;
+    d.reason = "no segment in this view: scan the next part of the workspace";
+    return d;
+  }
+  return Stop(StopReason::kNothingToDo,
+              params.allow_push ? "segments remain but none can be grasped or pushed"
+                                : "segments remain but none can be grasped, and pushing is off");
+}
+
+void ReportGrasp(const GraspHypothesis& grasp_W, GraspOutcome outcome, const PipelineParams&,
+                 PipelineState* state) {
+  ++state->grasps;
+  if (outcome == GraspOutcome::kCollected) {
+    ++state->samples;
+  } else {
+    ++state->grasp_failures;
+    state->failed_W.push_back(grasp_W.X_FG.translation().cast<double>());
+  }
+  AfterAction(state);
+}
+
+void ReportPush(const PushPlan& plan, PushOutcome outcome, const PipelineParams& params,
+                PipelineState* state) {
+  ++state->pushes;
+  if (outcome == PushOutcome::kDone) {
+    state->border_pending.reset();
+  } else if (plan.kind == PushKind::kBorder && state->border_pending) {
+    ++state->push_failures;
+    state->too_heavy_W.push_back(BoxCentreW(*state->border_pending));
+    state->border_pending.reset();
+  } else {
+    ++state->push_failures;
+    for (const PushTarget& t : state->targets) {
+      if (t.segment_id != plan.segment_id) continue;
+      if (params.border_push) {
+        state->border_pending = t;
+      } else {
+        state->too_heavy_W.push_back(BoxCentreW(t));
+      }
+    }
+  }
+  AfterAction(state);
+}
+
+void ReportScan(int view, PipelineState* state) {
+  state->current_view = view;
+  ClearFrames(&state->filter);
+  state->fresh_frames = 0;
+}
+
+}  // namespace pushgrasp

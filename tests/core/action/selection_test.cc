@@ -1,0 +1,83 @@
+#include "pushgrasp/core/action/selection.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace pushgrasp {
+namespace {
+
+using ::testing::_;
+using ::testing::Invoke;
+
+class MockReachability : public ReachabilityModel {
+ public:
+  MOCK_METHOD(Reachability, Check, (const Eigen::Isometry3d& X_WG), (const, override));
+};
+
+FilteredHypothesis At(double x, double y) {
+  FilteredHypothesis h;
+  h.hypothesis.X_FG.translation() =
+      Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), 0);
+  h.support = 10;
+  return h;
+}
+
+// Reachability by x: x < 0.5 reachable from here, 0.5 <= x < 1 after a base move, else never;
+// limit distance grows with y.
+Reachability ByPosition(const Eigen::Isometry3d& X) {
+  const double x = X.translation().x();
+  Reachability r;
+  r.reachable = x < 0.5;
+  r.needs_relocation = x >= 0.5 && x < 1.0;
+  r.limit_distance = 0.1 + X.translation().y();
+  return r;
+}
+
+TEST(SelectGraspTest, PrefersNoRelocationThenLargestLimitDistance) {
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Invoke(ByPosition));
+  const std::vector<FilteredHypothesis> theta = {At(0.2, 0.1), At(0.7, 0.3), At(0.3, 0.2),
+                                                 At(1.5, 0.4)};
+  const GraspSelection s = SelectGrasp(theta, {}, reach, SelectionParams{});
+  EXPECT_EQ(s.chosen, 2);  // no relocation beats the larger limit distance of index 1
+  EXPECT_EQ(s.num_executable, 3);
+  EXPECT_EQ(s.candidates[3].status, CandidateStatus::kUnreachable);
+  const std::vector<FilteredHypothesis> far = {At(0.7, 0.1), At(0.8, 0.3), At(1.5, 0.4)};
+  EXPECT_EQ(SelectGrasp(far, {}, reach, SelectionParams{}).chosen, 1);  // theta_reloc then
+}
+
+TEST(SelectGraspTest, AFailedGraspIsNeverRetriedWithinEpsDiscard) {
+  MockReachability reach;
+  // The reachability of a hypothesis near a failure is not even asked.
+  EXPECT_CALL(reach, Check(_)).Times(0);
+  const std::vector<FilteredHypothesis> theta = {At(0.2, 0.0), At(0.2, 0.06)};
+  const std::vector<Eigen::Vector3d> failed = {{0.2, 0.04, 0.0}};  // 4 cm and 2 cm away
+  const GraspSelection s = SelectGrasp(theta, failed, reach, SelectionParams{});
+  EXPECT_EQ(s.candidates[0].status, CandidateStatus::kNearFailed);
+  EXPECT_EQ(s.candidates[1].status, CandidateStatus::kNearFailed);
+  EXPECT_EQ(s.chosen, -1);
+  EXPECT_EQ(s.num_executable, 0);
+  MockReachability reach2;
+  EXPECT_CALL(reach2, Check(_)).WillRepeatedly(Invoke(ByPosition));
+  const std::vector<FilteredHypothesis> other = {At(0.2, 0.0), At(0.3, 0.2)};  // 4 cm, 18 cm
+  const GraspSelection s2 = SelectGrasp(other, failed, reach2, SelectionParams{});
+  EXPECT_EQ(s2.chosen, 1);
+}
+
+TEST(SelectGraspTest, EmptyThetaPrimeChoosesNothing) {
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).Times(0);
+  const GraspSelection s = SelectGrasp({}, {}, reach, SelectionParams{});
+  EXPECT_EQ(s.chosen, -1);
+  EXPECT_TRUE(s.candidates.empty());
+}
+
+TEST(SelectGraspTest, RejectsANegativeEpsDiscard) {
+  MockReachability reach;
+  SelectionParams p;
+  p.eps_discard_m = -0.01;
+  EXPECT_THROW(SelectGrasp({}, {}, reach, p), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pushgrasp

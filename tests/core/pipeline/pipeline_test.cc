@@ -1,0 +1,238 @@
+#include "pushgrasp/core/pipeline/pipeline.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace pushgrasp {
+namespace {
+
+using ::testing::_;
+using ::testing::Return;
+
+class MockReachability : public ReachabilityModel {
+ public:
+  MOCK_METHOD(Reachability, Check, (const Eigen::Isometry3d& X_WG), (const, override));
+};
+
+Reachability Reach() {
+  Reachability r;
+  r.reachable = true;
+  r.limit_distance = 0.2;
+  return r;
+}
+
+struct BoxSpec {
+  double x, y;  // centre on the plane z = 0 of W (= C = P here)
+  double l, w, h;
+};
+
+// A frame holding the given boxes, run through the real S2; X_WC = identity.
+struct Frame {
+  PointCloud cloud;
+  SegmentationResult seg;
+  GraspResult grasps;
+  Observation obs(int view = 0) const {
+    Observation o;
+    o.view = view;
+    o.segmentation = &seg;
+    o.grasps = &grasps;
+    return o;
+  }
+};
+
+Frame MakeFrame(const std::vector<BoxSpec>& boxes) {
+  Frame f;
+  f.seg.status = SegmentationStatus::kOk;
+  f.seg.plane_C.normal = Eigen::Vector3f::UnitZ();
+  f.seg.plane_C.d = 0;
+  f.seg.X_CP = Eigen::Isometry3f::Identity();
+  std::vector<std::vector<std::int32_t>> idx;
+  for (const BoxSpec& b : boxes) {
+    idx.emplace_back();
+    for (int i = 0; i <= 20; ++i) {
+      for (int j = 0; j <= 20; ++j) {
+        idx.back().push_back(static_cast<std::int32_t>(f.cloud.points.size()));
+        f.cloud.points.emplace_back(b.x + b.l * (i / 20.0 - 0.5), b.y + b.w * (j / 20.0 - 0.5),
+                                    b.h);
+      }
+    }
+  }
+  f.cloud.width = static_cast<int>(f.cloud.points.size());
+  f.cloud.height = 1;
+  for (const auto& ix : idx) AppendSegment(f.cloud, ix, &f.seg);
+  GraspWorkspace ws;
+  GenerateHypotheses(f.seg, GraspParams{}, &ws, &f.grasps);
+  return f;
+}
+
+PipelineParams Params() {
+  PipelineParams p;
+  p.workspace_centre_W = {0.0, 0.0, 0.0};
+  return p;
+}
+
+void ObserveN(const Frame& f, int n, const PipelineParams& p, PipelineState* s) {
+  for (int i = 0; i < n; ++i) Observe(f.obs(), p, s);
+}
+
+TEST(PipelineTest, WaitsForFreshFramesThenGraspsAStone) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  const Frame stone = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}});
+  ObserveN(stone, p.fresh_frames - 1, p, &s);
+  EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kObserve);
+  Observe(stone.obs(), p, &s);
+  const Decision d = Decide(p, reach, &s);
+  ASSERT_EQ(d.type, ActionType::kGrasp) << d.reason;
+  EXPECT_NEAR(d.grasp.X_FG.translation().x(), 0.2, 1e-3);
+  ReportGrasp(d.grasp, GraspOutcome::kCollected, p, &s);
+  EXPECT_EQ(s.samples, 1);
+  EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kObserve);  // the buffer was cleared
+}
+
+TEST(PipelineTest, AFailedGraspIsNotRepeatedAndTheStoneIsPushedInstead) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  const Frame stone = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}});
+  ObserveN(stone, p.fresh_frames, p, &s);
+  const Decision first = Decide(p, reach, &s);
+  ASSERT_EQ(first.type, ActionType::kGrasp);
+  ReportGrasp(first.grasp, GraspOutcome::kFailed, p, &s);
+  ObserveN(stone, p.fresh_frames, p, &s);  // the stone did not move
+  const Decision second = Decide(p, reach, &s);
+  ASSERT_EQ(second.type, ActionType::kPush) << second.reason;  // case 1
+  EXPECT_EQ(second.push.kind, PushKind::kMoveObject);
+  for (const Candidate& c : second.selection.candidates) {
+    EXPECT_EQ(c.status, CandidateStatus::kNearFailed);
+  }
+  // Without failure memory the same grasp would be tried again.
+  PipelineParams forgetful = p;
+  forgetful.failure_memory = false;
+  PipelineState s2 = MakePipelineState(forgetful);
+  ObserveN(stone, p.fresh_frames, forgetful, &s2);
+  ReportGrasp(Decide(forgetful, reach, &s2).grasp, GraspOutcome::kFailed, forgetful, &s2);
+  ObserveN(stone, p.fresh_frames, forgetful, &s2);
+  EXPECT_EQ(Decide(forgetful, reach, &s2).type, ActionType::kGrasp);
+}
+
+TEST(PipelineTest, TooLargeSegmentsArePushedThenBorderPushedThenAvoided) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).Times(0);
+  const Frame boulder = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}});
+  ObserveN(boulder, p.fresh_frames, p, &s);
+  const Decision split = Decide(p, reach, &s);
+  ASSERT_EQ(split.type, ActionType::kPush) << split.reason;
+  EXPECT_EQ(split.push.kind, PushKind::kSplit);
+  ReportPush(split.push, PushOutcome::kTooHeavy, p, &s);
+  ObserveN(boulder, p.fresh_frames, p, &s);
+  const Decision border = Decide(p, reach, &s);
+  ASSERT_EQ(border.type, ActionType::kPush);
+  EXPECT_EQ(border.push.kind, PushKind::kBorder);
+  EXPECT_EQ(border.push.segment_id, split.push.segment_id);
+  ReportPush(border.push, PushOutcome::kTooHeavy, p, &s);
+  ASSERT_EQ(s.too_heavy_W.size(), 1u);
+  ObserveN(boulder, p.fresh_frames, p, &s);
+  const Decision after = Decide(p, reach, &s);
+  EXPECT_EQ(after.type, ActionType::kStop);
+  EXPECT_EQ(after.stop, StopReason::kNothingToDo);
+  EXPECT_EQ(s.pushes, 2);
+  EXPECT_EQ(s.push_failures, 2);
+}
+
+TEST(PipelineTest, WithoutBorderPushAForceAbortMarksTheSegmentAtOnce) {
+  PipelineParams p = Params();
+  p.border_push = false;
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  const Frame boulder = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}});
+  ObserveN(boulder, p.fresh_frames, p, &s);
+  const Decision split = Decide(p, reach, &s);
+  ReportPush(split.push, PushOutcome::kTooHeavy, p, &s);
+  EXPECT_EQ(s.too_heavy_W.size(), 1u);
+  EXPECT_FALSE(s.border_pending);
+}
+
+TEST(PipelineTest, EmptyViewsAreScannedThenTheRunStops) {
+  PipelineParams p = Params();
+  p.num_views = 3;
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  const Frame empty = MakeFrame({});
+  for (int view = 1; view < 3; ++view) {
+    for (int i = 0; i < p.fresh_frames; ++i) Observe(empty.obs(view - 1), p, &s);
+    const Decision d = Decide(p, reach, &s);
+    ASSERT_EQ(d.type, ActionType::kScan);
+    EXPECT_EQ(d.next_view, view);
+    ReportScan(d.next_view, &s);
+  }
+  ObserveN(empty, p.fresh_frames, p, &s);
+  const Decision d = Decide(p, reach, &s);
+  EXPECT_EQ(d.type, ActionType::kStop);
+  EXPECT_EQ(d.stop, StopReason::kWorkspaceEmpty);
+}
+
+TEST(PipelineTest, StopsAtTheTargetAndAtTheActionBudget) {
+  PipelineParams p = Params();
+  p.target_samples = 1;
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  const Frame stone = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}});
+  ObserveN(stone, p.fresh_frames, p, &s);
+  ReportGrasp(Decide(p, reach, &s).grasp, GraspOutcome::kCollected, p, &s);
+  EXPECT_EQ(Decide(p, reach, &s).stop, StopReason::kTargetReached);
+
+  PipelineParams q = Params();
+  q.max_actions = 2;
+  PipelineState t = MakePipelineState(q);
+  for (int i = 0; i < 2; ++i) {
+    ObserveN(stone, q.fresh_frames, q, &t);
+    const Decision d = Decide(q, reach, &t);
+    ASSERT_EQ(d.type, ActionType::kGrasp);
+    ReportGrasp(d.grasp, GraspOutcome::kCollected, q, &t);
+  }
+  ObserveN(stone, q.fresh_frames, q, &t);
+  EXPECT_EQ(Decide(q, reach, &t).stop, StopReason::kActionBudget);
+}
+
+TEST(PipelineTest, NoPushingLeavesAPileAlone) {
+  PipelineParams p = Params();
+  p.allow_push = false;
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  ObserveN(MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.05}}), p.fresh_frames, p, &s);
+  const Decision d = Decide(p, reach, &s);
+  EXPECT_EQ(d.type, ActionType::kStop);
+  EXPECT_EQ(d.stop, StopReason::kNothingToDo);
+}
+
+TEST(PipelineTest, SameSeedSameDecisions) {
+  const PipelineParams p = Params();
+  MockReachability reach;
+  const Frame pile = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.05}, {-0.2, 0.1, 0.2, 0.18, 0.06}});
+  std::vector<Eigen::Vector3d> starts;
+  for (int run = 0; run < 2; ++run) {
+    PipelineState s = MakePipelineState(p);
+    ObserveN(pile, p.fresh_frames, p, &s);
+    starts.push_back(Decide(p, reach, &s).push.start_W);
+  }
+  EXPECT_EQ(starts[0], starts[1]);
+}
+
+TEST(PipelineTest, ObserveRejectsMissingResults) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  EXPECT_THROW(Observe(Observation{}, p, &s), std::invalid_argument);
+  PipelineParams bad = p;
+  bad.fresh_frames = 0;
+  EXPECT_THROW(MakePipelineState(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pushgrasp

@@ -1,0 +1,81 @@
+#include "pushgrasp/core/push/push.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace pushgrasp {
+namespace {
+
+// A 6 x 4 cm box centred at (0.5, 0.2) on the plane z = 0.75 of W, long axis along x.
+PushTarget Target() {
+  PushTarget t;
+  t.segment_id = 3;
+  t.X_WP.translation() = Eigen::Vector3d(0, 0, 0.75);
+  t.box.footprint.center = {0.5f, 0.2f};
+  t.box.footprint.length = 0.06f;
+  t.box.footprint.width = 0.04f;
+  t.box.height = 0.03f;
+  for (int i = 0; i < 20; ++i) t.footprint_P.emplace_back(0.48f + 0.002f * i, 0.19f + 0.001f * i);
+  return t;
+}
+
+const Eigen::Vector3d kCentre(0.5, 0.0, 0.75);  // straight along -y from the box
+
+TEST(PlanPushTest, MoveObjectPushesThroughTheCentreTowardTheWorkspaceCentre) {
+  Rng rng(1);
+  const PushPlannerParams p;
+  const PushPlan plan = PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng);
+  EXPECT_EQ(plan.segment_id, 3);
+  EXPECT_NEAR((plan.through_W - Eigen::Vector3d(0.5, 0.2, 0.75 + p.tip_height_m)).norm(), 0, 1e-6);
+  const Eigen::Vector3d dir = (plan.end_W - plan.start_W).normalized();
+  EXPECT_NEAR(dir.dot(Eigen::Vector3d(0, -1, 0)), 1.0, 1e-6);
+  // Starts outside the footprint (half width 2 cm) by the approach distance, ends beyond.
+  EXPECT_NEAR(plan.start_W.y(), 0.2 + 0.02 + p.approach_m, 1e-6);
+  EXPECT_NEAR(plan.end_W.y(), 0.2 - p.push_length_m, 1e-6);
+  EXPECT_NEAR(plan.start_W.z(), 0.75 + p.tip_height_m, 1e-9);
+  EXPECT_NEAR(plan.end_W.z(), 0.75 + p.tip_height_m, 1e-9);
+}
+
+TEST(PlanPushTest, SplitGoesThroughAPointOfTheSegment) {
+  Rng rng(2);
+  const PushTarget t = Target();
+  const PushPlan plan = PlanPush(t, PushKind::kSplit, kCentre, PushPlannerParams{}, &rng);
+  const Eigen::Vector2f through = plan.through_W.head<2>().cast<float>();
+  EXPECT_TRUE(std::any_of(t.footprint_P.begin(), t.footprint_P.end(),
+                          [&](const Eigen::Vector2f& q) { return (q - through).norm() < 1e-6f; }));
+  Rng same(2);
+  EXPECT_EQ(PlanPush(t, PushKind::kSplit, kCentre, PushPlannerParams{}, &same).through_W,
+            plan.through_W);
+}
+
+TEST(PlanPushTest, BorderPushOnlyCrossesTheEdgeOfTheFootprint) {
+  const PushPlannerParams p;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    Rng rng(seed);
+    const PushPlan plan = PlanPush(Target(), PushKind::kBorder, kCentre, p, &rng);
+    // The stroke runs along -y at x = 0.5 +- (3 cm half length - 2 cm border depth).
+    EXPECT_NEAR(std::abs(plan.start_W.x() - 0.5), 0.03 - p.border_depth_m, 1e-6);
+    EXPECT_NEAR(plan.start_W.x(), plan.end_W.x(), 1e-9);
+    EXPECT_GT(plan.start_W.y(), 0.2 + 0.02);
+  }
+}
+
+TEST(PlanPushTest, AtTheCentreTheDirectionIsRandomButDeterministic) {
+  Rng a(5), b(5);
+  const Eigen::Vector3d centre(0.5, 0.2, 0.75);
+  const PushPlan pa = PlanPush(Target(), PushKind::kMoveObject, centre, PushPlannerParams{}, &a);
+  const PushPlan pb = PlanPush(Target(), PushKind::kMoveObject, centre, PushPlannerParams{}, &b);
+  EXPECT_EQ(pa.end_W, pb.end_W);
+  EXPECT_GT((pa.end_W - pa.start_W).norm(), 0.1);
+}
+
+TEST(PlanPushTest, RejectsNonsenseParams) {
+  Rng rng(1);
+  PushPlannerParams p;
+  p.push_length_m = 0;
+  EXPECT_THROW(PlanPush(Target(), PushKind::kSplit, kCentre, p, &rng), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pushgrasp
