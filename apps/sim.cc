@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "pushgrasp/core/random.h"
 #include "pushgrasp/io/atomic_file.h"
 #include "pushgrasp/io/camera_info.h"
 #include "pushgrasp/io/error.h"
@@ -114,7 +115,7 @@ int RunRender(const RenderOptions& o) {
     }
   }
   sim::SimCamera camera(simulation, model, X_WC);
-  const sim::SimFrame frame = camera.Capture(simulation, sim::DeriveSeed(p.seed, 0xca3e7a));
+  const sim::SimFrame frame = camera.Capture(simulation, DeriveSeed(p.seed, 0xca3e7a));
 
   const fs::path out(o.out);
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
