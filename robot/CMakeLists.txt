@@ -1,1 +1,8 @@
-# The robot interfaces and skills land with the robot issue.
+pushgrasp_add_library(robot
+  SOURCES
+    src/interfaces.cc
+    src/kinematics.cc
+    src/teach_in.cc
+    src/skills.cc
+  PUBLIC_DEPS pushgrasp::core
+  PRIVATE_DEPS yaml-cpp)

@@ -1,0 +1,464 @@
+#include "pushgrasp/robot/skills.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace pushgrasp::robot {
+namespace {
+
+void Require(bool ok, const char* field, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string(field) + ": " + what);
+}
+
+Eigen::Isometry3d BasePose(const Robot& r) { return r.base->Odometry().ToIsometry(); }
+
+Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double s) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = a.translation() + s * (b.translation() - a.translation());
+  X.linear() =
+      Eigen::Quaterniond(a.linear()).slerp(s, Eigen::Quaterniond(b.linear())).toRotationMatrix();
+  return X;
+}
+
+// One streamed step toward X_WT; false when IK finds no solution.
+bool ServoTool(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT, double dt) {
+  Arm& arm = r.arm(side);
+  const IkResult ik =
+      r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT, arm.JointPositions());
+  if (!ik.reachable) return false;
+  arm.Servo(ik.q, dt);
+  return true;
+}
+
+double FingerSum(const Robot& r) { return r.hand->FingerAngles().sum(); }
+
+}  // namespace
+
+Eigen::Isometry3d MeasuredToolPose(const Robot& r, ArmSide side) {
+  return BasePose(r) * r.kinematics->ToolPose(side, r.arm(side).JointPositions());
+}
+
+Eigen::Vector3d ForceInWorld(const Robot& r, ArmSide side, const Wrench& w) {
+  return MeasuredToolPose(r, side).linear() * w.force_N;
+}
+
+Eigen::Vector3d TareForce(const Robot& r, ArmSide side, int n, double tick_s) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    r.hand->Wait(tick_s);
+    sum += ForceInWorld(r, side, r.ft(side).Read());
+  }
+  return sum / std::max(n, 1);
+}
+
+std::string_view ToString(MoveOutcome o) {
+  switch (o) {
+    case MoveOutcome::kDone:
+      return "done";
+    case MoveOutcome::kUnreachable:
+      return "unreachable";
+    case MoveOutcome::kStopped:
+      return "stopped";
+  }
+  return "?";
+}
+
+void MoveParams::Validate() const {
+  Require(speed_mps > 0, "MoveParams.speed_mps", "must be > 0");
+  Require(tick_s > 0, "MoveParams.tick_s", "must be > 0");
+}
+
+MoveOutcome MoveToolLinear(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
+                           const MoveParams& p) {
+  p.Validate();
+  const Eigen::Isometry3d X_start = MeasuredToolPose(r, side);
+  const double len = PositionError(X_start, X_WT_goal);
+  const double ang = OrientationError(X_start, X_WT_goal);
+  const int n =
+      std::max(1, static_cast<int>(std::ceil(std::max(len, 0.1 * ang) / (p.speed_mps * p.tick_s))));
+  for (int k = 1; k <= n; ++k)
+    if (!ServoTool(r, side, Interpolate(X_start, X_WT_goal, static_cast<double>(k) / n), p.tick_s))
+      return MoveOutcome::kUnreachable;
+  return MoveOutcome::kDone;
+}
+
+void MoveJoints(const Robot& r, ArmSide side, const Eigen::VectorXd& q, double duration_s,
+                double tick_s) {
+  Require(duration_s > 0, "MoveJoints.duration_s", "must be > 0");
+  JointTrajectory traj;
+  // Smooth start and stop: a few waypoints on a cosine profile.
+  const Eigen::VectorXd q0 = r.arm(side).JointPositions();
+  constexpr int kWaypoints = 8;
+  for (int i = 1; i <= kWaypoints; ++i) {
+    const double s = static_cast<double>(i) / kWaypoints;
+    traj.t_s.push_back(s * duration_s);
+    traj.q.push_back(q0 + 0.5 * (1.0 - std::cos(M_PI * s)) * (q - q0));
+  }
+  r.arm(side).FollowJointTrajectory(traj, tick_s);
+}
+
+MoveOutcome MoveToolJoint(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
+                          double duration_s, double tick_s) {
+  const IkResult ik =
+      r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT_goal, r.arm(side).JointPositions());
+  if (!ik.reachable) return MoveOutcome::kUnreachable;
+  MoveJoints(r, side, ik.q, duration_s, tick_s);
+  return MoveOutcome::kDone;
+}
+
+// ---------------------------------------------------------------------------------------------
+std::string_view ToString(GuardedOutcome o) {
+  switch (o) {
+    case GuardedOutcome::kContact:
+      return "contact";
+    case GuardedOutcome::kNoContact:
+      return "no_contact";
+    case GuardedOutcome::kUnreachable:
+      return "unreachable";
+  }
+  return "?";
+}
+
+void GuardedMoveParams::Validate() const {
+  Require(contact_force_N > 0, "GuardedMoveParams.contact_force_N", "must be > 0");
+  Require(speed_mps > 0, "GuardedMoveParams.speed_mps", "must be > 0");
+  Require(max_travel_m > 0, "GuardedMoveParams.max_travel_m", "must be > 0");
+  Require(tick_s > 0, "GuardedMoveParams.tick_s", "must be > 0");
+  Require(tare_samples >= 1, "GuardedMoveParams.tare_samples", "must be >= 1");
+}
+
+GuardedMoveResult GuardedMove(const Robot& r, ArmSide side, const Eigen::Vector3d& direction_W,
+                              const GuardedMoveParams& p) {
+  p.Validate();
+  Require(direction_W.norm() > 1e-9, "GuardedMove.direction_W", "must be non-zero");
+  const Eigen::Vector3d dir = direction_W.normalized();
+  GuardedMoveResult res;
+  const Eigen::Vector3d tare = TareForce(r, side, p.tare_samples, p.tick_s);
+  const Eigen::Isometry3d X_start = MeasuredToolPose(r, side);
+  const double step = p.speed_mps * p.tick_s;
+  for (double s = step; s <= p.max_travel_m + 1e-12; s += step) {
+    Eigen::Isometry3d X = X_start;
+    X.translation() += s * dir;
+    if (!ServoTool(r, side, X, p.tick_s)) {
+      res.outcome = GuardedOutcome::kUnreachable;
+      break;
+    }
+    res.force_N = (ForceInWorld(r, side, r.ft(side).Read()) - tare).norm();
+    if (res.force_N > p.contact_force_N) {
+      res.outcome = GuardedOutcome::kContact;
+      break;
+    }
+  }
+  res.X_WT_contact = MeasuredToolPose(r, side);
+  res.travel_m = (res.X_WT_contact.translation() - X_start.translation()).dot(dir);
+  if (res.outcome == GuardedOutcome::kContact) {
+    // Hold at the measured pose so the arm stops pressing.
+    r.arm(side).Servo(r.arm(side).JointPositions(), p.tick_s);
+  }
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+std::string_view ToString(GraspOutcome o) {
+  switch (o) {
+    case GraspOutcome::kGrasped:
+      return "grasped";
+    case GraspOutcome::kNotLifted:
+      return "not_lifted";
+    case GraspOutcome::kNoContact:
+      return "no_contact";
+    case GraspOutcome::kUnreachable:
+      return "unreachable";
+  }
+  return "?";
+}
+
+void SweepGraspParams::Validate() const {
+  Require(approach_height_m > 0, "SweepGraspParams.approach_height_m", "must be > 0");
+  Require(approach_duration_s > 0, "SweepGraspParams.approach_duration_s", "must be > 0");
+  guarded.Validate();
+  sweep.Validate();
+  Require(lift_height_m > 0, "SweepGraspParams.lift_height_m", "must be > 0");
+  lift.Validate();
+  Require(settle_s >= 0, "SweepGraspParams.settle_s", "must be >= 0");
+  Require(finger_margin_rad > 0, "SweepGraspParams.finger_margin_rad", "must be > 0");
+  Require(min_load_N >= 0, "SweepGraspParams.min_load_N", "must be >= 0");
+  Require(tick_s > 0, "SweepGraspParams.tick_s", "must be > 0");
+}
+
+bool HoldsObject(const Robot& r, const Eigen::Vector3d& tare_W, const SweepGraspParams& p,
+                 double* load_N, double* finger_sum_rad) {
+  const Eigen::Vector3d f = TareForce(r, ArmSide::kRight, 5, p.tick_s);
+  *load_N = tare_W.z() - f.z();
+  *finger_sum_rad = FingerSum(r);
+  return *finger_sum_rad < r.hand->EmptyClosedAngleSum() - p.finger_margin_rad &&
+         *load_N >= p.min_load_N;
+}
+
+GraspSkillResult SweepGrasp(const Robot& r, const Eigen::Isometry3d& X_WG,
+                            const SweepGraspParams& p) {
+  p.Validate();
+  constexpr ArmSide kSide = ArmSide::kRight;
+  GraspSkillResult res;
+  const Eigen::Isometry3d back(Eigen::Translation3d(0, 0, -p.approach_height_m));
+  const Eigen::Isometry3d flip(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  r.hand->CommandClosure(0.0);
+  MoveOutcome moved = MoveOutcome::kUnreachable;
+  for (const Eigen::Isometry3d& X : {X_WG, Eigen::Isometry3d(X_WG * flip)}) {
+    const Eigen::Isometry3d pre = X * back;
+    // The whole sweep must be reachable too, not only the pre-grasp.
+    if (!Reachable(*r.kinematics, kSide, X, r.base->Odometry(), r.arm(kSide).JointPositions()))
+      continue;
+    moved = MoveToolJoint(r, kSide, pre, p.approach_duration_s, p.tick_s);
+    if (moved == MoveOutcome::kDone) {
+      res.X_WG_used = X;
+      break;
+    }
+  }
+  if (moved != MoveOutcome::kDone) {
+    res.outcome = GraspOutcome::kUnreachable;
+    return res;
+  }
+  r.hand->Wait(0.15);
+  const Eigen::Vector3d tare = TareForce(r, kSide, p.guarded.tare_samples, p.tick_s);
+  GuardedMoveParams gp = p.guarded;
+  gp.max_travel_m += p.approach_height_m;
+  res.contact = GuardedMove(r, kSide, res.X_WG_used.linear().col(2), gp);
+  if (res.contact.outcome != GuardedOutcome::kContact) {
+    res.outcome = res.contact.outcome == GuardedOutcome::kUnreachable ? GraspOutcome::kUnreachable
+                                                                      : GraspOutcome::kNoContact;
+    MoveToolLinear(r, kSide, res.X_WG_used * back, p.lift);
+    return res;
+  }
+  const Eigen::Isometry3d X_c = res.contact.X_WT_contact;
+  for (double t = p.tick_s; t <= p.sweep.duration_s() + 1e-9; t += p.tick_s) {
+    double rot = 0, dist = 0, closure = 0;
+    p.sweep.Sample(t, &rot, &dist, &closure);
+    r.hand->CommandClosure(closure);
+    const Eigen::Isometry3d X =
+        X_c * Eigen::Translation3d(0, 0, -dist) * Eigen::AngleAxisd(rot, Eigen::Vector3d::UnitY());
+    if (!ServoTool(r, kSide, X, p.tick_s)) r.hand->Wait(p.tick_s);
+  }
+  r.hand->CommandClosure(1.0);
+  Eigen::Isometry3d up = MeasuredToolPose(r, kSide);
+  up.translation().z() += p.lift_height_m;
+  MoveToolLinear(r, kSide, up, p.lift);
+  r.hand->Wait(p.settle_s);
+  res.outcome = HoldsObject(r, tare, p, &res.load_N, &res.finger_angle_sum_rad)
+                    ? GraspOutcome::kGrasped
+                    : GraspOutcome::kNotLifted;
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+std::string_view ToString(TransportOutcome o) {
+  switch (o) {
+    case TransportOutcome::kDelivered:
+      return "delivered";
+    case TransportOutcome::kDropped:
+      return "dropped";
+    case TransportOutcome::kUnreachable:
+      return "unreachable";
+  }
+  return "?";
+}
+
+void TransportParams::Validate() const {
+  Require(duration_s > 0, "TransportParams.duration_s", "must be > 0");
+  Require(release_s > 0, "TransportParams.release_s", "must be > 0");
+  Require(finger_margin_rad > 0, "TransportParams.finger_margin_rad", "must be > 0");
+  Require(confirm_ticks >= 1, "TransportParams.confirm_ticks", "must be >= 1");
+  Require(tick_s > 0, "TransportParams.tick_s", "must be > 0");
+}
+
+TransportResult Transport(const Robot& r, const Eigen::Isometry3d& X_WT_drop,
+                          const TransportParams& p) {
+  p.Validate();
+  constexpr ArmSide kSide = ArmSide::kRight;
+  TransportResult res;
+  Arm& arm = r.arm(kSide);
+  const IkResult ik =
+      r.kinematics->SolveIk(kSide, BasePose(r).inverse() * X_WT_drop, arm.JointPositions());
+  if (!ik.reachable) return res;
+  const Eigen::VectorXd q0 = arm.JointPositions();
+  const double empty = r.hand->EmptyClosedAngleSum() - p.finger_margin_rad;
+  const int n = std::max(1, static_cast<int>(std::ceil(p.duration_s / p.tick_s)));
+  int empty_ticks = 0;
+  for (int k = 1; k <= n; ++k) {
+    const double s = static_cast<double>(k) / n;
+    arm.Servo(q0 + 0.5 * (1.0 - std::cos(M_PI * s)) * (ik.q - q0), p.tick_s);
+    empty_ticks = FingerSum(r) > empty ? empty_ticks + 1 : 0;
+    if (empty_ticks >= p.confirm_ticks) {
+      res.outcome = TransportOutcome::kDropped;
+      res.dropped_at_s = k * p.tick_s;
+      return res;
+    }
+  }
+  r.hand->Open(p.release_s);
+  res.outcome = TransportOutcome::kDelivered;
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+std::string_view ToString(PushOutcome o) {
+  switch (o) {
+    case PushOutcome::kDone:
+      return "done";
+    case PushOutcome::kTooHeavy:
+      return "too_heavy";
+    case PushOutcome::kUnreachable:
+      return "unreachable";
+  }
+  return "?";
+}
+
+void PushParams::Validate() const {
+  Require(approach_height_m > 0, "PushParams.approach_height_m", "must be > 0");
+  Require(force_limit_N > 0, "PushParams.force_limit_N", "must be > 0");
+  Require(speed_mps > 0, "PushParams.speed_mps", "must be > 0");
+  approach.Validate();
+  Require(tick_s > 0, "PushParams.tick_s", "must be > 0");
+}
+
+Eigen::Isometry3d RodPose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& dir_W) {
+  Eigen::Vector3d x(dir_W.x(), dir_W.y(), 0.0);
+  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();
+  x.normalize();
+  const Eigen::Vector3d z = -Eigen::Vector3d::UnitZ();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(1) = z.cross(x);
+  X.linear().col(2) = z;
+  X.translation() = p_W;
+  return X;
+}
+
+PushResult Push(const Robot& r, const Eigen::Vector3d& start_W, const Eigen::Vector3d& end_W,
+                const PushParams& p) {
+  p.Validate();
+  constexpr ArmSide kSide = ArmSide::kLeft;
+  PushResult res;
+  const Eigen::Vector3d line = end_W - start_W;
+  const Eigen::Isometry3d X_start = RodPose(start_W, line);
+  const Eigen::Isometry3d X_end = RodPose(end_W, line);
+  Eigen::Isometry3d X_above = X_start;
+  X_above.translation().z() += p.approach_height_m;
+  const Pose2d base = r.base->Odometry();
+  const Eigen::VectorXd q_now = r.arm(kSide).JointPositions();
+  if (!Reachable(*r.kinematics, kSide, X_start, base, q_now) ||
+      !Reachable(*r.kinematics, kSide, X_end, base, q_now) ||
+      MoveToolJoint(r, kSide, X_above, 1.2, p.tick_s) != MoveOutcome::kDone)
+    return res;
+  const Eigen::Vector3d tare = TareForce(r, kSide, 5, p.tick_s);
+  auto horizontal_force = [&] {
+    Eigen::Vector3d f = ForceInWorld(r, kSide, r.ft(kSide).Read()) - tare;
+    return f.head<2>().norm();
+  };
+  res.outcome = PushOutcome::kDone;
+  if (MoveToolLinear(r, kSide, X_start, p.approach) != MoveOutcome::kDone)
+    res.outcome = PushOutcome::kUnreachable;
+  const double len = line.norm();
+  const double step = p.speed_mps * p.tick_s;
+  for (double s = step; res.outcome == PushOutcome::kDone && s <= len + 1e-12; s += step) {
+    Eigen::Isometry3d X = X_start;
+    X.translation() += (s / len) * line;
+    if (!ServoTool(r, kSide, X, p.tick_s)) {
+      res.outcome = PushOutcome::kUnreachable;
+      break;
+    }
+    const double f = horizontal_force();
+    res.max_force_N = std::max(res.max_force_N, f);
+    if (f > p.force_limit_N) res.outcome = PushOutcome::kTooHeavy;
+    res.pushed_m = s;
+  }
+  if (res.outcome == PushOutcome::kTooHeavy) {
+    // Back off along the line before lifting so the rod does not drag on what stopped it.
+    Eigen::Isometry3d back = MeasuredToolPose(r, kSide);
+    back.translation() -= 0.02 * line.normalized();
+    MoveToolLinear(r, kSide, back, p.approach);
+  }
+  Eigen::Isometry3d up = MeasuredToolPose(r, kSide);
+  up.translation().z() += p.approach_height_m;
+  MoveToolLinear(r, kSide, up, p.approach);
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+void BasePlacementParams::Validate() const {
+  Require(max_x_m >= min_x_m, "BasePlacementParams.max_x_m", "must be >= min_x_m");
+  Require(max_y_m >= min_y_m, "BasePlacementParams.max_y_m", "must be >= min_y_m");
+  Require(step_m > 0, "BasePlacementParams.step_m", "must be > 0");
+  Require(min_limit_distance >= 0 && min_limit_distance < 0.5,
+          "BasePlacementParams.min_limit_distance", "must be in [0, 0.5)");
+}
+
+bool Reachable(const Kinematics& k, ArmSide side, const Eigen::Isometry3d& X_WT, const Pose2d& X_WB,
+               const Eigen::VectorXd& q_seed, Eigen::VectorXd* q) {
+  const IkResult ik = k.SolveIk(side, X_WB.ToIsometry().inverse() * X_WT, q_seed);
+  if (q) *q = ik.q;
+  return ik.reachable;
+}
+
+std::optional<Pose2d> FindBasePose(const Kinematics& k, ArmSide side, const Eigen::Isometry3d& X_WT,
+                                   const Pose2d& current, const Eigen::VectorXd& q_seed,
+                                   const BasePlacementParams& p) {
+  p.Validate();
+  std::optional<Pose2d> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  const JointLimits limits = k.Limits(side);
+  for (double x = p.min_x_m; x <= p.max_x_m + 1e-9; x += p.step_m) {
+    for (double y = p.min_y_m; y <= p.max_y_m + 1e-9; y += p.step_m) {
+      const Pose2d c{x, y, current.yaw_rad};
+      const double d = std::hypot(x - current.x_m, y - current.y_m);
+      if (d >= best_d) continue;
+      Eigen::VectorXd q;
+      if (!Reachable(k, side, X_WT, c, q_seed, &q)) continue;
+      if (LimitDistance(limits, q) < p.min_limit_distance) continue;
+      best = c;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+std::string_view ToString(RelocateOutcome o) {
+  switch (o) {
+    case RelocateOutcome::kNotNeeded:
+      return "not_needed";
+    case RelocateOutcome::kMoved:
+      return "moved";
+    case RelocateOutcome::kNoPlacement:
+      return "no_placement";
+    case RelocateOutcome::kBaseFailed:
+      return "base_failed";
+  }
+  return "?";
+}
+
+RelocateOutcome RelocateBase(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT,
+                             const BasePlacementParams& p) {
+  const Pose2d now = r.base->Odometry();
+  const Eigen::VectorXd q = r.arm(side).JointPositions();
+  if (Reachable(*r.kinematics, side, X_WT, now, q)) return RelocateOutcome::kNotNeeded;
+  const std::optional<Pose2d> target = FindBasePose(*r.kinematics, side, X_WT, now, q, p);
+  if (!target) return RelocateOutcome::kNoPlacement;
+  return r.base->MoveTo(*target) ? RelocateOutcome::kMoved : RelocateOutcome::kBaseFailed;
+}
+
+bool PointHead(const Robot& r, const Eigen::Vector3d& p_W) { return r.head->LookAt(p_W); }
+
+void SafePoseParams::Validate() const {
+  Require(q_safe.size() > 0, "SafePoseParams.q_safe", "must not be empty");
+  Require(duration_s > 0, "SafePoseParams.duration_s", "must be > 0");
+}
+
+void MoveToSafePose(const Robot& r, ArmSide side, const SafePoseParams& p) {
+  p.Validate();
+  if (p.q_ready.size() > 0) MoveJoints(r, side, p.q_ready, p.duration_s);
+  MoveJoints(r, side, p.q_safe, p.duration_s);
+}
+
+}  // namespace pushgrasp::robot
