@@ -237,10 +237,10 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
                                 : "segments remain but none can be grasped, and pushing is off");
 }
 
-void ReportGrasp(const GraspHypothesis& grasp_W, GraspOutcome outcome, const PipelineParams&,
+void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const PipelineParams&,
                  PipelineState* state) {
   ++state->grasps;
-  if (outcome == GraspOutcome::kCollected) {
+  if (outcome == GraspReport::kCollected) {
     ++state->samples;
   } else {
     ++state->grasp_failures;
@@ -249,10 +249,10 @@ void ReportGrasp(const GraspHypothesis& grasp_W, GraspOutcome outcome, const Pip
   AfterAction(state);
 }
 
-void ReportPush(const PushPlan& plan, PushOutcome outcome, const PipelineParams& params,
+void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& params,
                 PipelineState* state) {
   ++state->pushes;
-  if (outcome == PushOutcome::kDone) {
+  if (outcome == PushReport::kDone) {
     state->border_pending.reset();
   } else if (plan.kind == PushKind::kBorder && state->border_pending) {
     ++state->push_failures;

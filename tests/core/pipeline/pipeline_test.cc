@@ -87,7 +87,7 @@ TEST(PipelineTest, WaitsForFreshFramesThenGraspsAStone) {
   const Decision d = Decide(p, reach, &s);
   ASSERT_EQ(d.type, ActionType::kGrasp) << d.reason;
   EXPECT_NEAR(d.grasp.X_FG.translation().x(), 0.2, 1e-3);
-  ReportGrasp(d.grasp, GraspOutcome::kCollected, p, &s);
+  ReportGrasp(d.grasp, GraspReport::kCollected, p, &s);
   EXPECT_EQ(s.samples, 1);
   EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kObserve);  // the buffer was cleared
 }
@@ -101,7 +101,7 @@ TEST(PipelineTest, AFailedGraspIsNotRepeatedAndTheStoneIsPushedInstead) {
   ObserveN(stone, p.fresh_frames, p, &s);
   const Decision first = Decide(p, reach, &s);
   ASSERT_EQ(first.type, ActionType::kGrasp);
-  ReportGrasp(first.grasp, GraspOutcome::kFailed, p, &s);
+  ReportGrasp(first.grasp, GraspReport::kFailed, p, &s);
   ObserveN(stone, p.fresh_frames, p, &s);  // the stone did not move
   const Decision second = Decide(p, reach, &s);
   ASSERT_EQ(second.type, ActionType::kPush) << second.reason;  // case 1
@@ -114,7 +114,7 @@ TEST(PipelineTest, AFailedGraspIsNotRepeatedAndTheStoneIsPushedInstead) {
   forgetful.failure_memory = false;
   PipelineState s2 = MakePipelineState(forgetful);
   ObserveN(stone, p.fresh_frames, forgetful, &s2);
-  ReportGrasp(Decide(forgetful, reach, &s2).grasp, GraspOutcome::kFailed, forgetful, &s2);
+  ReportGrasp(Decide(forgetful, reach, &s2).grasp, GraspReport::kFailed, forgetful, &s2);
   ObserveN(stone, p.fresh_frames, forgetful, &s2);
   EXPECT_EQ(Decide(forgetful, reach, &s2).type, ActionType::kGrasp);
 }
@@ -129,13 +129,13 @@ TEST(PipelineTest, TooLargeSegmentsArePushedThenBorderPushedThenAvoided) {
   const Decision split = Decide(p, reach, &s);
   ASSERT_EQ(split.type, ActionType::kPush) << split.reason;
   EXPECT_EQ(split.push.kind, PushKind::kSplit);
-  ReportPush(split.push, PushOutcome::kTooHeavy, p, &s);
+  ReportPush(split.push, PushReport::kTooHeavy, p, &s);
   ObserveN(boulder, p.fresh_frames, p, &s);
   const Decision border = Decide(p, reach, &s);
   ASSERT_EQ(border.type, ActionType::kPush);
   EXPECT_EQ(border.push.kind, PushKind::kBorder);
   EXPECT_EQ(border.push.segment_id, split.push.segment_id);
-  ReportPush(border.push, PushOutcome::kTooHeavy, p, &s);
+  ReportPush(border.push, PushReport::kTooHeavy, p, &s);
   ASSERT_EQ(s.too_heavy_W.size(), 1u);
   ObserveN(boulder, p.fresh_frames, p, &s);
   const Decision after = Decide(p, reach, &s);
@@ -153,7 +153,7 @@ TEST(PipelineTest, WithoutBorderPushAForceAbortMarksTheSegmentAtOnce) {
   const Frame boulder = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}});
   ObserveN(boulder, p.fresh_frames, p, &s);
   const Decision split = Decide(p, reach, &s);
-  ReportPush(split.push, PushOutcome::kTooHeavy, p, &s);
+  ReportPush(split.push, PushReport::kTooHeavy, p, &s);
   EXPECT_EQ(s.too_heavy_W.size(), 1u);
   EXPECT_FALSE(s.border_pending);
 }
@@ -185,7 +185,7 @@ TEST(PipelineTest, StopsAtTheTargetAndAtTheActionBudget) {
   EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
   const Frame stone = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}});
   ObserveN(stone, p.fresh_frames, p, &s);
-  ReportGrasp(Decide(p, reach, &s).grasp, GraspOutcome::kCollected, p, &s);
+  ReportGrasp(Decide(p, reach, &s).grasp, GraspReport::kCollected, p, &s);
   EXPECT_EQ(Decide(p, reach, &s).stop, StopReason::kTargetReached);
 
   PipelineParams q = Params();
@@ -195,7 +195,7 @@ TEST(PipelineTest, StopsAtTheTargetAndAtTheActionBudget) {
     ObserveN(stone, q.fresh_frames, q, &t);
     const Decision d = Decide(q, reach, &t);
     ASSERT_EQ(d.type, ActionType::kGrasp);
-    ReportGrasp(d.grasp, GraspOutcome::kCollected, q, &t);
+    ReportGrasp(d.grasp, GraspReport::kCollected, q, &t);
   }
   ObserveN(stone, q.fresh_frames, q, &t);
   EXPECT_EQ(Decide(q, reach, &t).stop, StopReason::kActionBudget);

@@ -71,8 +71,8 @@ struct Decision {
   GraspSelection selection;  ///< the S3 result the decision came from (kGrasp, kPush)
 };
 
-enum class GraspOutcome { kCollected, kFailed };
-enum class PushOutcome { kDone, kTooHeavy };
+enum class GraspReport { kCollected, kFailed };
+enum class PushReport { kDone, kTooHeavy };
 
 /// The pipeline's mutable state, explicit.
 struct PipelineState {
@@ -106,9 +106,9 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
                 PipelineState* state);
 
 /// Outcomes of the actions Decide asked for.
-void ReportGrasp(const GraspHypothesis& grasp_W, GraspOutcome outcome, const PipelineParams& params,
+void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const PipelineParams& params,
                  PipelineState* state);
-void ReportPush(const PushPlan& plan, PushOutcome outcome, const PipelineParams& params,
+void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& params,
                 PipelineState* state);
 /// The robot moved to `view` (after a kScan).
 void ReportScan(int view, PipelineState* state);
