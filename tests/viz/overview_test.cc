@@ -59,6 +59,30 @@ TEST(OverviewTest, DrawsBoxesAndGraspsInImageSpace) {
   EXPECT_GT(tinted, s.num_points() * 8 / 10);
 }
 
+TEST(OverviewTest, DrawsTheDecisionOfThePipeline) {
+  const Fixture f = Make(320, 240);
+  Decision d;
+  d.type = ActionType::kPush;
+  const Segment& s = f.seg.segments[0];
+  d.push.start_W = s.centroid_C.cast<double>() + Eigen::Vector3d(-0.08, 0, 0);
+  d.push.end_W = s.centroid_C.cast<double>() + Eigen::Vector3d(0.08, 0, 0);
+  for (std::size_t i = 0; i < f.grasps.hypotheses.size(); ++i) {
+    Candidate c;
+    c.hypothesis.hypothesis = f.grasps.hypotheses[i];
+    c.status = i % 2 ? CandidateStatus::kExecutable : CandidateStatus::kNearFailed;
+    d.selection.candidates.push_back(c);
+  }
+  OverviewInput in;
+  in.cloud_C = &f.scene.cloud_C;
+  in.intrinsics = &f.scene.intrinsics;
+  in.segmentation = &f.seg;
+  in.decision = &d;  // X_WC = identity: W is the camera frame here
+  const RgbImage img = RenderOverview(in);
+  EXPECT_GT(Count(img, kYellow), 200);  // the push arrow
+  EXPECT_GT(Count(img, kRed), 20);      // theta' elements that are not executable
+  EXPECT_GT(Count(img, kGreen), 20);
+}
+
 TEST(OverviewTest, UnorganizedCloudsGetATopView) {
   Fixture f = Make(320, 240);
   PointCloud flat{static_cast<int>(f.scene.cloud_C.size()), 1, f.scene.cloud_C.points};

@@ -150,6 +150,34 @@ RgbImage RenderOverview(const OverviewInput& in) {
     for (const GraspHypothesis& g : in.grasps->hypotheses) DrawGrasp(img, project, g, kBlue, 1);
   }
   for (const FilteredHypothesis& f : in.filtered) DrawGrasp(img, project, f.hypothesis, kYellow, 3);
+  std::string action;
+  if (in.decision) {
+    const Decision& d = *in.decision;
+    const Eigen::Isometry3f X_CW = in.X_WC.inverse().cast<float>();
+    for (std::size_t i = 0; i < d.selection.candidates.size(); ++i) {
+      const Candidate& c = d.selection.candidates[i];
+      const GraspHypothesis g = TransformHypothesis(X_CW, c.hypothesis.hypothesis);
+      const bool chosen = static_cast<int>(i) == d.selection.chosen;
+      DrawGrasp(img, project, g,
+                chosen                                     ? kWhite
+                : c.status == CandidateStatus::kExecutable ? kGreen
+                                                           : kRed,
+                chosen ? 4 : 2);
+    }
+    if (d.type == ActionType::kPush) {
+      const Eigen::Vector2f a = project(X_CW * d.push.start_W.cast<float>());
+      const Eigen::Vector2f b = project(X_CW * d.push.end_W.cast<float>());
+      DrawLine(img, a.x(), a.y(), b.x(), b.y(), kYellow, 4);
+      const Eigen::Vector2f dir = (b - a).normalized(), side(-dir.y(), dir.x());
+      for (const float s : {-1.0f, 1.0f}) {
+        const Eigen::Vector2f tip = b - 14.0f * dir + s * 8.0f * side;
+        DrawLine(img, b.x(), b.y(), tip.x(), tip.y(), kYellow, 4);
+      }
+    }
+    action = std::string(ToString(d.type));
+    if (d.type == ActionType::kPush) action += " " + std::string(ToString(d.push.kind));
+    if (d.type == ActionType::kStop) action += " " + std::string(ToString(d.stop));
+  }
 
   const int y0 = img.height - kLegendHeight;
   FillRect(img, 0, y0, img.width, img.height, kBlack);
@@ -157,7 +185,9 @@ RgbImage RenderOverview(const OverviewInput& in) {
                        std::to_string(graspable) + " GRASPABLE  " +
                        std::to_string(in.grasps ? in.grasps->hypotheses.size() : 0) + " GRASPS";
   if (!in.filtered.empty()) legend += "  " + std::to_string(in.filtered.size()) + " FILTERED";
-  DrawText(img, 6, y0 + 4, legend, kWhite, 2);
+  if (!action.empty()) legend += "  " + action;
+  const int scale = TextWidth(legend, 2) <= img.width - 12 ? 2 : 1;
+  DrawText(img, 6, y0 + 4, legend, kWhite, scale);
   return img;
 }
 
