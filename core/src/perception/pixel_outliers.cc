@@ -2,13 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+// Runtime dispatch of the per-row kernels: an AVX2 clone where the CPU has it, plain x86-64 (SSE2)
+// otherwise. Both compute the same floats (no FMA contraction, the same operation order).
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define PUSHGRASP_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define PUSHGRASP_CLONES
+#endif
 
 namespace pushgrasp::detail {
 namespace {
 
 // Invalid pixels and the border sit this far away: never among the k nearest while k valid
-// neighbours exist, and a pixel without k valid neighbours gets a huge mean (an outlier).
+// neighbours exist, and a pixel without k valid neighbours gets a mean above kNoNeighbours.
 constexpr float kFar = 1e9f;
+constexpr float kNoNeighbours = 1e6f;
+constexpr float kInf = std::numeric_limits<float>::infinity();
 
 inline void Sort2(float& a, float& b) {
   const float lo = std::min(a, b);
@@ -16,20 +27,92 @@ inline void Sort2(float& a, float& b) {
   a = lo;
 }
 
-// Mean distance to the K nearest of the 8 neighbours for one padded row (optimal 19-comparator
-// sorting network; branch-free, so the loop over u vectorizes).
-template <int K>
-void RowMeans(const float* __restrict x, const float* __restrict y, const float* __restrict z,
-              int stride, int w, bool normalized, float* __restrict out) {
-  const int off[8] = {-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1};
+// Row v of the cloud into a padded SoA row (pad and pixels not considered at kFar); returns how
+// many pixels it considered.
+int LoadRow(const Eigen::Vector3f* p, const std::uint8_t* keep, int w, float* x, float* y,
+            float* z) {
+  int n = 0;
+  x[0] = y[0] = z[0] = kFar;
+  x[w + 1] = y[w + 1] = z[w + 1] = kFar;
   for (int u = 0; u < w; ++u) {
+    const float px = p[u].x(), py = p[u].y(), pz = p[u].z();
+    const bool ok =
+        keep ? keep[u] != 0 : (std::isfinite(px) && std::isfinite(py) && std::isfinite(pz));
+    x[u + 1] = ok ? px : kFar;
+    y[u + 1] = ok ? py : kFar;
+    z[u + 1] = ok ? pz : kFar;
+    n += ok;
+  }
+  return n;
+}
+
+// out[i] = |b[i + shift] - a[i]| for i in [lo, hi).
+PUSHGRASP_CLONES
+void Distances(const float* __restrict ax, const float* __restrict ay, const float* __restrict az,
+               const float* __restrict bx, const float* __restrict by, const float* __restrict bz,
+               int shift, int lo, int hi, float* __restrict out) {
+  for (int i = lo; i < hi; ++i) {
+    const float dx = bx[i + shift] - ax[i];
+    const float dy = by[i + shift] - ay[i];
+    const float dz = bz[i + shift] - az[i];
+    out[i] = std::sqrt(dx * dx + dy * dy + dz * dz);
+  }
+}
+
+// The 8 neighbour distances of pixel i (padded index) from the direction rows of this row (c) and
+// the previous one (p).
+struct DirectionRows {
+  const float* __restrict right;
+  const float* __restrict down;
+  const float* __restrict down_right;
+  const float* __restrict down_left;
+};
+
+inline void Gather(const DirectionRows& c, const DirectionRows& p, int i, float d[8]) {
+  d[0] = c.right[i];
+  d[1] = c.right[i - 1];
+  d[2] = c.down[i];
+  d[3] = p.down[i];
+  d[4] = c.down_right[i];
+  d[5] = p.down_right[i - 1];
+  d[6] = c.down_left[i];
+  d[7] = p.down_left[i + 1];
+}
+
+inline float Finish(float s, float scale, float z) {
+  const float m = s * scale;
+  return z != kFar && m < kNoNeighbours ? m : kInf;
+}
+
+// k = 4: the 4 smallest of 8 (two sorted halves, a bitonic merge), summed in ascending order.
+PUSHGRASP_CLONES
+void RowMeans4(DirectionRows c, DirectionRows p, const float* __restrict z, int w,
+               bool normalized, float* __restrict out) {
+  for (int u = 0; u < w; ++u) {
+    const int i = u + 1;
     float d[8];
-    for (int j = 0; j < 8; ++j) {
-      const float dx = x[u + off[j]] - x[u];
-      const float dy = y[u + off[j]] - y[u];
-      const float dz = z[u + off[j]] - z[u];
-      d[j] = dx * dx + dy * dy + dz * dz;
-    }
+    Gather(c, p, i, d);
+    Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
+    Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
+    Sort2(d[1], d[2]), Sort2(d[5], d[6]);
+    float m[4];
+    for (int j = 0; j < 4; ++j) m[j] = std::min(d[j], d[7 - j]);
+    Sort2(m[0], m[2]), Sort2(m[1], m[3]);
+    Sort2(m[0], m[1]), Sort2(m[2], m[3]);
+    const float s = 0.0f + m[0] + m[1] + m[2] + m[3];
+    const float scale = normalized ? 1.0f / (4 * z[i]) : 1.0f / 4;
+    out[u] = Finish(s, scale, z[i]);
+  }
+}
+
+// Any k: all 8 sorted (optimal 19-comparator network), the k smallest summed in ascending order.
+PUSHGRASP_CLONES
+void RowMeansK(DirectionRows c, DirectionRows p, const float* __restrict z, int w, int k,
+               bool normalized, float* __restrict out) {
+  for (int u = 0; u < w; ++u) {
+    const int i = u + 1;
+    float d[8];
+    Gather(c, p, i, d);
     Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
     Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
     Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
@@ -37,73 +120,110 @@ void RowMeans(const float* __restrict x, const float* __restrict y, const float*
     Sort2(d[1], d[4]), Sort2(d[3], d[6]);
     Sort2(d[1], d[2]), Sort2(d[3], d[4]), Sort2(d[5], d[6]);
     float s = 0.0f;
-    for (int j = 0; j < K; ++j) s += std::sqrt(d[j]);
-    const float scale = normalized ? 1.0f / (K * z[u]) : 1.0f / K;
-    out[u] = s * scale;
+    for (int j = 0; j < 8; ++j) s += j < k ? d[j] : 0.0f;
+    const float scale = normalized ? 1.0f / (k * z[i]) : 1.0f / k;
+    out[u] = Finish(s, scale, z[i]);
   }
 }
 
-using RowFn = void (*)(const float*, const float*, const float*, int, int, bool, float*);
-constexpr RowFn kRows[8] = {RowMeans<1>, RowMeans<2>, RowMeans<3>, RowMeans<4>,
-                            RowMeans<5>, RowMeans<6>, RowMeans<7>, RowMeans<8>};
+// Sum, sum of squares and count of the finite values of a row, in 8 interleaved partial sums.
+void RowStatistics(const float* m, int w, double* sum, double* sq_sum, int* n) {
+  float s[8] = {}, q[8] = {};
+  int c[8] = {};
+  int u = 0;
+  for (; u + 8 <= w; u += 8) {
+    for (int j = 0; j < 8; ++j) {
+      const bool use = m[u + j] < kInf;
+      s[j] += use ? m[u + j] : 0.0f;
+      q[j] += use ? m[u + j] * m[u + j] : 0.0f;
+      c[j] += use;
+    }
+  }
+  for (; u < w; ++u) {
+    const bool use = m[u] < kInf;
+    s[0] += use ? m[u] : 0.0f;
+    q[0] += use ? m[u] * m[u] : 0.0f;
+    c[0] += use;
+  }
+  for (int j = 0; j < 8; ++j) {
+    *sum += s[j];
+    *sq_sum += q[j];
+    *n += c[j];
+  }
+}
 
 }  // namespace
 
-int RemovePixelOutliers(const PointCloud& cloud, int k, double stddev_mul, bool depth_normalized,
-                        PixelOutlierWorkspace* ws, std::vector<std::uint8_t>* kept) {
+OutlierStatistics ComputePixelOutlierMeans(const PointCloud& cloud, int k, double stddev_mul,
+                                           bool depth_normalized, const std::uint8_t* keep,
+                                           PixelOutlierWorkspace* ws) {
   const int w = cloud.width;
   const int h = cloud.height;
-  const int stride = w + 2;
-  const std::size_t padded = static_cast<std::size_t>(stride) * (h + 2);
-  ws->x.assign(padded, kFar);
-  ws->y.assign(padded, kFar);
-  ws->z.assign(padded, kFar);
-  ws->mean.resize(padded);
-  const std::uint8_t* keep = kept->data();
-  for (int v = 0; v < h; ++v) {
-    const std::size_t row = static_cast<std::size_t>(v + 1) * stride + 1;
-    const Eigen::Vector3f* p = cloud.points.data() + static_cast<std::size_t>(v) * w;
-    for (int u = 0; u < w; ++u) {
-      if (!keep[static_cast<std::size_t>(v) * w + u]) continue;
-      ws->x[row + u] = p[u].x();
-      ws->y[row + u] = p[u].y();
-      ws->z[row + u] = p[u].z();
-    }
+  const std::size_t stride = static_cast<std::size_t>(w) + 2;
+  k = std::clamp(k, 1, 8);
+  ws->rows.resize(2 * 3 * stride);
+  ws->dist.resize(2 * 4 * stride);
+  ws->mean.resize(static_cast<std::size_t>(w) * h);
+  auto row = [&](int v, int coord) { return ws->rows.data() + ((v & 1) * 3 + coord) * stride; };
+  auto dirs = [&](int v) { return ws->dist.data() + (v & 1) * 4 * stride; };
+  auto read = [&](const float* d) {
+    return DirectionRows{d, d + stride, d + 2 * stride, d + 3 * stride};
+  };
+  // Row -1: every pair with a pixel outside the image is far.
+  std::fill(ws->dist.begin() + static_cast<std::ptrdiff_t>(4 * stride), ws->dist.end(), kFar);
+  OutlierStatistics stats;
+  if (h > 0) {
+    stats.num_valid += LoadRow(cloud.points.data(), keep, w, row(0, 0), row(0, 1), row(0, 2));
   }
-  const RowFn row_fn = kRows[std::clamp(k, 1, 8) - 1];
   double sum = 0.0, sq_sum = 0.0;
   int n = 0;
   for (int v = 0; v < h; ++v) {
-    const std::size_t row = static_cast<std::size_t>(v + 1) * stride + 1;
-    float* mean = ws->mean.data() + row;
-    row_fn(ws->x.data() + row, ws->y.data() + row, ws->z.data() + row, stride, w, depth_normalized,
-           mean);
-    const std::uint8_t* kr = keep + static_cast<std::size_t>(v) * w;
-    float row_sum = 0.0f, row_sq = 0.0f;
-    int row_n = 0;
-    for (int u = 0; u < w; ++u) {
-      // Pixels without k valid neighbours are outliers whatever the statistics say.
-      const bool use = kr[u] && mean[u] < 1e6f;
-      row_sum += use ? mean[u] : 0.0f;
-      row_sq += use ? mean[u] * mean[u] : 0.0f;
-      row_n += use;
+    float* cx = row(v, 0);
+    float* cy = row(v, 1);
+    float* cz = row(v, 2);
+    float* nx = row(v + 1, 0);
+    float* ny = row(v + 1, 1);
+    float* nz = row(v + 1, 2);
+    if (v + 1 < h) {
+      const std::size_t off = static_cast<std::size_t>(v + 1) * w;
+      stats.num_valid +=
+          LoadRow(cloud.points.data() + off, keep ? keep + off : nullptr, w, nx, ny, nz);
+    } else {
+      std::fill(nx, nx + 3 * stride, kFar);
     }
-    sum += row_sum;
-    sq_sum += row_sq;
-    n += row_n;
+    float* d = dirs(v);
+    const int last = w + 1;
+    Distances(cx, cy, cz, cx, cy, cz, 1, 0, last, d);
+    Distances(cx, cy, cz, nx, ny, nz, 0, 1, last, d + stride);
+    Distances(cx, cy, cz, nx, ny, nz, 1, 0, last, d + 2 * stride);
+    Distances(cx, cy, cz, nx, ny, nz, -1, 1, last + 1, d + 3 * stride);
+    const DirectionRows c = read(d);
+    const DirectionRows p = read(dirs(v - 1));
+    float* out = ws->mean.data() + static_cast<std::size_t>(v) * w;
+    if (k == 4) {
+      RowMeans4(c, p, cz, w, depth_normalized, out);
+    } else {
+      RowMeansK(c, p, cz, w, k, depth_normalized, out);
+    }
+    RowStatistics(out, w, &sum, &sq_sum, &n);
   }
   const double mu = n > 0 ? sum / n : 0.0;
   const double var = n > 1 ? (sq_sum - sum * sum / n) / (n - 1) : 0.0;
-  const float threshold = static_cast<float>(mu + stddev_mul * std::sqrt(std::max(var, 0.0)));
+  stats.threshold = static_cast<float>(mu + stddev_mul * std::sqrt(std::max(var, 0.0)));
+  return stats;
+}
+
+int RemovePixelOutliers(const PointCloud& cloud, int k, double stddev_mul, bool depth_normalized,
+                        PixelOutlierWorkspace* ws, std::vector<std::uint8_t>* kept) {
+  const OutlierStatistics stats =
+      ComputePixelOutlierMeans(cloud, k, stddev_mul, depth_normalized, kept->data(), ws);
   int outliers = 0;
-  for (int v = 0; v < h; ++v) {
-    const float* mean = ws->mean.data() + static_cast<std::size_t>(v + 1) * stride + 1;
-    std::uint8_t* kr = kept->data() + static_cast<std::size_t>(v) * w;
-    for (int u = 0; u < w; ++u) {
-      const bool out = kr[u] && !(mean[u] <= threshold);
-      outliers += out;
-      kr[u] = kr[u] && !out;
-    }
+  const float* mean = ws->mean.data();
+  std::uint8_t* kr = kept->data();
+  for (std::size_t i = 0; i < kept->size(); ++i) {
+    const bool out = kr[i] && !(mean[i] <= stats.threshold);
+    outliers += out;
+    kr[i] = kr[i] && !out;
   }
   return outliers;
 }
