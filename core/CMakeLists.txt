@@ -12,6 +12,12 @@ pushgrasp_add_library(core
     src/grasp/hypotheses.cc
     src/filter/temporal_filter.cc
   PUBLIC_DEPS Eigen3::Eigen)
-# The per-pixel kernels are written to vectorize; ask for it on that file only.
-set_source_files_properties(src/perception/pixel_outliers.cc PROPERTIES COMPILE_OPTIONS
+# The per-pixel kernels are written to vectorize; ask for it on those files only.
+set_source_files_properties(src/perception/pixel_outliers.cc src/perception/organized_segmenter.cc
+  src/grasp/box_fit.cc
+  PROPERTIES COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-fno-math-errno>")
+# Vector values cross only internal inlined functions there, so GCC's ABI note does not apply.
+set_property(SOURCE src/perception/pixel_outliers.cc src/perception/organized_segmenter.cc
+  APPEND PROPERTY COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")

@@ -69,11 +69,13 @@ void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>*
     const float box_y1 = std::min({oct[1].y(), oct[2].y(), oct[3].y()});
     std::size_t kept = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2f& p = points[i];
-      if (p.x() > box_x0 && p.x() < box_x1 && p.y() > box_y0 && p.y() < box_y1) continue;
-      bool inside = true;
-      for (int d = 0; d < 8 && inside; ++d) inside = Cross(oct[d], oct[(d + 1) % 8], p) > 0;
-      if (!inside) points[kept++] = p;
+      const Eigen::Vector2f p = points[i];
+      const bool in_box =
+          (p.x() > box_x0) & (p.x() < box_x1) & (p.y() > box_y0) & (p.y() < box_y1);
+      bool inside = true;  // branch-free, all 8 edges
+      for (int d = 0; d < 8; ++d) inside &= Cross(oct[d], oct[(d + 1) % 8], p) > 0;
+      points[kept] = p;
+      kept += !(in_box | inside);
     }
     n = kept;
   }

@@ -3,21 +3,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <stdexcept>
 
 #include "../check.h"
 #include "pixel_outliers.h"
-
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-#define PUSHGRASP_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define PUSHGRASP_CLONES
-#endif
+#include "simd.h"
 
 namespace pushgrasp {
 namespace {
+
+using detail::I8;
 
 // A run: pixels [begin, end) of one row, all object pixels, each within the cluster tolerance of
 // the next (so one connected piece).
@@ -144,11 +142,24 @@ std::optional<Plane> RansacPlane(const std::vector<float>& sx, const std::vector
 // object[u] = pixel kept and more than `margin` above the plane; returns the kept count, adds the
 // object count to *objects.
 PUSHGRASP_CLONES
-int ClassifyRow(const Eigen::Vector3f* __restrict p, const float* __restrict mean, int w,
-                float threshold, float a, float b, float c, float d, float margin,
-                std::uint8_t* __restrict object, int* objects) {
+int ClassifyRow(const Eigen::Vector3f* p, const float* mean, int w, float threshold, float a,
+                float b, float c, float d, float margin, std::uint8_t* object, int* objects) {
+  using detail::Splat;
+  using detail::V8;
+  I8 kept8 = {}, above8 = {};
+  int u = 0;
+  for (; u + detail::kLanes <= w; u += detail::kLanes) {
+    V8 x, y, z;
+    detail::Deinterleave(p + u, &x, &y, &z);
+    const I8 k = detail::Load(mean + u) <= Splat(threshold);
+    const I8 o = k & (Splat(a) * x + Splat(b) * y + Splat(c) * z + Splat(d) > Splat(margin));
+    detail::StoreMask(object + u, o);
+    kept8 -= k;
+    above8 -= o;
+  }
   int kept = 0, above = 0;
-  for (int u = 0; u < w; ++u) {
+  for (int j = 0; j < detail::kLanes; ++j) kept += kept8[j], above += above8[j];
+  for (; u < w; ++u) {
     const bool k = mean[u] <= threshold;
     const bool o = k && a * p[u].x() + b * p[u].y() + c * p[u].z() + d > margin;
     object[u] = o;
@@ -253,7 +264,7 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
   if (!plane) {
     result->status = SegmentationStatus::kNoPlane;
     result->num_outliers = valid - static_cast<int>(std::count_if(
-                                       mean.begin(), mean.end(),
+                                       mean.begin(), mean.begin() + static_cast<std::ptrdiff_t>(n),
                                        [&](float m) { return m <= threshold; }));
     result->timing.plane_ms = detail::MsSince(t1);
     result->timing.total_ms = detail::MsSince(t0);
@@ -278,6 +289,12 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
                         nrm.y(), nrm.z(), plane->d, margin, ws.object.data(), &objects);
     const std::uint8_t* object = ws.object.data();
     for (int u = 0; u < w;) {
+      std::uint64_t eight = 0;
+      if (u + 8 <= w) std::memcpy(&eight, object + u, 8);
+      if (u + 8 <= w && eight == 0) {
+        u += 8;
+        continue;
+      }
       if (!object[u]) {
         ++u;
         continue;

@@ -1,16 +1,10 @@
 #include "pixel_outliers.h"
 
+#include "simd.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-// Runtime dispatch of the per-row kernels: an AVX2 clone where the CPU has it, plain x86-64 (SSE2)
-// otherwise. Both compute the same floats (no FMA contraction, the same operation order).
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
-#define PUSHGRASP_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define PUSHGRASP_CLONES
-#endif
 
 namespace pushgrasp::detail {
 namespace {
@@ -21,20 +15,35 @@ constexpr float kFar = 1e9f;
 constexpr float kNoNeighbours = 1e6f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-inline void Sort2(float& a, float& b) {
-  const float lo = std::min(a, b);
-  b = std::max(a, b);
-  a = lo;
+// Compare-exchange, lane-wise: a <- min, b <- max.
+inline void Sort2(V8& a, V8& b) {
+  const V8 x = a, y = b;
+  a = y < x ? y : x;
+  b = y < x ? x : y;
 }
 
 // Row v of the cloud into a padded SoA row (pad and pixels not considered at kFar); returns how
 // many pixels it considered.
+PUSHGRASP_CLONES
 int LoadRow(const Eigen::Vector3f* p, const std::uint8_t* keep, int w, float* x, float* y,
             float* z) {
-  int n = 0;
   x[0] = y[0] = z[0] = kFar;
   x[w + 1] = y[w + 1] = z[w + 1] = kFar;
-  for (int u = 0; u < w; ++u) {
+  const V8 far = Splat(kFar);
+  I8 count = {};
+  int u = 0;
+  for (; u + kLanes <= w; u += kLanes) {
+    V8 px, py, pz;
+    Deinterleave(p + u, &px, &py, &pz);
+    const I8 ok = keep ? LoadMask(keep + u) : Finite(px) & Finite(py) & Finite(pz);
+    Store(x + u + 1, ok ? px : far);
+    Store(y + u + 1, ok ? py : far);
+    Store(z + u + 1, ok ? pz : far);
+    count -= ok;
+  }
+  int n = 0;
+  for (int j = 0; j < kLanes; ++j) n += count[j];
+  for (; u < w; ++u) {
     const float px = p[u].x(), py = p[u].y(), pz = p[u].z();
     const bool ok =
         keep ? keep[u] != 0 : (std::isfinite(px) && std::isfinite(py) && std::isfinite(pz));
@@ -59,59 +68,60 @@ void Distances(const float* __restrict ax, const float* __restrict ay, const flo
   }
 }
 
-// The 8 neighbour distances of pixel i (padded index) from the direction rows of this row (c) and
-// the previous one (p).
+// The direction rows of this row (c) and of the previous one (p), padded: pixel u is at u + 1.
 struct DirectionRows {
-  const float* __restrict right;
-  const float* __restrict down;
-  const float* __restrict down_right;
-  const float* __restrict down_left;
+  const float* right;
+  const float* down;
+  const float* down_right;
+  const float* down_left;
 };
 
-inline void Gather(const DirectionRows& c, const DirectionRows& p, int i, float d[8]) {
-  d[0] = c.right[i];
-  d[1] = c.right[i - 1];
-  d[2] = c.down[i];
-  d[3] = p.down[i];
-  d[4] = c.down_right[i];
-  d[5] = p.down_right[i - 1];
-  d[6] = c.down_left[i];
-  d[7] = p.down_left[i + 1];
+// The 8 neighbour distances of the pixels at padded index i..i+7.
+inline void Gather(const DirectionRows& c, const DirectionRows& p, int i, V8 d[8]) {
+  d[0] = Load(c.right + i);
+  d[1] = Load(c.right + i - 1);
+  d[2] = Load(c.down + i);
+  d[3] = Load(p.down + i);
+  d[4] = Load(c.down_right + i);
+  d[5] = Load(p.down_right + i - 1);
+  d[6] = Load(c.down_left + i);
+  d[7] = Load(p.down_left + i + 1);
 }
 
-inline float Finish(float s, float scale, float z) {
-  const float m = s * scale;
-  return z != kFar && m < kNoNeighbours ? m : kInf;
+// The mean, or +inf for a pixel not considered or without k valid neighbours.
+inline V8 Finish(V8 s, int k, bool normalized, V8 z) {
+  const V8 m = s * (Splat(1.0f) / (Splat(static_cast<float>(k)) * (normalized ? z : Splat(1.0f))));
+  return (z != Splat(kFar)) & (m < Splat(kNoNeighbours)) ? m : Splat(kInf);
 }
 
 // k = 4: the 4 smallest of 8 (two sorted halves, a bitonic merge), summed in ascending order.
+// Writes whole blocks of 8 pixels: out must have room for w rounded up to a multiple of 8.
 PUSHGRASP_CLONES
-void RowMeans4(DirectionRows c, DirectionRows p, const float* __restrict z, int w,
-               bool normalized, float* __restrict out) {
-  for (int u = 0; u < w; ++u) {
+void RowMeans4(DirectionRows c, DirectionRows p, const float* z, int w, bool normalized,
+               float* out) {
+  for (int u = 0; u < w; u += kLanes) {
     const int i = u + 1;
-    float d[8];
+    V8 d[8];
     Gather(c, p, i, d);
     Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
     Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
     Sort2(d[1], d[2]), Sort2(d[5], d[6]);
-    float m[4];
-    for (int j = 0; j < 4; ++j) m[j] = std::min(d[j], d[7 - j]);
+    V8 m[4];
+    for (int j = 0; j < 4; ++j) m[j] = d[7 - j] < d[j] ? d[7 - j] : d[j];
     Sort2(m[0], m[2]), Sort2(m[1], m[3]);
     Sort2(m[0], m[1]), Sort2(m[2], m[3]);
-    const float s = 0.0f + m[0] + m[1] + m[2] + m[3];
-    const float scale = normalized ? 1.0f / (4 * z[i]) : 1.0f / 4;
-    out[u] = Finish(s, scale, z[i]);
+    const V8 s = Splat(0.0f) + m[0] + m[1] + m[2] + m[3];
+    Store(out + u, Finish(s, 4, normalized, Load(z + i)));
   }
 }
 
 // Any k: all 8 sorted (optimal 19-comparator network), the k smallest summed in ascending order.
 PUSHGRASP_CLONES
-void RowMeansK(DirectionRows c, DirectionRows p, const float* __restrict z, int w, int k,
-               bool normalized, float* __restrict out) {
-  for (int u = 0; u < w; ++u) {
+void RowMeansK(DirectionRows c, DirectionRows p, const float* z, int w, int k, bool normalized,
+               float* out) {
+  for (int u = 0; u < w; u += kLanes) {
     const int i = u + 1;
-    float d[8];
+    V8 d[8];
     Gather(c, p, i, d);
     Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
     Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
@@ -119,25 +129,24 @@ void RowMeansK(DirectionRows c, DirectionRows p, const float* __restrict z, int 
     Sort2(d[2], d[4]), Sort2(d[3], d[5]);
     Sort2(d[1], d[4]), Sort2(d[3], d[6]);
     Sort2(d[1], d[2]), Sort2(d[3], d[4]), Sort2(d[5], d[6]);
-    float s = 0.0f;
-    for (int j = 0; j < 8; ++j) s += j < k ? d[j] : 0.0f;
-    const float scale = normalized ? 1.0f / (k * z[i]) : 1.0f / k;
-    out[u] = Finish(s, scale, z[i]);
+    V8 s = Splat(0.0f);
+    for (int j = 0; j < k; ++j) s += d[j];
+    Store(out + u, Finish(s, k, normalized, Load(z + i)));
   }
 }
 
-// Sum, sum of squares and count of the finite values of a row, in 8 interleaved partial sums.
+// Sum, sum of squares and count of the finite values of a row, in 8 lanes.
+PUSHGRASP_CLONES
 void RowStatistics(const float* m, int w, double* sum, double* sq_sum, int* n) {
-  float s[8] = {}, q[8] = {};
-  int c[8] = {};
+  V8 s = Splat(0.0f), q = Splat(0.0f);
+  I8 c = {};
   int u = 0;
-  for (; u + 8 <= w; u += 8) {
-    for (int j = 0; j < 8; ++j) {
-      const bool use = m[u + j] < kInf;
-      s[j] += use ? m[u + j] : 0.0f;
-      q[j] += use ? m[u + j] * m[u + j] : 0.0f;
-      c[j] += use;
-    }
+  for (; u + kLanes <= w; u += kLanes) {
+    const V8 x = Load(m + u);
+    const auto use = x < Splat(kInf);
+    s += use ? x : Splat(0.0f);
+    q += use ? x * x : Splat(0.0f);
+    c -= use;
   }
   for (; u < w; ++u) {
     const bool use = m[u] < kInf;
@@ -145,7 +154,7 @@ void RowStatistics(const float* m, int w, double* sum, double* sq_sum, int* n) {
     q[0] += use ? m[u] * m[u] : 0.0f;
     c[0] += use;
   }
-  for (int j = 0; j < 8; ++j) {
+  for (int j = 0; j < kLanes; ++j) {
     *sum += s[j];
     *sq_sum += q[j];
     *n += c[j];
@@ -159,11 +168,12 @@ OutlierStatistics ComputePixelOutlierMeans(const PointCloud& cloud, int k, doubl
                                            PixelOutlierWorkspace* ws) {
   const int w = cloud.width;
   const int h = cloud.height;
-  const std::size_t stride = static_cast<std::size_t>(w) + 2;
+  // Padded rows, long enough for whole blocks of 8 pixels (the lanes past the row are ignored).
+  const std::size_t stride = (static_cast<std::size_t>(w) + 2 + 2 * kLanes) / kLanes * kLanes;
   k = std::clamp(k, 1, 8);
   ws->rows.resize(2 * 3 * stride);
   ws->dist.resize(2 * 4 * stride);
-  ws->mean.resize(static_cast<std::size_t>(w) * h);
+  ws->mean.resize(static_cast<std::size_t>(w) * h + kLanes);
   auto row = [&](int v, int coord) { return ws->rows.data() + ((v & 1) * 3 + coord) * stride; };
   auto dirs = [&](int v) { return ws->dist.data() + (v & 1) * 4 * stride; };
   auto read = [&](const float* d) {

@@ -16,7 +16,7 @@ namespace pushgrasp::detail {
 struct PixelOutlierWorkspace {
   std::vector<float> rows;  // 3 padded rows of x, y, z (ring)
   std::vector<float> dist;  // 2 padded rows of the 4 direction distances (ring)
-  std::vector<float> mean;  // one per pixel (w * h): the statistic, +inf for a pixel not used
+  std::vector<float> mean;  // one per pixel (w * h, then 8 of slack): +inf for a pixel not used
 };
 
 /// Mean of `mean` over the pixels with a finite statistic below the "no k neighbours" level, and
