@@ -205,7 +205,12 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
                                  SegmentationResult* result) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  cloud_C.Validate();
+  // PointCloud::Validate builds its message eagerly (an allocation); call it only to throw.
+  if (cloud_C.width < 0 || cloud_C.height < 0 ||
+      static_cast<std::size_t>(cloud_C.width) * static_cast<std::size_t>(cloud_C.height) !=
+          cloud_C.size()) {
+    cloud_C.Validate();
+  }
   if (cloud_C.size() > 0 && !cloud_C.organized()) {
     throw std::invalid_argument(
         "the organized backend needs an organized cloud (height > 1); use the pcl backend");
