@@ -5,6 +5,7 @@ pushgrasp_add_library(core
     src/perception/segmentation.cc
     src/perception/organized_segmenter.cc
     src/perception/pixel_outliers.cc
+    src/perception/workspace.cc
     src/grasp/box_fit.cc
     src/action/selection.cc
     src/push/push.cc

@@ -17,3 +17,4 @@ pushgrasp_add_test(allocation_test SOURCES perception/allocation_test.cc
 # The replaced global operator new/delete use malloc/free; GCC flags the pair once inlined.
 target_compile_options(allocation_test PRIVATE
   $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
+pushgrasp_add_test(workspace_test SOURCES perception/workspace_test.cc DEPS pushgrasp::core)
