@@ -4,5 +4,6 @@ pushgrasp_add_library(robot
     src/kinematics.cc
     src/teach_in.cc
     src/skills.cc
+    src/collection.cc
   PUBLIC_DEPS pushgrasp::core
   PRIVATE_DEPS yaml-cpp)

@@ -1,0 +1,103 @@
+#pragma once
+// The closed loop of paper Fig. 2 on any robot behind the interfaces: perceive (S1, S2 and the
+// temporal filter, frame after frame), decide (core's pipeline: S3, S4's choice, S5 planning,
+// scanning, stopping), act (the skills), report the outcome, repeat. The decisions come from
+// sensors only.
+//
+// On a real robot S1/S2 run in their own thread beside S3-S5, as in the paper; this loop is
+// sequential: it grabs a frame whenever a decision waits for one (on a simulator, time only moves
+// while the robot acts or waits for a frame).
+
+#include <functional>
+#include <optional>
+#include <memory>
+#include <vector>
+
+#include "pushgrasp/core/perception/segmentation.h"
+#include "pushgrasp/core/perception/workspace.h"
+#include "pushgrasp/core/pipeline/pipeline.h"
+#include "pushgrasp/robot/interfaces.h"
+#include "pushgrasp/robot/kinematics.h"
+#include "pushgrasp/robot/skills.h"
+
+namespace pushgrasp::robot {
+
+/// One view of the scanning strategy: where the base stands and where the head looks.
+struct ScanView {
+  Pose2d base;
+  Eigen::Vector3d look_at_W = Eigen::Vector3d::Zero();
+};
+
+struct CollectionParams {
+  PipelineParams pipeline;
+  GraspParams grasp;
+  SweepGraspParams sweep;
+  TransportParams transport;
+  PushParams push;
+  BasePlacementParams placement;
+  SafePoseParams safe_right;  ///< the hand arm's safe motion (robot-specific)
+  SafePoseParams safe_left;   ///< the rod arm's
+  /// The area of interest: points outside it are removed from every frame before S1.
+  std::optional<WorkspaceRegion> workspace;
+  /// The views of the workspace, >= 1; the run starts at the first.
+  std::vector<ScanView> views;
+  /// Where the hand releases a stone, in the base frame B (the container rides on the base).
+  Eigen::Isometry3d X_BT_drop = Eigen::Isometry3d::Identity();
+  /// Seconds the camera waits between frames (its frame period), > 0.
+  double frame_period_s = 1.0 / 15.0;
+  /// A decision that has waited this many frames without an action is an error, >= 1.
+  int max_frames_per_decision = 100;
+  void Validate() const;
+};
+
+/// What the loop reports as it goes (logs, pictures, progress). All optional.
+class CollectionObserver {
+ public:
+  virtual ~CollectionObserver() = default;
+  /// Every frame: the camera frame, its cloud, S1's and S2's results.
+  virtual void OnFrame(const CameraFrame&, const PointCloud&, const SegmentationResult&,
+                       const GraspResult&) {}
+  /// A decision other than kObserve: the action's index, the decision, the state it came from and
+  /// the milliseconds Decide took.
+  virtual void OnDecision(int, const Decision&, const PipelineState&, double) {}
+  /// After a grasp: the skill's result, the transport's (when the stone was lifted), the report.
+  virtual void OnGrasp(int, const GraspSkillResult&, const TransportResult*, GraspReport) {}
+  /// After a push: the skill's result and the report.
+  virtual void OnPush(int, const PushResult&, PushReport) {}
+};
+
+struct CollectionResult {
+  StopReason stop = StopReason::kNone;
+  std::string stop_detail;
+  int actions = 0;
+  int grasps = 0;
+  int grasp_failures = 0;
+  int pushes = 0;
+  int push_failures = 0;
+  int scans = 0;
+  int samples = 0;  ///< collected according to the robot's own sensors
+  int frames = 0;
+  std::vector<double> planning_ms;  ///< Decide time of every action
+};
+
+/// The reachability the pipeline asks for, answered with the robot's kinematics: IK for the
+/// pre-grasp and the grasp pose (and their half-turned twins, which the sweeping grasp accepts),
+/// from the current base pose, else from a base pose FindBasePose finds.
+class KinematicsReachability final : public ReachabilityModel {
+ public:
+  KinematicsReachability(const Robot& robot, const SweepGraspParams& sweep,
+                         const BasePlacementParams& placement);
+  Reachability Check(const Eigen::Isometry3d& X_WG) const override;
+
+ private:
+  const Robot& robot_;
+  SweepGraspParams sweep_;
+  BasePlacementParams placement_;
+};
+
+/// Runs the loop until the pipeline stops. Throws std::invalid_argument for bad params and
+/// std::runtime_error when a decision waits for frames forever.
+CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
+                               const CollectionParams& params, CollectionObserver* observer);
+
+}  // namespace pushgrasp::robot

@@ -1,0 +1,179 @@
+#include "pushgrasp/robot/collection.h"
+
+#include <chrono>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace pushgrasp::robot {
+
+void CollectionParams::Validate() const {
+  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  pipeline.Validate();
+  grasp.Validate();
+  sweep.Validate();
+  transport.Validate();
+  push.Validate();
+  placement.Validate();
+  if (views.empty()) fail("views must hold at least one view");
+  if (!(frame_period_s > 0)) fail("frame_period_s must be > 0");
+  if (max_frames_per_decision < 1) fail("max_frames_per_decision must be >= 1");
+  if (workspace) workspace->Validate();
+  if (pipeline.num_views != static_cast<int>(views.size())) {
+    fail("pipeline.num_views (" + std::to_string(pipeline.num_views) + ") must equal the " +
+         std::to_string(views.size()) + " views");
+  }
+}
+
+KinematicsReachability::KinematicsReachability(const Robot& robot, const SweepGraspParams& sweep,
+                                               const BasePlacementParams& placement)
+    : robot_(robot), sweep_(sweep), placement_(placement) {}
+
+Reachability KinematicsReachability::Check(const Eigen::Isometry3d& X_WG) const {
+  const Kinematics& kin = *robot_.kinematics;
+  const JointLimits limits = kin.Limits(ArmSide::kRight);
+  const Eigen::VectorXd seed = robot_.right_arm->JointPositions();
+  auto limit_distance_from = [&](const Pose2d& base) -> std::optional<double> {
+    std::optional<double> best;
+    for (const double flip : {0.0, std::numbers::pi}) {
+      const Eigen::Isometry3d X = X_WG * Eigen::AngleAxisd(flip, Eigen::Vector3d::UnitZ());
+      Eigen::Isometry3d X_pre = X;
+      X_pre.translation() -= sweep_.approach_height_m * X.linear().col(2);
+      Eigen::VectorXd q_pre, q;
+      if (!Reachable(kin, ArmSide::kRight, X_pre, base, seed, &q_pre)) continue;
+      if (!Reachable(kin, ArmSide::kRight, X, base, q_pre, &q)) continue;
+      const double d = MinLimitDistance(limits, {q_pre, q});
+      if (!best || d > *best) best = d;
+    }
+    return best;
+  };
+  Reachability r;
+  const Pose2d here = robot_.base->Odometry();
+  if (const auto d = limit_distance_from(here)) {
+    r.reachable = true;
+    r.limit_distance = *d;
+    return r;
+  }
+  if (const auto base = FindBasePose(kin, ArmSide::kRight, X_WG, here, seed, placement_)) {
+    if (const auto d = limit_distance_from(*base)) {
+      r.needs_relocation = true;
+      r.limit_distance = *d;
+    }
+  }
+  return r;
+}
+
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void ReturnToView(const Robot& robot, const ScanView& view) {
+  const Pose2d now = robot.base->Odometry();
+  if (std::abs(now.x_m - view.base.x_m) > 1e-3 || std::abs(now.y_m - view.base.y_m) > 1e-3 ||
+      std::abs(now.yaw_rad - view.base.yaw_rad) > 1e-3) {
+    robot.base->MoveTo(view.base);
+  }
+  robot.head->LookAt(view.look_at_W);
+}
+
+}  // namespace
+
+CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
+                               const CollectionParams& params, CollectionObserver* observer) {
+  params.Validate();
+  CollectionObserver none;
+  CollectionObserver& obs = observer ? *observer : none;
+  PipelineState state = MakePipelineState(params.pipeline);
+  const KinematicsReachability reachability(robot, params.sweep, params.placement);
+  CollectionResult result;
+
+  MoveToSafePose(robot, ArmSide::kRight, params.safe_right);
+  MoveToSafePose(robot, ArmSide::kLeft, params.safe_left);
+  int view = 0;
+  ReturnToView(robot, params.views[0]);
+
+  PointCloud cloud_C;
+  SegmentationResult segmentation;
+  GraspWorkspace grasp_ws;
+  GraspResult grasps;
+  int waited = 0;
+  for (;;) {
+    robot.hand->Wait(params.frame_period_s);
+    const CameraFrame frame = robot.camera->Capture();
+    DepthToCloud(frame.depth, frame.intrinsics, &cloud_C);
+    if (params.workspace) CropToWorkspace(frame.X_WC, *params.workspace, &cloud_C);
+    segmenter.Segment(cloud_C, std::nullopt, &segmentation);
+    GenerateHypotheses(segmentation, params.grasp, &grasp_ws, &grasps);
+    Observation o;
+    o.X_WC = frame.X_WC;
+    o.segmentation = &segmentation;
+    o.grasps = &grasps;
+    o.view = view;
+    Observe(o, params.pipeline, &state);
+    ++result.frames;
+    obs.OnFrame(frame, cloud_C, segmentation, grasps);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const Decision d = Decide(params.pipeline, reachability, &state);
+    const double planning_ms = MsSince(t0);
+    if (d.type == ActionType::kObserve) {
+      if (++waited > params.max_frames_per_decision) {
+        throw std::runtime_error("a decision waited for more than max_frames_per_decision frames");
+      }
+      continue;
+    }
+    waited = 0;
+    const int index = state.actions;
+    obs.OnDecision(index, d, state, planning_ms);
+    if (d.type == ActionType::kStop) {
+      result.stop = d.stop;
+      result.stop_detail = d.reason;
+      break;
+    }
+    if (d.type == ActionType::kScan) {
+      view = d.next_view;
+      ReturnToView(robot, params.views[static_cast<std::size_t>(view)]);
+      ReportScan(view, &state);
+      ++result.scans;
+      continue;
+    }
+    result.planning_ms.push_back(planning_ms);
+    if (d.type == ActionType::kGrasp) {
+      const Eigen::Isometry3d X_WG = d.grasp.X_FG.cast<double>();
+      const Candidate& chosen =
+          d.selection.candidates[static_cast<std::size_t>(d.selection.chosen)];
+      if (!chosen.reach.reachable) RelocateBase(robot, ArmSide::kRight, X_WG, params.placement);
+      const GraspSkillResult g = SweepGrasp(robot, X_WG, params.sweep);
+      std::optional<TransportResult> t;
+      if (g.outcome == GraspOutcome::kGrasped) {
+        t = Transport(robot, robot.base->Odometry().ToIsometry() * params.X_BT_drop,
+                      params.transport);
+      }
+      const bool collected = t && t->outcome == TransportOutcome::kDelivered;
+      const auto outcome = collected ? GraspReport::kCollected : GraspReport::kFailed;
+      MoveToSafePose(robot, ArmSide::kRight, params.safe_right);
+      ReturnToView(robot, params.views[static_cast<std::size_t>(view)]);
+      ReportGrasp(d.grasp, outcome, params.pipeline, &state);
+      obs.OnGrasp(index, g, t ? &*t : nullptr, outcome);
+    } else {
+      const PushResult p = Push(robot, d.push.start_W, d.push.end_W, params.push);
+      // An unreachable push cannot change the scene either: it counts as a failed one.
+      const auto outcome =
+          p.outcome == PushOutcome::kDone ? PushReport::kDone : PushReport::kTooHeavy;
+      MoveToSafePose(robot, ArmSide::kLeft, params.safe_left);
+      ReportPush(d.push, outcome, params.pipeline, &state);
+      obs.OnPush(index, p, outcome);
+    }
+  }
+  result.actions = state.actions;
+  result.grasps = state.grasps;
+  result.grasp_failures = state.grasp_failures;
+  result.pushes = state.pushes;
+  result.push_failures = state.push_failures;
+  result.samples = state.samples;
+  return result;
+}
+
+}  // namespace pushgrasp::robot
