@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   pushgrasp::apps::AddConfigCommand(app);
 #ifdef PUSHGRASP_WITH_SIM
   pushgrasp::apps::AddSimCommand(app);
+  pushgrasp::apps::AddBenchCommand(app);
 #endif
   try {
     app.parse(argc, argv);

@@ -1,0 +1,393 @@
+// pushgrasp bench: S1 + S2 of both backends on the same frames in one process (simulated frames of
+// a scatter scene with ground-truth labels, or organized PCD files), with per-stage medians, the
+// pcl/organized ratio, quality against the truth, allocations per frame and peak RSS; optionally a
+// scale study (cost against resolution and against the number of stones) plotted to PNG.
+
+#include <sys/resource.h>
+#include <time.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <new>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "pushgrasp/core/grasp/hypotheses.h"
+#include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pushgrasp/io/config.h"
+#include "pushgrasp/io/image.h"
+#include "pushgrasp/io/pcd.h"
+#include "pushgrasp/reference/pcl_segmenter.h"
+#include "pushgrasp/sim/sim_camera.h"
+#include "pushgrasp/sim/simulation.h"
+#include "pushgrasp/viz/plot.h"
+
+// Every heap allocation of the process is counted (one relaxed atomic increment), so `bench` can
+// report allocations per frame.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pushgrasp::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct BenchOptions {
+  std::string camera = "S_M";
+  int frames = 10;
+  int repeat = 5;
+  int stones = 10;
+  std::string scenario = "scatter";
+  std::string config;
+  std::vector<std::string> inputs;
+  std::string scale_dir;
+  bool json = false;
+};
+
+struct BenchFrame {
+  PointCloud cloud_C;
+  std::vector<std::uint16_t> labels;  // sim truth per pixel, empty for files
+};
+
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double PeakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+
+std::vector<BenchFrame> RenderFrames(const BenchOptions& o, sim::CameraModelParams model,
+                                     int stones) {
+  sim::ScenarioParams p = sim::ResolveScenario(o.scenario);
+  p.stones.count = stones;
+  p.stones.num_scanned = std::min(p.stones.num_scanned, stones);
+  sim::ScenarioReport report;
+  sim::Simulation simulation(sim::BuildScenarioWorld(p, {}, &report));
+  simulation.Settle(p);
+  sim::SimCamera camera(simulation, std::move(model));
+  std::vector<BenchFrame> frames(static_cast<std::size_t>(o.frames));
+  for (int f = 0; f < o.frames; ++f) {
+    const sim::SimFrame frame =
+        camera.Capture(simulation, DeriveSeed(p.seed, 0xbe2c0 + static_cast<unsigned>(f)));
+    DepthToCloud(frame.depth, frame.intrinsics, &frames[f].cloud_C);
+    frames[f].labels = frame.labels;
+  }
+  return frames;
+}
+
+// Object-level quality: a segment matches a stone when their pixel IoU is >= 0.5 (so at most one
+// each way). Stones with fewer than `min_pixels` labelled pixels are not counted.
+struct Quality {
+  int segments = 0, stones = 0, matched = 0;
+  double iou_sum = 0.0;
+  double precision() const { return segments ? static_cast<double>(matched) / segments : 1.0; }
+  double recall() const { return stones ? static_cast<double>(matched) / stones : 1.0; }
+};
+
+void Score(const std::vector<std::uint16_t>& labels, const SegmentationResult& seg, int min_pixels,
+           Quality* q) {
+  std::map<int, int> stone_pixels;
+  for (const std::uint16_t l : labels) {
+    if (l >= sim::kLabelStoneBase) ++stone_pixels[l];
+  }
+  for (const auto& [label, n] : stone_pixels) q->stones += n >= min_pixels;
+  q->segments += static_cast<int>(seg.segments.size());
+  for (const Segment& s : seg.segments) {
+    std::map<int, int> hits;
+    for (const std::int32_t i : seg.SegmentIndices(s)) {
+      const std::uint16_t l = labels[static_cast<std::size_t>(i)];
+      if (l >= sim::kLabelStoneBase) ++hits[l];
+    }
+    double best = 0.0;
+    int best_label = 0;
+    for (const auto& [label, n] : hits) {
+      const double iou = static_cast<double>(n) / (s.num_points() + stone_pixels[label] - n);
+      if (iou > best) best = iou, best_label = label;
+    }
+    if (best >= 0.5 && stone_pixels[best_label] >= min_pixels) {
+      ++q->matched;
+      q->iou_sum += best;
+    }
+  }
+}
+
+struct BackendRun {
+  std::vector<double> outlier_ms, plane_ms, cluster_ms;  // the segmenter's own (wall) timing
+  std::vector<double> s1_ms, s2_ms, total_ms;            // thread CPU time
+  std::vector<double> per_hypothesis_ms;                 // (S1 + S2) / hypotheses, per frame
+  std::vector<double> allocations;
+  int segments = 0, hypotheses = 0;
+  Quality quality;
+};
+
+void RunOnce(Segmenter& segmenter, const BenchFrame& frame, const GraspParams& grasp,
+             SegmentationResult* seg, GraspWorkspace* ws, GraspResult* grasps, BackendRun* run) {
+  const long a0 = g_allocations.load(std::memory_order_relaxed);
+  const double t0 = ThreadCpuMs();
+  segmenter.Segment(frame.cloud_C, std::nullopt, seg);
+  const double t1 = ThreadCpuMs();
+  GenerateHypotheses(*seg, grasp, ws, grasps);
+  const double t2 = ThreadCpuMs();
+  const long a1 = g_allocations.load(std::memory_order_relaxed);
+  run->outlier_ms.push_back(seg->timing.outlier_ms);
+  run->plane_ms.push_back(seg->timing.plane_ms);
+  run->cluster_ms.push_back(seg->timing.cluster_ms);
+  run->s1_ms.push_back(t1 - t0);
+  run->s2_ms.push_back(t2 - t1);
+  run->total_ms.push_back(t2 - t0);
+  run->allocations.push_back(static_cast<double>(a1 - a0));
+  run->segments = static_cast<int>(seg->segments.size());
+  run->hypotheses = static_cast<int>(grasps->hypotheses.size());
+  if (!grasps->hypotheses.empty()) {
+    run->per_hypothesis_ms.push_back((t2 - t0) / static_cast<double>(grasps->hypotheses.size()));
+  }
+}
+
+// Both backends over the same frames, interleaved frame by frame: PCL once per frame, the
+// organized backend `repeat` times. One untimed warm-up pass first (steady state).
+std::pair<BackendRun, BackendRun> RunBoth(const std::vector<BenchFrame>& frames,
+                                          const Config& config, int repeat) {
+  PclSegmenter pcl(config.segmentation);
+  OrganizedSegmenter organized(config.segmentation);
+  SegmentationResult seg;
+  GraspWorkspace ws;
+  GraspResult grasps;
+  BackendRun runs[2];
+  BackendRun scratch;
+  for (const BenchFrame& f : frames) {
+    RunOnce(organized, f, config.grasp, &seg, &ws, &grasps, &scratch);
+  }
+  for (const BenchFrame& f : frames) {
+    RunOnce(pcl, f, config.grasp, &seg, &ws, &grasps, &runs[0]);
+    if (!f.labels.empty()) Score(f.labels, seg, config.segmentation.cluster.min_points, &runs[0].quality);
+    for (int r = 0; r < repeat; ++r) {
+      RunOnce(organized, f, config.grasp, &seg, &ws, &grasps, &runs[1]);
+    }
+    if (!f.labels.empty()) Score(f.labels, seg, config.segmentation.cluster.min_points, &runs[1].quality);
+  }
+  return {runs[0], runs[1]};
+}
+
+json Summary(const BackendRun& r) {
+  json j{{"outlier_ms", Median(r.outlier_ms)},
+         {"plane_ms", Median(r.plane_ms)},
+         {"cluster_ms", Median(r.cluster_ms)},
+         {"s1_cpu_ms", Median(r.s1_ms)},
+         {"s2_cpu_ms", Median(r.s2_ms)},
+         {"s1s2_cpu_ms", Median(r.total_ms)},
+         {"per_hypothesis_ms", Median(r.per_hypothesis_ms)},
+         {"allocations_per_frame", Median(r.allocations)},
+         {"max_allocations_per_frame",
+          r.allocations.empty() ? 0.0 : *std::max_element(r.allocations.begin(), r.allocations.end())},
+         {"segments", r.segments},
+         {"hypotheses", r.hypotheses},
+         {"samples", r.total_ms.size()}};
+  if (r.quality.stones > 0 || r.quality.segments > 0) {
+    j["quality"] = {{"precision", r.quality.precision()},
+                    {"recall", r.quality.recall()},
+                    {"mean_iou_matched",
+                     r.quality.matched ? r.quality.iou_sum / r.quality.matched : 0.0},
+                    {"segments", r.quality.segments},
+                    {"stones", r.quality.stones},
+                    {"matched", r.quality.matched}};
+  }
+  return j;
+}
+
+json BenchCamera(const std::string& name, const std::vector<BenchFrame>& frames,
+                 const Config& config, int repeat) {
+  const auto [pcl, organized] = RunBoth(frames, config, repeat);
+  json j;
+  j["camera"] = name;
+  j["width"] = frames.empty() ? 0 : frames[0].cloud_C.width;
+  j["height"] = frames.empty() ? 0 : frames[0].cloud_C.height;
+  j["frames"] = frames.size();
+  j["pcl"] = Summary(pcl);
+  j["organized"] = Summary(organized);
+  const double o = Median(organized.total_ms), o1 = Median(organized.s1_ms);
+  j["ratio_s1s2"] = o > 0 ? Median(pcl.total_ms) / o : 0.0;
+  j["ratio_s1"] = o1 > 0 ? Median(pcl.s1_ms) / o1 : 0.0;
+  return j;
+}
+
+void PrintCamera(const json& j) {
+  std::printf("\n%s %dx%d, %d frames\n", j["camera"].get<std::string>().c_str(),
+              j["width"].get<int>(), j["height"].get<int>(), j["frames"].get<int>());
+  std::printf("%-10s %8s %8s %8s | %8s %8s %8s %9s %7s %5s %5s %9s\n", "backend", "outlier",
+              "plane", "cluster", "S1 cpu", "S2 cpu", "S1+S2", "per hyp", "allocs", "segs",
+              "hyps", "P / R");
+  for (const char* b : {"pcl", "organized"}) {
+    const json& s = j[b];
+    std::string pr = "-";
+    if (s.contains("quality")) {
+      char buf[32];
+      std::snprintf(buf, sizeof(buf), "%.3f/%.3f", s["quality"]["precision"].get<double>(),
+                    s["quality"]["recall"].get<double>());
+      pr = buf;
+    }
+    std::printf("%-10s %8.3f %8.3f %8.3f | %8.3f %8.3f %8.3f %9.4f %7.0f %5d %5d %9s\n", b,
+                s["outlier_ms"].get<double>(), s["plane_ms"].get<double>(),
+                s["cluster_ms"].get<double>(), s["s1_cpu_ms"].get<double>(),
+                s["s2_cpu_ms"].get<double>(), s["s1s2_cpu_ms"].get<double>(),
+                s["per_hypothesis_ms"].get<double>(), s["allocations_per_frame"].get<double>(),
+                s["segments"].get<int>(), s["hypotheses"].get<int>(), pr.c_str());
+  }
+  std::printf("pcl/organized: S1 %.1fx, S1+S2 %.1fx  (stage columns: the segmenter's wall time; "
+              "the rest thread CPU time; medians, ms)\n",
+              j["ratio_s1"].get<double>(), j["ratio_s1s2"].get<double>());
+}
+
+// Cost per frame against resolution (S_M noise, `stones` stones) and against the number of stones
+// (S_M at 320x240), both backends; PNG plots and the numbers.
+json ScaleStudy(const BenchOptions& o, const Config& config) {
+  json j;
+  const int sizes[][2] = {{160, 120}, {214, 160}, {320, 240}, {480, 360}, {640, 480}};
+  viz::PlotSeries res_pcl{"PCL", viz::kRed, {}, {}}, res_org{"ORGANIZED", viz::kBlue, {}, {}};
+  json res = json::array();
+  for (const auto& s : sizes) {
+    sim::CameraModelParams model = sim::CameraPreset("S_M");
+    model.width = s[0];
+    model.height = s[1];
+    const auto frames = RenderFrames(o, model, o.stones);
+    const json r = BenchCamera("S_M", frames, config, o.repeat);
+    const double mpix = s[0] * s[1] / 1e6;
+    res_pcl.x.push_back(mpix);
+    res_pcl.y.push_back(r["pcl"]["s1s2_cpu_ms"].get<double>());
+    res_org.x.push_back(mpix);
+    res_org.y.push_back(r["organized"]["s1s2_cpu_ms"].get<double>());
+    res.push_back(r);
+    if (!o.json) PrintCamera(r);
+  }
+  j["resolution"] = res;
+  viz::PlotSeries st_pcl{"PCL", viz::kRed, {}, {}}, st_org{"ORGANIZED", viz::kBlue, {}, {}};
+  json st = json::array();
+  for (const int n : {1, 2, 5, 10, 20, 30, 40, 50}) {
+    const auto frames = RenderFrames(o, sim::CameraPreset("S_M"), n);
+    json r = BenchCamera("S_M", frames, config, o.repeat);
+    r["stones"] = n;
+    st_pcl.x.push_back(n);
+    st_pcl.y.push_back(r["pcl"]["s1s2_cpu_ms"].get<double>());
+    st_org.x.push_back(n);
+    st_org.y.push_back(r["organized"]["s1s2_cpu_ms"].get<double>());
+    st.push_back(r);
+    if (!o.json) {
+      std::printf("\n%d stones:", n);
+      PrintCamera(r);
+    }
+  }
+  j["stones"] = st;
+  fs::create_directories(o.scale_dir);
+  viz::PlotParams p;
+  p.log_y = true;
+  p.y_label = "MS PER FRAME";
+  p.title = "S1+S2 COST PER FRAME VS RESOLUTION - S_M NOISE";
+  p.x_label = "MEGAPIXELS";
+  WritePngRgb(fs::path(o.scale_dir) / "scale_resolution.png",
+              viz::RenderLinePlot({res_pcl, res_org}, p));
+  p.title = "S1+S2 COST PER FRAME VS STONES - S_M 320X240";
+  p.x_label = "STONES";
+  WritePngRgb(fs::path(o.scale_dir) / "scale_stones.png",
+              viz::RenderLinePlot({st_pcl, st_org}, p));
+  return j;
+}
+
+int RunBench(const BenchOptions& o) {
+  const Config config = o.config.empty() ? Config{} : LoadConfig(o.config);
+  config.segmentation.Validate();
+  config.grasp.Validate();
+  if (o.frames < 1 || o.repeat < 1) throw std::invalid_argument("--frames and --repeat must be >= 1");
+  json report;
+  report["command"] = "bench";
+  json cameras = json::array();
+  if (!o.inputs.empty()) {
+    std::vector<BenchFrame> frames;
+    for (const std::string& in : o.inputs) {
+      BenchFrame f;
+      f.cloud_C = ReadPointCloud(in);
+      if (!f.cloud_C.organized()) throw std::invalid_argument(in + ": bench needs organized clouds");
+      frames.push_back(std::move(f));
+    }
+    cameras.push_back(BenchCamera("files", frames, config, o.repeat));
+  } else if (o.scale_dir.empty()) {
+    std::vector<std::string> names;
+    if (o.camera == "all") {
+      names = sim::CameraPresetNames();
+    } else {
+      names = {o.camera};
+    }
+    for (const std::string& name : names) {
+      const auto frames = RenderFrames(o, sim::CameraPreset(name), o.stones);
+      cameras.push_back(BenchCamera(name, frames, config, o.repeat));
+    }
+  }
+  for (const json& c : cameras) {
+    if (!o.json) PrintCamera(c);
+  }
+  report["cameras"] = cameras;
+  if (!o.scale_dir.empty()) report["scale_study"] = ScaleStudy(o, config);
+  report["peak_rss_mb"] = PeakRssMb();
+  if (o.json) {
+    std::cout << report.dump() << "\n";
+  } else {
+    std::printf("\npeak RSS of this process (sim, renderer and PCL included): %.1f MB\n",
+                report["peak_rss_mb"].get<double>());
+    if (!o.scale_dir.empty()) std::printf("wrote %s/scale_{resolution,stones}.png\n", o.scale_dir.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddBenchCommand(CLI::App& app) {
+  auto opt = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench",
+      "S1 + S2 of the pcl and organized backends on the same frames in one process: per-stage\n"
+      "medians, per-hypothesis time, the pcl/organized ratio, quality against ground truth\n"
+      "(object precision/recall at IoU >= 0.5), allocations per frame and peak RSS.\n"
+      "Frames: simulated (a scatter scene of --stones stones) or organized PCD/PLY files.");
+  cmd->add_option("INPUT", opt->inputs, "organized PCD/PLY frames instead of simulated ones");
+  cmd->add_option("--camera", opt->camera, "A, S_H, S_M, S_L or all")
+      ->check(CLI::IsMember({"A", "S_H", "S_M", "S_L", "all"}));
+  cmd->add_option("--frames", opt->frames, "frames per camera (noise realisations), default 10");
+  cmd->add_option("--repeat", opt->repeat, "organized runs per frame (pcl: 1), default 5");
+  cmd->add_option("--stones", opt->stones, "stones in the scene, default 10");
+  cmd->add_option("--scenario", opt->scenario, "scenario preset or file, default scatter");
+  cmd->add_option("--config", opt->config, "YAML config (defaults: the paper's parameters)");
+  cmd->add_option("--scale-study", opt->scale_dir,
+                  "also run the scale study (resolution, number of stones) and write PNG plots "
+                  "into this folder");
+  cmd->add_flag("--json", opt->json, "print the report as one JSON object on stdout");
+  cmd->callback([opt] { RunCommand("bench", [&] { return RunBench(*opt); }); });
+}
+
+}  // namespace pushgrasp::apps
