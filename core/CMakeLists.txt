@@ -20,5 +20,5 @@ set_source_files_properties(src/perception/pixel_outliers.cc src/perception/orga
   "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-fno-math-errno>")
 # Vector values cross only internal inlined functions there, so GCC's ABI note does not apply.
 set_property(SOURCE src/perception/pixel_outliers.cc src/perception/organized_segmenter.cc
-  APPEND PROPERTY COMPILE_OPTIONS
+  src/grasp/box_fit.cc APPEND PROPERTY COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")

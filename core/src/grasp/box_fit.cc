@@ -5,11 +5,109 @@
 #include <cmath>
 #include <numbers>
 
+#include "../perception/simd.h"
+
 namespace pushgrasp {
 namespace {
 
 float Cross(const Eigen::Vector2f& o, const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+using detail::I8;
+using detail::Splat;
+using detail::V8;
+
+// Points p[0..7] as x and y lanes.
+inline void Deinterleave2(const Eigen::Vector2f* p, V8* x, V8* y) {
+  const V8 a = detail::Load(p->data()), b = detail::Load(p->data() + 8);
+  *x = __builtin_shuffle(a, b, I8{0, 2, 4, 6, 8, 10, 12, 14});
+  *y = __builtin_shuffle(a, b, I8{1, 3, 5, 7, 9, 11, 13, 15});
+}
+
+// The first point of the maximum of each key x, x+y, y, y-x and of the minimum of each (the
+// maximum of its negation): e[0..7] counter-clockwise. n >= 1.
+PUSHGRASP_CLONES
+void Extremes(const Eigen::Vector2f* p, std::size_t n, std::size_t e[8]) {
+  float best[8];
+  const auto keys = [](float x, float y, float* k) {
+    k[0] = x, k[1] = x + y, k[2] = y, k[3] = y - x;
+  };
+  keys(p[0].x(), p[0].y(), best);
+  for (int d = 0; d < 4; ++d) best[d + 4] = best[d];
+  std::fill(e, e + 8, 0);
+  std::size_t i = 0;
+  if (n >= 16) {
+    V8 hi[4], lo[4];
+    I8 hi_i[4], lo_i[4];
+    for (int d = 0; d < 4; ++d) hi[d] = lo[d] = Splat(best[d]), hi_i[d] = lo_i[d] = I8{};
+    const I8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    for (; i + detail::kLanes <= n; i += detail::kLanes) {
+      V8 x, y;
+      Deinterleave2(p + i, &x, &y);
+      const V8 k[4] = {x, x + y, y, y - x};
+      const I8 idx = lane + static_cast<std::int32_t>(i);
+      for (int d = 0; d < 4; ++d) {
+        const I8 gt = k[d] > hi[d], lt = k[d] < lo[d];
+        hi[d] = gt ? k[d] : hi[d];
+        hi_i[d] = gt ? idx : hi_i[d];
+        lo[d] = lt ? k[d] : lo[d];
+        lo_i[d] = lt ? idx : lo_i[d];
+      }
+    }
+    // Lanes to one: the extreme value, its first index on ties.
+    for (int d = 0; d < 4; ++d) {
+      for (int j = 0; j < detail::kLanes; ++j) {
+        const auto hj = static_cast<std::size_t>(hi_i[d][j]);
+        const auto lj = static_cast<std::size_t>(lo_i[d][j]);
+        if (hi[d][j] > best[d] || (hi[d][j] == best[d] && hj < e[d])) best[d] = hi[d][j], e[d] = hj;
+        if (lo[d][j] < best[d + 4] || (lo[d][j] == best[d + 4] && lj < e[d + 4])) {
+          best[d + 4] = lo[d][j], e[d + 4] = lj;
+        }
+      }
+    }
+  }
+  for (; i < n; ++i) {
+    float k[4];
+    keys(p[i].x(), p[i].y(), k);
+    for (int d = 0; d < 4; ++d) {
+      if (k[d] > best[d]) best[d] = k[d], e[d] = i;
+      if (k[d] < best[d + 4]) best[d + 4] = k[d], e[d + 4] = i;
+    }
+  }
+}
+
+// Moves the points that are not strictly inside the octagon (counter-clockwise vertices) to the
+// front, in order; returns how many. Inside the box [x0, x1] x [y0, y1] is inside the octagon.
+PUSHGRASP_CLONES
+std::size_t DropInsideOctagon(Eigen::Vector2f* p, std::size_t n, const Eigen::Vector2f oct[8],
+                              float x0, float x1, float y0, float y1) {
+  std::size_t kept = 0, i = 0;
+  for (; i + detail::kLanes <= n; i += detail::kLanes) {
+    V8 x, y;
+    Deinterleave2(p + i, &x, &y);
+    const I8 in_box = (x > Splat(x0)) & (x < Splat(x1)) & (y > Splat(y0)) & (y < Splat(y1));
+    I8 inside = ~I8{};
+    for (int d = 0; d < 8; ++d) {
+      const Eigen::Vector2f& o = oct[d];
+      const Eigen::Vector2f& q = oct[(d + 1) % 8];
+      const V8 cross = Splat(q.x() - o.x()) * (y - Splat(o.y())) -
+                       Splat(q.y() - o.y()) * (x - Splat(o.x()));
+      inside &= cross > Splat(0.0f);
+    }
+    const I8 keep = ~(in_box | inside);
+    for (int j = 0; j < detail::kLanes; ++j) {
+      if (keep[j]) p[kept++] = Eigen::Vector2f(x[j], y[j]);
+    }
+  }
+  for (; i < n; ++i) {
+    const Eigen::Vector2f q = p[i];
+    if (q.x() > x0 && q.x() < x1 && q.y() > y0 && q.y() < y1) continue;
+    bool inside = true;
+    for (int d = 0; d < 8 && inside; ++d) inside = Cross(oct[d], oct[(d + 1) % 8], q) > 0;
+    if (!inside) p[kept++] = q;
+  }
+  return kept;
 }
 
 Rectangle2 MakeRectangle(const Eigen::Vector2f& center, const Eigen::Vector2f& e, float along_e,
@@ -40,26 +138,8 @@ void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>*
   // Akl-Toussaint: points strictly inside the octagon of the extremes along x, y, x+y and x-y
   // cannot be hull vertices; drop them before sorting.
   if (n > 64) {
-    std::size_t e[8] = {};  // extremes of x, x+y, y, y-x, -x, -x-y, -y, x-y: counter-clockwise
-    float best[8];
-    const auto keys = [](const Eigen::Vector2f& p, float* k) {
-      k[0] = p.x();
-      k[1] = p.x() + p.y();
-      k[2] = p.y();
-      k[3] = p.y() - p.x();
-      k[4] = -k[0];
-      k[5] = -k[1];
-      k[6] = -k[2];
-      k[7] = -k[3];
-    };
-    keys(points[0], best);
-    for (std::size_t i = 1; i < n; ++i) {
-      float k[8];
-      keys(points[i], k);
-      for (int d = 0; d < 8; ++d) {
-        if (k[d] > best[d]) best[d] = k[d], e[d] = i;
-      }
-    }
+    std::size_t e[8];  // extremes of x, x+y, y, y-x, -x, -x-y, -y, x-y: counter-clockwise
+    Extremes(points.data(), n, e);
     Eigen::Vector2f oct[8];
     for (int d = 0; d < 8; ++d) oct[d] = points[e[d]];
     // Inside the octagon <=> inside its inscribed axis-aligned box, or all 8 edge tests pass.
@@ -67,16 +147,7 @@ void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>*
     const float box_x1 = std::min({oct[7].x(), oct[0].x(), oct[1].x()});
     const float box_y0 = std::max({oct[5].y(), oct[6].y(), oct[7].y()});
     const float box_y1 = std::min({oct[1].y(), oct[2].y(), oct[3].y()});
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2f p = points[i];
-      const bool in_box =
-          (p.x() > box_x0) & (p.x() < box_x1) & (p.y() > box_y0) & (p.y() < box_y1);
-      bool inside = true;  // branch-free, all 8 edges
-      for (int d = 0; d < 8; ++d) inside &= Cross(oct[d], oct[(d + 1) % 8], p) > 0;
-      points[kept] = p;
-      kept += !(in_box | inside);
-    }
+    const std::size_t kept = DropInsideOctagon(points.data(), n, oct, box_x0, box_x1, box_y0, box_y1);
     n = kept;
   }
   const auto pts = points.first(n);
