@@ -47,6 +47,7 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(grasp.trim_fraction),
     PUSHGRASP_FIELD(grasp.min_points),
     PUSHGRASP_FIELD(grasp.both_orientations),
+    PUSHGRASP_FIELD(grasp.canonical_yaw_when_free),
     PUSHGRASP_FIELD(grasp.hand.max_opening_m),
     PUSHGRASP_FIELD(grasp.hand.min_width_m),
     PUSHGRASP_FIELD(grasp.hand.min_height_m),

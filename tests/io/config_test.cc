@@ -39,6 +39,7 @@ using ::testing::HasSubstr;
   X(grasp.trim_fraction, 0.1)                       \
   X(grasp.min_points, 12)                           \
   X(grasp.both_orientations, false)                 \
+  X(grasp.canonical_yaw_when_free, false)           \
   X(grasp.hand.max_opening_m, 0.09)                 \
   X(grasp.hand.min_width_m, 0.02)                   \
   X(grasp.hand.min_height_m, 0.01)                  \
@@ -68,6 +69,7 @@ grasp:
   trim_fraction: 0.1
   min_points: 12
   both_orientations: false
+  canonical_yaw_when_free: false
   hand:
     max_opening_m: 0.09
     min_width_m: 0.02

@@ -169,6 +169,19 @@ void GenerateHypotheses(const SegmentationResult& segmentation, const GraspParam
     if (box.verdict != BoxVerdict::kGraspable) continue;
     const Rectangle2& r = box.trimmed.footprint;
     constexpr float kHalfPi = 0.5f * std::numbers::pi_v<float>;
+    if (params.canonical_yaw_when_free &&
+        std::hypot(r.length, r.width) <= params.hand.max_opening_m) {
+      // The footprint's extent along P's x and y axes.
+      const float c = std::abs(std::cos(r.yaw)), sn = std::abs(std::sin(r.yaw));
+      const float along_x = r.length * c + r.width * sn, along_y = r.length * sn + r.width * c;
+      result->hypotheses.push_back(
+          MakeHypothesis(s.id, box.trimmed, 0.0f, along_x, segmentation.X_CP));
+      if (params.both_orientations) {
+        result->hypotheses.push_back(
+            MakeHypothesis(s.id, box.trimmed, WrapAxisAngle(kHalfPi), along_y, segmentation.X_CP));
+      }
+      continue;
+    }
     result->hypotheses.push_back(MakeHypothesis(s.id, box.trimmed, WrapAxisAngle(r.yaw + kHalfPi),
                                                 r.width, segmentation.X_CP));
     if (params.both_orientations && r.length <= params.hand.max_opening_m) {

@@ -104,6 +104,7 @@ TEST(GenerateHypothesesTest, PosesAtBoxCentreWithApproachIntoThePlane) {
   const auto pts = BoxSurface({0.02f, 0.03f}, 0.4f, 0.06f, 0.045f, 0.035f, 3000, 5);
   const SegmentationResult seg = OneSegment(pts, X_CP);
   GraspParams params;
+  params.canonical_yaw_when_free = false;  // the box's own axes
   GraspWorkspace ws;
   GraspResult result;
   GenerateHypotheses(seg, params, &ws, &result);
@@ -128,6 +129,27 @@ TEST(GenerateHypothesesTest, PosesAtBoxCentreWithApproachIntoThePlane) {
   params.both_orientations = false;
   GenerateHypotheses(seg, params, &ws, &result);
   EXPECT_EQ(result.hypotheses.size(), 1u);
+}
+
+TEST(GenerateHypothesesTest, SmallBoxesGetTheCanonicalYawWhateverTheirOwn) {
+  GraspWorkspace ws;
+  GraspResult a, b;
+  // A 3.5 x 2.8 cm stone seen at two yaws: its diagonal (4.5 cm) fits the 10 cm opening.
+  GenerateHypotheses(OneSegment(BoxSurface({0, 0}, 0.3f, 0.035f, 0.028f, 0.03f, 2000, 7),
+                                Eigen::Isometry3f::Identity()),
+                     GraspParams{}, &ws, &a);
+  GenerateHypotheses(OneSegment(BoxSurface({0, 0}, -1.0f, 0.035f, 0.028f, 0.03f, 2000, 8),
+                                Eigen::Isometry3f::Identity()),
+                     GraspParams{}, &ws, &b);
+  ASSERT_EQ(a.hypotheses.size(), 2u);
+  ASSERT_EQ(b.hypotheses.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(a.hypotheses[k].X_FG.linear().isApprox(b.hypotheses[k].X_FG.linear(), 1e-5f));
+  }
+  EXPECT_NEAR(std::abs(a.hypotheses[0].X_FG.linear().col(0).x()), 1.0f, 1e-6f);  // along P's x
+  // The opening is the footprint's extent along the closing axis.
+  const float c = std::cos(0.3f), s = std::sin(0.3f);
+  EXPECT_NEAR(a.hypotheses[0].opening_m, 0.035f * c + 0.028f * s, 0.004f);
 }
 
 TEST(GenerateHypothesesTest, LongStoneGetsOneOrientationOnly) {

@@ -41,6 +41,12 @@ struct GraspParams {
   int min_points = 10;
   /// Emit a second hypothesis, closing across the box length, when the hand can take it that way.
   bool both_orientations = true;
+  /// When even the footprint's diagonal fits the hand's opening, any yaw grasps the box, and the
+  /// box's own yaw (from a hull of a few dozen noisy points on a small stone) jitters by tenths of
+  /// a radian between frames, far beyond the temporal filter's eps_A. Then emit the canonical yaw
+  /// instead: closing along the support-plane frame's x axis (and y for the second orientation),
+  /// stable from frame to frame. Not in the paper.
+  bool canonical_yaw_when_free = true;
   HandParams hand;
 
   void Validate() const;
