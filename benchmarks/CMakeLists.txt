@@ -8,3 +8,4 @@ add_executable(perception_benchmark perception_benchmark.cc)
 target_link_libraries(perception_benchmark PRIVATE pushgrasp::core pushgrasp::reference
   pushgrasp::testing pushgrasp_pcl benchmark::benchmark_main)
 pushgrasp_target_defaults(perception_benchmark)
+target_include_directories(perception_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

@@ -10,6 +10,12 @@
 // - BM_S2/<width>: GenerateHypotheses on the organized backend's segments.
 // - BM_TemporalFilter/<width>: one frame's PushFrame + FilterHypotheses with kappa = 10 frames
 // held.
+// - BM_OrganizedOutliers/<width>: the organized outlier statistic alone (one streaming pass).
+// - BM_S1KnownPlane/<width>: organized S1 with the plane given (no RANSAC): outliers, ground
+//   classification, runs and connected components, segments.
+// - BM_FitPlaneLeastSquares/<width>: the refit on the ground points of the frame.
+// - BM_ConvexHull, BM_MinAreaRectangle, BM_FitSegmentBox /<width>: S2's steps on the largest
+//   segment of frame 0.
 // - BM_Ratio/<width>: both backends, S1 then S2, on the same frames in one process, interleaved so
 //   both see the same machine load. Per backend, the median over the iterations of the thread CPU
 //   time of S1 and of S1+S2 is reported (pcl_s1_ms, organized_s1_ms, ...), and `ratio_s1`,
@@ -42,6 +48,7 @@
 #include "pushgrasp/core/filter/temporal_filter.h"
 #include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
+#include "perception/pixel_outliers.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
 #include "testing/segmentation_score.h"
 #include "testing/synthetic_scene.h"
@@ -205,6 +212,91 @@ void BM_PclCluster(benchmark::State& state) {
   state.counters["clusters"] = static_cast<double>(clusters.size());
 }
 BENCHMARK(BM_PclCluster)->Apply(Resolutions);
+
+void BM_OrganizedOutliers(benchmark::State& state) {
+  const Frames& f = FramesFor(static_cast<int>(state.range(0)));
+  const OutlierParams p;
+  detail::PixelOutlierWorkspace ws;
+  for (auto _ : state) {
+    const auto stats = detail::ComputePixelOutlierMeans(
+        f.scenes[0].cloud_C, p.pixel_neighbours_k, p.stddev_mul, p.depth_normalized, nullptr, &ws);
+    benchmark::DoNotOptimize(stats);
+  }
+}
+BENCHMARK(BM_OrganizedOutliers)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
+
+void BM_S1KnownPlane(benchmark::State& state) {
+  const Frames& f = FramesFor(static_cast<int>(state.range(0)));
+  OrganizedSegmenter segmenter;
+  SegmentationResult r;
+  const Plane plane = f.scenes[0].plane_C;
+  for (auto _ : state) {
+    segmenter.Segment(f.scenes[0].cloud_C, plane, &r);
+    benchmark::DoNotOptimize(r.segments.data());
+  }
+  state.counters["segments"] = static_cast<double>(r.segments.size());
+}
+BENCHMARK(BM_S1KnownPlane)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
+
+void BM_FitPlaneLeastSquares(benchmark::State& state) {
+  const Frames& f = FramesFor(static_cast<int>(state.range(0)));
+  const testing::SyntheticScene& scene = f.scenes[0];
+  std::vector<Eigen::Vector3f> ground;
+  for (std::size_t i = 0; i < scene.labels.size(); ++i) {
+    if (scene.labels[i] == 0 && scene.cloud_C.points[i].allFinite()) {
+      ground.push_back(scene.cloud_C.points[i]);
+    }
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(FitPlaneLeastSquares(ground));
+  state.counters["points"] = static_cast<double>(ground.size());
+}
+BENCHMARK(BM_FitPlaneLeastSquares)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
+
+// The largest segment of frame 0 (organized backend), in the plane frame.
+std::vector<Eigen::Vector3f> LargestSegment(const Frames& f) {
+  OrganizedSegmenter segmenter;
+  SegmentationResult seg;
+  segmenter.Segment(f.scenes[0].cloud_C, std::nullopt, &seg);
+  const Segment* best = &seg.segments.at(0);
+  for (const Segment& s : seg.segments) {
+    if (s.num_points() > best->num_points()) best = &s;
+  }
+  const auto pts = seg.SegmentPoints(*best);
+  return {pts.begin(), pts.end()};
+}
+
+void BM_ConvexHull(benchmark::State& state) {
+  const std::vector<Eigen::Vector3f> seg = LargestSegment(FramesFor(static_cast<int>(state.range(0))));
+  std::vector<Eigen::Vector2f> projected, hull;
+  for (auto _ : state) {
+    projected.clear();
+    for (const auto& p : seg) projected.push_back(p.head<2>());
+    ConvexHull(projected, &hull);
+    benchmark::DoNotOptimize(hull.data());
+  }
+  state.counters["points"] = static_cast<double>(seg.size());
+  state.counters["hull"] = static_cast<double>(hull.size());
+}
+BENCHMARK(BM_ConvexHull)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
+
+void BM_MinAreaRectangle(benchmark::State& state) {
+  const std::vector<Eigen::Vector3f> seg = LargestSegment(FramesFor(static_cast<int>(state.range(0))));
+  std::vector<Eigen::Vector2f> projected, hull;
+  for (const auto& p : seg) projected.push_back(p.head<2>());
+  ConvexHull(projected, &hull);
+  for (auto _ : state) benchmark::DoNotOptimize(MinAreaRectangle(hull));
+  state.counters["hull"] = static_cast<double>(hull.size());
+}
+BENCHMARK(BM_MinAreaRectangle)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
+
+void BM_FitSegmentBox(benchmark::State& state) {
+  const std::vector<Eigen::Vector3f> seg = LargestSegment(FramesFor(static_cast<int>(state.range(0))));
+  const GraspParams params;
+  GraspWorkspace ws;
+  for (auto _ : state) benchmark::DoNotOptimize(FitSegmentBox(1, seg, params, &ws));
+  state.counters["points"] = static_cast<double>(seg.size());
+}
+BENCHMARK(BM_FitSegmentBox)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
 
 void BM_S2(benchmark::State& state) {
   const Frames& f = FramesFor(static_cast<int>(state.range(0)));
