@@ -8,6 +8,7 @@ pushgrasp_add_test(hypotheses_test SOURCES grasp/hypotheses_test.cc
 pushgrasp_add_test(temporal_filter_test SOURCES filter/temporal_filter_test.cc DEPS pushgrasp::core)
 pushgrasp_add_test(pixel_outliers_test SOURCES perception/pixel_outliers_test.cc DEPS pushgrasp::core)
 target_include_directories(pixel_outliers_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_include_directories(organized_segmenter_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 pushgrasp_add_test(random_test SOURCES random_test.cc DEPS pushgrasp::core)
 pushgrasp_add_test(selection_test SOURCES action/selection_test.cc DEPS pushgrasp::core)
 pushgrasp_add_test(push_test SOURCES push/push_test.cc DEPS pushgrasp::core)

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
+#include "perception/pixel_outliers.h"
 #include "testing/synthetic_scene.h"
 
 namespace pushgrasp {
@@ -80,6 +82,106 @@ INSTANTIATE_TEST_SUITE_P(Resolutions, OrganizedSegmenterScenes,
                          ::testing::Values(std::tuple{640, 480, 1}, std::tuple{640, 480, 2},
                                            std::tuple{320, 240, 3}, std::tuple{320, 240, 4},
                                            std::tuple{214, 160, 5}));
+
+
+// The pixel-level algorithm the optimised one must reproduce: outlier mask, ground test against
+// the given plane, union-find over every pixel and its neighbours within r rows and columns, size
+// limits; clusters numbered by their first pixel in raster order, labels 1-based.
+std::vector<std::uint16_t> ReferenceLabels(const PointCloud& cloud, const Plane& plane,
+                                           const SegmentationParams& params) {
+  const int w = cloud.width, h = cloud.height;
+  const std::size_t n = cloud.size();
+  std::vector<std::uint8_t> kept(n);
+  for (std::size_t i = 0; i < n; ++i) kept[i] = cloud.points[i].allFinite();
+  detail::PixelOutlierWorkspace ws;
+  detail::RemovePixelOutliers(cloud, params.outlier.pixel_neighbours_k, params.outlier.stddev_mul,
+                              params.outlier.depth_normalized, &ws, &kept);
+  std::vector<int> parent(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kept[i] && plane.SignedDistance(cloud.points[i]) > params.plane.ground_margin_m) {
+      parent[i] = static_cast<int>(i);
+    }
+  }
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const int r = params.cluster.neighbour_radius_px;
+  const float tol2 = static_cast<float>(params.cluster.tolerance_m * params.cluster.tolerance_m);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const int i = v * w + u;
+      if (parent[i] < 0) continue;
+      for (int dv = 0; dv <= r && v + dv < h; ++dv) {
+        for (int du = dv == 0 ? 1 : -r; du <= r; ++du) {
+          if (u + du < 0 || u + du >= w) continue;
+          const int j = (v + dv) * w + u + du;
+          if (parent[j] < 0 || (cloud.points[j] - cloud.points[i]).squaredNorm() >= tol2) continue;
+          const int a = find(i), b = find(j);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+      }
+    }
+  }
+  std::map<int, int> size, id;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (parent[i] >= 0) ++size[find(static_cast<int>(i))];
+  }
+  int next = 0;
+  for (const auto& [root, count] : size) {
+    if (count >= params.cluster.min_points && count <= params.cluster.max_points) id[root] = ++next;
+  }
+  std::vector<std::uint16_t> labels(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (parent[i] < 0) continue;
+    const auto it = id.find(find(static_cast<int>(i)));
+    if (it != id.end()) labels[i] = static_cast<std::uint16_t>(it->second);
+  }
+  return labels;
+}
+
+// Run-based components, vector kernels and fused passes give exactly the pixel algorithm's labels
+// (the plane is given, so RANSAC plays no part), with holes, noise and wider neighbourhoods.
+class OrganizedSegmenterReference
+    : public ::testing::TestWithParam<std::tuple<int, int, int, double>> {};
+
+TEST_P(OrganizedSegmenterReference, SameLabelsAsPixelAlgorithm) {
+  const auto [w, h, radius, tolerance] = GetParam();
+  testing::SyntheticSceneParams sp;
+  sp.width = w;
+  sp.height = h;
+  sp.noise_sigma_m = 0.002;
+  sp.flying_fraction = 0.02;
+  sp.seed = 21;
+  testing::SyntheticScene scene = testing::MakeSyntheticScene(sp);
+  for (std::size_t i = 0; i < scene.cloud_C.size(); i += 37) {  // scattered holes
+    scene.cloud_C.points[i] = Eigen::Vector3f::Constant(NAN);
+  }
+  SegmentationParams params;
+  params.cluster.neighbour_radius_px = radius;
+  params.cluster.tolerance_m = tolerance;
+  OrganizedSegmenter segmenter(params);
+  SegmentationResult result;
+  segmenter.Segment(scene.cloud_C, scene.plane_C, &result);
+  const auto expected = ReferenceLabels(scene.cloud_C, scene.plane_C, params);
+  ASSERT_EQ(result.labels.size(), expected.size());
+  int differ = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i) differ += result.labels[i] != expected[i];
+  EXPECT_EQ(differ, 0);
+  EXPECT_GE(result.segments.size(), scene.objects.size());
+  for (const Segment& s : result.segments) {
+    const auto idx = result.SegmentIndices(s);
+    EXPECT_TRUE(std::is_sorted(idx.begin(), idx.end()));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, OrganizedSegmenterReference,
+                         ::testing::Values(std::tuple{640, 480, 1, 0.01},
+                                           std::tuple{320, 240, 1, 0.01},
+                                           std::tuple{214, 160, 1, 0.01},
+                                           std::tuple{320, 240, 2, 0.01},
+                                           std::tuple{321, 239, 3, 0.02},
+                                           std::tuple{214, 160, 4, 0.005}));
 
 TEST(OrganizedSegmenterTest, KnownPlaneSkipsEstimation) {
   const auto scene = Scene(320, 240, 8);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pushgrasp::detail {
@@ -94,6 +95,76 @@ TEST(PixelOutliersTest, DepthNormalisationTreatsNearAndFarAlike) {
   const int far = removed_far(true, &near);
   EXPECT_LT(far / (19.0 * 58), 2.0 * near / (59.0 * 58) + 0.05) << far << " " << near;
   EXPECT_GT(removed_far(false, &near), 0.95 * 19 * 58);  // unnormalised: the far plane goes
+}
+
+
+// The statistic as first written: the 8 squared distances sorted, the square roots of the k
+// smallest summed in ascending order, divided by k (and the depth). The optimised kernel computes
+// each pair's distance once and selects after the square root; the floats must be the same.
+float ReferenceMean(const PointCloud& c, const std::vector<std::uint8_t>& keep, int u, int v, int k,
+                    bool normalized) {
+  const Eigen::Vector3f& p = c.points[v * c.width + u];
+  std::vector<float> d;
+  for (int dv = -1; dv <= 1; ++dv) {
+    for (int du = -1; du <= 1; ++du) {
+      if (du == 0 && dv == 0) continue;
+      const int uu = u + du, vv = v + dv;
+      const bool in = uu >= 0 && uu < c.width && vv >= 0 && vv < c.height &&
+                      keep[vv * c.width + uu];
+      const Eigen::Vector3f q =
+          in ? c.points[vv * c.width + uu] : Eigen::Vector3f::Constant(1e9f);
+      const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
+      d.push_back(dx * dx + dy * dy + dz * dz);
+    }
+  }
+  std::sort(d.begin(), d.end());
+  float s = 0.0f;
+  for (int j = 0; j < k; ++j) s += std::sqrt(d[j]);
+  return s * (1.0f / (static_cast<float>(k) * (normalized ? p.z() : 1.0f)));
+}
+
+TEST(PixelOutliersTest, MeansMatchTheScalarReference) {
+  for (const int w : {37, 64}) {
+    PointCloud cloud = Plane(w, 29, 1.0f, 0.05f);
+    std::uint64_t state = 7;
+    for (auto& p : cloud.points) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      p *= 1.0f + 0.01f * (static_cast<float>(state >> 40) / static_cast<float>(1 << 24) - 0.5f);
+      if ((state >> 33) % 23 == 0) p = Eigen::Vector3f::Constant(NAN);
+    }
+    const auto keep = Valid(cloud);
+    for (const int k : {1, 3, 4, 8}) {
+      for (const bool normalized : {true, false}) {
+        PixelOutlierWorkspace ws;
+        const OutlierStatistics stats =
+            ComputePixelOutlierMeans(cloud, k, 1.0, normalized, nullptr, &ws);
+        int valid = 0;
+        double sum = 0, sq = 0;
+        int used = 0;
+        for (int v = 0; v < cloud.height; ++v) {
+          for (int u = 0; u < w; ++u) {
+            const std::size_t i = static_cast<std::size_t>(v) * w + u;
+            valid += keep[i];
+            if (!keep[i]) {
+              EXPECT_EQ(ws.mean[i], INFINITY);
+              continue;
+            }
+            const float m = ReferenceMean(cloud, keep, u, v, k, normalized);
+            if (m < 1e6f) {
+              EXPECT_EQ(ws.mean[i], m) << u << " " << v << " k " << k;
+              sum += m, sq += double{m} * m, ++used;
+            } else {
+              EXPECT_EQ(ws.mean[i], INFINITY) << u << " " << v << " k " << k;
+            }
+          }
+        }
+        EXPECT_EQ(stats.num_valid, valid);
+        const double mu = sum / used;
+        const double sigma = std::sqrt((sq - sum * sum / used) / (used - 1));
+        EXPECT_NEAR(stats.threshold, mu + sigma, 1e-5 * (mu + sigma));
+      }
+    }
+  }
 }
 
 TEST(PixelOutliersTest, OnlyKeptPixelsAreConsidered) {
