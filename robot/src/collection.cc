@@ -125,7 +125,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       continue;
     }
     waited = 0;
-    const int index = state.actions;
+    const int index = state.counts.actions;
     obs.OnDecision(index, d, state, planning_ms);
     if (d.type == ActionType::kStop) {
       result.stop = d.stop;
@@ -167,12 +167,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       obs.OnPush(index, p, outcome);
     }
   }
-  result.actions = state.actions;
-  result.grasps = state.grasps;
-  result.grasp_failures = state.grasp_failures;
-  result.pushes = state.pushes;
-  result.push_failures = state.push_failures;
-  result.samples = state.samples;
+  result.counts = state.counts;
   return result;
 }
 

@@ -90,7 +90,7 @@ void AfterAction(PipelineState* state) {
   ClearFrames(&state->filter);
   state->fresh_frames = 0;
   state->views_seen_empty = 0;
-  ++state->actions;
+  ++state->counts.actions;
 }
 
 Decision Stop(StopReason reason, std::string why) {
@@ -143,10 +143,10 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
 Decision Decide(const PipelineParams& params, const ReachabilityModel& reachability,
                 PipelineState* state) {
   params.Validate();
-  if (params.target_samples > 0 && state->samples >= params.target_samples) {
+  if (params.target_samples > 0 && state->counts.samples >= params.target_samples) {
     return Stop(StopReason::kTargetReached, "collected the requested samples");
   }
-  if (state->actions >= params.max_actions) {
+  if (state->counts.actions >= params.max_actions) {
     return Stop(StopReason::kActionBudget, "the action budget is used up");
   }
   if (state->fresh_frames < params.fresh_frames) {
@@ -239,11 +239,11 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
 
 void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const PipelineParams&,
                  PipelineState* state) {
-  ++state->grasps;
+  ++state->counts.grasps;
   if (outcome == GraspReport::kCollected) {
-    ++state->samples;
+    ++state->counts.samples;
   } else {
-    ++state->grasp_failures;
+    ++state->counts.grasp_failures;
     state->failed_W.push_back(grasp_W.X_FG.translation().cast<double>());
   }
   AfterAction(state);
@@ -251,15 +251,15 @@ void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const Pipe
 
 void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& params,
                 PipelineState* state) {
-  ++state->pushes;
+  ++state->counts.pushes;
   if (outcome == PushReport::kDone) {
     state->border_pending.reset();
   } else if (plan.kind == PushKind::kBorder && state->border_pending) {
-    ++state->push_failures;
+    ++state->counts.push_failures;
     state->too_heavy_W.push_back(BoxCentreW(*state->border_pending));
     state->border_pending.reset();
   } else {
-    ++state->push_failures;
+    ++state->counts.push_failures;
     for (const PushTarget& t : state->targets) {
       if (t.segment_id != plan.segment_id) continue;
       if (params.border_push) {

@@ -88,7 +88,7 @@ TEST(PipelineTest, WaitsForFreshFramesThenGraspsAStone) {
   ASSERT_EQ(d.type, ActionType::kGrasp) << d.reason;
   EXPECT_NEAR(d.grasp.X_FG.translation().x(), 0.2, 1e-3);
   ReportGrasp(d.grasp, GraspReport::kCollected, p, &s);
-  EXPECT_EQ(s.samples, 1);
+  EXPECT_EQ(s.counts.samples, 1);
   EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kObserve);  // the buffer was cleared
 }
 
@@ -141,8 +141,8 @@ TEST(PipelineTest, TooLargeSegmentsArePushedThenBorderPushedThenAvoided) {
   const Decision after = Decide(p, reach, &s);
   EXPECT_EQ(after.type, ActionType::kStop);
   EXPECT_EQ(after.stop, StopReason::kNothingToDo);
-  EXPECT_EQ(s.pushes, 2);
-  EXPECT_EQ(s.push_failures, 2);
+  EXPECT_EQ(s.counts.pushes, 2);
+  EXPECT_EQ(s.counts.push_failures, 2);
 }
 
 TEST(PipelineTest, WithoutBorderPushAForceAbortMarksTheSegmentAtOnce) {

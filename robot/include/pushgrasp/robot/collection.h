@@ -9,8 +9,8 @@
 // while the robot acts or waits for a frame).
 
 #include <functional>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "pushgrasp/core/perception/segmentation.h"
@@ -69,13 +69,8 @@ class CollectionObserver {
 struct CollectionResult {
   StopReason stop = StopReason::kNone;
   std::string stop_detail;
-  int actions = 0;
-  int grasps = 0;
-  int grasp_failures = 0;
-  int pushes = 0;
-  int push_failures = 0;
+  ActionCounts counts;  ///< samples: collected according to the robot's own sensors
   int scans = 0;
-  int samples = 0;  ///< collected according to the robot's own sensors
   int frames = 0;
   std::vector<double> planning_ms;  ///< Decide time of every action
 };

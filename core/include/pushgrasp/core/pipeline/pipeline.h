@@ -74,6 +74,16 @@ struct Decision {
 enum class GraspReport { kCollected, kFailed };
 enum class PushReport { kDone, kTooHeavy };
 
+/// What the run has done so far.
+struct ActionCounts {
+  int actions = 0;  ///< grasps + pushes
+  int grasps = 0;
+  int grasp_failures = 0;
+  int pushes = 0;
+  int push_failures = 0;
+  int samples = 0;  ///< grasps reported collected
+};
+
 /// The pipeline's mutable state, explicit.
 struct PipelineState {
   TemporalFilterState filter;
@@ -83,12 +93,7 @@ struct PipelineState {
   std::vector<BoxVerdict> verdicts;          ///< their box verdicts
   std::optional<PushTarget> border_pending;  ///< a first push on this segment failed
   int fresh_frames = 0;
-  int actions = 0;
-  int grasps = 0;
-  int grasp_failures = 0;
-  int pushes = 0;
-  int push_failures = 0;
-  int samples = 0;
+  ActionCounts counts;
   int views_seen_empty = 0;
   int current_view = 0;
   Rng rng{1};
