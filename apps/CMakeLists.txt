@@ -4,7 +4,8 @@ target_link_libraries(pushgrasp PRIVATE pushgrasp::core pushgrasp::io pushgrasp:
 pushgrasp_target_defaults(pushgrasp)
 if(PUSHGRASP_BUILD_SIM)
   target_sources(pushgrasp PRIVATE sim.cc)
-  target_link_libraries(pushgrasp PRIVATE pushgrasp::sim)
+  target_sources(pushgrasp PRIVATE sim_skill.cc)
+  target_link_libraries(pushgrasp PRIVATE pushgrasp::sim pushgrasp::robot)
   target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_WITH_SIM)
   # bench replaces the global operator new/delete (malloc/free) to count allocations.
   target_sources(pushgrasp PRIVATE bench.cc)

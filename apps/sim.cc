@@ -205,6 +205,7 @@ void AddSimCommand(CLI::App& app) {
       ->delimiter(',');
   render->add_flag("--quiet", opt->quiet, "no summary on stdout");
   render->callback([opt] { RunCommand("sim render", [&] { return RunRender(*opt); }); });
+  AddSimSkillCommand(*sim);
 }
 
 }  // namespace pushgrasp::apps

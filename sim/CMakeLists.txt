@@ -8,7 +8,11 @@ pushgrasp_add_library(sim
     src/renderer.cc
     src/camera_model.cc
     src/sim_camera.cc
-  PUBLIC_DEPS pushgrasp::core
+    src/robot_model.cc
+    src/mujoco_kinematics.cc
+    src/sim_robot.cc
+    src/skill_trial.cc
+  PUBLIC_DEPS pushgrasp::core pushgrasp::robot
   PRIVATE_DEPS mujoco::mujoco pushgrasp_osmesa yaml-cpp)
 target_compile_definitions(pushgrasp_sim PRIVATE
   PUSHGRASP_REAL_DATA_DIR="${PUSHGRASP_REAL_DATA_DIR}")

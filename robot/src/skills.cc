@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -23,12 +24,17 @@ Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
   return X;
 }
 
-// One streamed step toward X_WT; false when IK finds no solution.
+// Largest joint change per control tick a streamed Cartesian motion accepts. IK may converge to
+// another branch (a restart); following it would swing the arm wildly, so the line is treated as
+// unreachable there.
+constexpr double kMaxJointStepRad = 0.1;
+
+// One streamed step toward X_WT; false when IK finds no solution near the current joints.
 bool ServoTool(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT, double dt) {
   Arm& arm = r.arm(side);
-  const IkResult ik =
-      r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT, arm.JointPositions());
-  if (!ik.reachable) return false;
+  const Eigen::VectorXd q_now = arm.JointPositions();
+  const IkResult ik = r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT, q_now);
+  if (!ik.reachable || (ik.q - q_now).cwiseAbs().maxCoeff() > kMaxJointStepRad) return false;
   arm.Servo(ik.q, dt);
   return true;
 }
@@ -71,18 +77,27 @@ void MoveParams::Validate() const {
   Require(tick_s > 0, "MoveParams.tick_s", "must be > 0");
 }
 
-MoveOutcome MoveToolLinear(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
-                           const MoveParams& p) {
+MoveOutcome FollowLine(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
+                       const MoveParams& p, const std::function<bool()>& stop) {
   p.Validate();
   const Eigen::Isometry3d X_start = MeasuredToolPose(r, side);
   const double len = PositionError(X_start, X_WT_goal);
   const double ang = OrientationError(X_start, X_WT_goal);
-  const int n =
-      std::max(1, static_cast<int>(std::ceil(std::max(len, 0.1 * ang) / (p.speed_mps * p.tick_s))));
-  for (int k = 1; k <= n; ++k)
-    if (!ServoTool(r, side, Interpolate(X_start, X_WT_goal, static_cast<double>(k) / n), p.tick_s))
+  // Cosine velocity profile: no velocity steps at the ends (they shake a held stone loose).
+  const int n = std::max(1, static_cast<int>(std::ceil(0.5 * M_PI * std::max(len, 0.1 * ang) /
+                                                       (p.speed_mps * p.tick_s))));
+  for (int k = 1; k <= n; ++k) {
+    const double s = 0.5 * (1.0 - std::cos(M_PI * k / n));
+    if (!ServoTool(r, side, Interpolate(X_start, X_WT_goal, s), p.tick_s))
       return MoveOutcome::kUnreachable;
+    if (stop && stop()) return MoveOutcome::kStopped;
+  }
   return MoveOutcome::kDone;
+}
+
+MoveOutcome MoveToolLinear(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
+                           const MoveParams& p) {
+  return FollowLine(r, side, X_WT_goal, p, {});
 }
 
 void MoveJoints(const Robot& r, ArmSide side, const Eigen::VectorXd& q, double duration_s,
@@ -191,7 +206,7 @@ void SweepGraspParams::Validate() const {
 
 bool HoldsObject(const Robot& r, const Eigen::Vector3d& tare_W, const SweepGraspParams& p,
                  double* load_N, double* finger_sum_rad) {
-  const Eigen::Vector3d f = TareForce(r, ArmSide::kRight, 5, p.tick_s);
+  const Eigen::Vector3d f = TareForce(r, ArmSide::kRight, p.guarded.tare_samples, p.tick_s);
   *load_N = tare_W.z() - f.z();
   *finger_sum_rad = FingerSum(r);
   return *finger_sum_rad < r.hand->EmptyClosedAngleSum() - p.finger_margin_rad &&
@@ -222,7 +237,7 @@ GraspSkillResult SweepGrasp(const Robot& r, const Eigen::Isometry3d& X_WG,
     res.outcome = GraspOutcome::kUnreachable;
     return res;
   }
-  r.hand->Wait(0.15);
+  r.hand->Wait(0.3);
   const Eigen::Vector3d tare = TareForce(r, kSide, p.guarded.tare_samples, p.tick_s);
   GuardedMoveParams gp = p.guarded;
   gp.max_travel_m += p.approach_height_m;
@@ -267,39 +282,87 @@ std::string_view ToString(TransportOutcome o) {
 }
 
 void TransportParams::Validate() const {
-  Require(duration_s > 0, "TransportParams.duration_s", "must be > 0");
+  carry.Validate();
+  Require(plan_step_m > 0, "TransportParams.plan_step_m", "must be > 0");
+  Require(max_plan_jump_rad > 0, "TransportParams.max_plan_jump_rad", "must be > 0");
   Require(release_s > 0, "TransportParams.release_s", "must be > 0");
   Require(finger_margin_rad > 0, "TransportParams.finger_margin_rad", "must be > 0");
   Require(confirm_ticks >= 1, "TransportParams.confirm_ticks", "must be >= 1");
-  Require(tick_s > 0, "TransportParams.tick_s", "must be > 0");
+}
+
+TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& path_W,
+                          const TransportParams& p) {
+  p.Validate();
+  Require(!path_W.empty(), "Transport.path_W", "must not be empty");
+  constexpr ArmSide kSide = ArmSide::kRight;
+  TransportResult res;
+  // Plan first: points every plan_step_m along the polyline (straight up to the first waypoint's
+  // height, then through the waypoints), the hand level with its heading free. At each point the
+  // heading closest to the previous one whose IK (seeded with the previous solution) stays on the
+  // same branch is taken.
+  const Eigen::Isometry3d X_WB = BasePose(r);
+  const Eigen::Isometry3d X0 = MeasuredToolPose(r, kSide);
+  std::vector<Eigen::Vector3d> corners = {X0.translation()};
+  Eigen::Vector3d up = X0.translation();
+  up.z() = std::max(up.z(), path_W.front().translation().z());
+  corners.push_back(up);
+  for (const auto& X : path_W) corners.push_back(X.translation());
+  Eigen::Vector3d heading = X0.linear().col(0);
+  Eigen::VectorXd q = r.arm(kSide).JointPositions();
+  std::vector<Eigen::VectorXd> plan;
+  std::vector<double> arc = {0.0};
+  for (std::size_t c = 1; c < corners.size(); ++c) {
+    const Eigen::Vector3d d = corners[c] - corners[c - 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / p.plan_step_m)));
+    for (int k = 1; k <= n; ++k) {
+      const Eigen::Vector3d pos = corners[c - 1] + (static_cast<double>(k) / n) * d;
+      bool found = false;
+      for (int j = 0; j <= 16 && !found; ++j) {
+        const double off = (j % 2 ? 1 : -1) * 0.2 * ((j + 1) / 2);
+        const Eigen::Vector3d h = Eigen::AngleAxisd(off, Eigen::Vector3d::UnitZ()) * heading;
+        const IkResult ik = r.kinematics->SolveIk(kSide, X_WB.inverse() * RodPose(pos, h), q);
+        if (!ik.reachable || (ik.q - q).cwiseAbs().maxCoeff() > p.max_plan_jump_rad) continue;
+        q = ik.q;
+        heading = Eigen::Vector3d(h.x(), h.y(), 0.0).normalized();
+        found = true;
+      }
+      if (!found) return res;
+      plan.push_back(q);
+      arc.push_back(arc.back() + d.norm() / n);
+    }
+  }
+  // Execute on a cosine time profile over the whole arc length, watching the fingers.
+  const double empty = r.hand->EmptyClosedAngleSum() - p.finger_margin_rad;
+  const double tick = p.carry.tick_s;
+  const int n = std::max(
+      1, static_cast<int>(std::ceil(0.5 * M_PI * arc.back() / (p.carry.speed_mps * tick))));
+  const Eigen::VectorXd q0 = r.arm(kSide).JointPositions();
+  int empty_ticks = 0;
+  std::size_t seg = 0;
+  for (int k = 1; k <= n; ++k) {
+    const double s = arc.back() * 0.5 * (1.0 - std::cos(M_PI * k / n));
+    while (seg + 1 < arc.size() - 1 && arc[seg + 1] < s) ++seg;
+    const double a = arc[seg], b = arc[seg + 1];
+    const double t = b > a ? std::clamp((s - a) / (b - a), 0.0, 1.0) : 1.0;
+    const Eigen::VectorXd& qa = seg == 0 ? q0 : plan[seg - 1];
+    r.arm(kSide).Servo(qa + t * (plan[seg] - qa), tick);
+    empty_ticks = FingerSum(r) > empty ? empty_ticks + 1 : 0;
+    if (empty_ticks >= p.confirm_ticks) {
+      res.outcome = TransportOutcome::kDropped;
+      res.dropped_at_s = k * tick;
+      return res;
+    }
+  }
+  // Open slowly: snapping stiff fingers open can fling the stone out of the container.
+  r.hand->FollowClosureTrajectory({0.0, p.release_s}, {1.0, 0.0}, tick);
+  r.hand->Wait(0.2);
+  res.outcome = TransportOutcome::kDelivered;
+  return res;
 }
 
 TransportResult Transport(const Robot& r, const Eigen::Isometry3d& X_WT_drop,
                           const TransportParams& p) {
-  p.Validate();
-  constexpr ArmSide kSide = ArmSide::kRight;
-  TransportResult res;
-  Arm& arm = r.arm(kSide);
-  const IkResult ik =
-      r.kinematics->SolveIk(kSide, BasePose(r).inverse() * X_WT_drop, arm.JointPositions());
-  if (!ik.reachable) return res;
-  const Eigen::VectorXd q0 = arm.JointPositions();
-  const double empty = r.hand->EmptyClosedAngleSum() - p.finger_margin_rad;
-  const int n = std::max(1, static_cast<int>(std::ceil(p.duration_s / p.tick_s)));
-  int empty_ticks = 0;
-  for (int k = 1; k <= n; ++k) {
-    const double s = static_cast<double>(k) / n;
-    arm.Servo(q0 + 0.5 * (1.0 - std::cos(M_PI * s)) * (ik.q - q0), p.tick_s);
-    empty_ticks = FingerSum(r) > empty ? empty_ticks + 1 : 0;
-    if (empty_ticks >= p.confirm_ticks) {
-      res.outcome = TransportOutcome::kDropped;
-      res.dropped_at_s = k * p.tick_s;
-      return res;
-    }
-  }
-  r.hand->Open(p.release_s);
-  res.outcome = TransportOutcome::kDelivered;
-  return res;
+  return Transport(r, std::vector<Eigen::Isometry3d>{X_WT_drop}, p);
 }
 
 // ---------------------------------------------------------------------------------------------

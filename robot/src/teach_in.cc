@@ -50,10 +50,10 @@ SweepTrajectory DefaultSweepTrajectory() {
   // scrape along the gravel under the stone while the hand sinks a little to keep them low, then
   // the hand backs off as the fingers wrap around it.
   SweepTrajectory s;
-  s.t_s = {0.0, 0.2, 0.4, 0.6, 0.8, 1.0};
-  s.wrist_rotation_rad = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  s.hand_distance_m = {0.0, -0.004, -0.008, -0.008, -0.004, 0.0};
-  s.closure = {0.0, 0.25, 0.5, 0.75, 1.0, 1.0};
+  s.t_s = {0.0, 0.3, 0.6, 0.8, 1.0};
+  s.wrist_rotation_rad = {0.0, 0.0, 0.0, 0.0, 0.0};
+  s.hand_distance_m = {0.0, -0.005, -0.015, -0.015, -0.01};
+  s.closure = {0.0, 0.3, 0.6, 0.85, 1.0};
   return s;
 }
 

@@ -10,8 +10,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "pushgrasp/robot/interfaces.h"
 #include "pushgrasp/robot/kinematics.h"
@@ -31,11 +33,15 @@ enum class MoveOutcome { kDone, kUnreachable, kStopped };
 std::string_view ToString(MoveOutcome o);
 
 struct MoveParams {
-  double speed_mps = 0.15;  ///< Cartesian speed of the tool origin, > 0
+  double speed_mps = 0.15;  ///< peak Cartesian speed of the tool origin, > 0
   double tick_s = 0.01;     ///< control period, > 0
   void Validate() const;
 };
-/// Straight line from the measured tool pose to X_WT_goal (orientation slerped).
+/// Straight line from the measured tool pose to X_WT_goal (orientation slerped); kStopped when
+/// `stop` (checked after every tick, may be empty) returns true.
+MoveOutcome FollowLine(const Robot& robot, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
+                       const MoveParams& params, const std::function<bool()>& stop);
+/// FollowLine without a stop condition.
 MoveOutcome MoveToolLinear(const Robot& robot, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
                            const MoveParams& params = {});
 /// IK at the goal, then a joint-space move taking duration_s (no line in Cartesian space).
@@ -53,10 +59,10 @@ struct GuardedMoveParams {
   /// Contact when the force in W differs from the tare by more than this, N, > 0. 2 N is well
   /// above the sensor noise (~0.05 N) and the hand's inertial forces at these speeds.
   double contact_force_N = 2.0;
-  double speed_mps = 0.04;    ///< > 0; at 0.04 m/s and 10 ms ticks the tool moves 0.4 mm/tick
+  double speed_mps = 0.04;    ///< > 0; 0.4 mm per 10 ms tick
   double max_travel_m = 0.2;  ///< fail (kNoContact) after this distance, > 0
   double tick_s = 0.01;       ///< > 0
-  int tare_samples = 5;       ///< F/T reads averaged before moving, >= 1
+  int tare_samples = 10;      ///< F/T reads averaged before moving, >= 1
   void Validate() const;
 };
 struct GuardedMoveResult {
@@ -80,7 +86,7 @@ struct SweepGraspParams {
   SweepTrajectory sweep = DefaultSweepTrajectory();
   double lift_height_m = 0.12;  ///< straight up after closing, > 0
   MoveParams lift;
-  double settle_s = 0.2;  ///< still time before judging the lift, >= 0
+  double settle_s = 0.3;  ///< still time before judging the lift, >= 0
   /// Lifted when the finger angles sum to less than the empty-closed sum minus this margin, rad,
   /// > 0 (the fingers are blocked by something) ...
   double finger_margin_rad = 0.3;
@@ -112,21 +118,30 @@ enum class TransportOutcome { kDelivered, kDropped, kUnreachable };
 std::string_view ToString(TransportOutcome o);
 
 struct TransportParams {
-  /// Tool pose above the container to release at, in W (the container is on the base, so callers
-  /// build it from the base pose).
-  double duration_s = 1.6;  ///< joint move to the drop pose, > 0
-  double release_s = 0.4;   ///< hand open time, > 0
+  /// The carry: straight up to the drop height, then a straight line to the drop pose with the
+  /// hand kept pointing down (a joint-space move can tilt the hand and spill the stone).
+  MoveParams carry{0.4, 0.01};
+  double plan_step_m = 0.02;       ///< spacing of the planned points, > 0
+  double max_plan_jump_rad = 0.2;  ///< largest joint change between planned points, > 0
+  double release_s = 0.6;          ///< the hand opens gradually over this time, > 0
   /// Dropped when the finger angle sum exceeds the empty-closed sum minus this, rad, > 0.
   double finger_margin_rad = 0.3;
   int confirm_ticks = 3;  ///< consecutive ticks the fingers must read empty, >= 1
-  double tick_s = 0.01;
   void Validate() const;
 };
 struct TransportResult {
   TransportOutcome outcome = TransportOutcome::kUnreachable;
   double dropped_at_s = -1.0;  ///< time into the move when the drop was seen
 };
-/// Carries what the hand holds to X_WT_drop watching the finger angles, then opens the hand.
+/// Carries what the hand holds along path_W (tool positions in W ending above the container; the
+/// container rides on the base, so callers build the path from the base pose, e.g.
+/// sim::SimRobot::ContainerPath) watching the finger angles, then opens the hand. The whole carry
+/// is planned before moving, the hand kept pointing down with its heading free; kUnreachable when
+/// no continuous IK solution follows the path. A load drop alone is not used during the carry: the
+/// hand's own inertial forces are as large as a small stone's weight.
+TransportResult Transport(const Robot& robot, const std::vector<Eigen::Isometry3d>& path_W,
+                          const TransportParams& params = {});
+/// Transport along the one-pose path {X_WT_drop}.
 TransportResult Transport(const Robot& robot, const Eigen::Isometry3d& X_WT_drop,
                           const TransportParams& params = {});
 
@@ -139,7 +154,7 @@ struct PushParams {
   /// Abort when the horizontal force in W differs from the tare by more than this, N, > 0. The
   /// paper does not give the value; 12 N moves stones of up to ~0.7 kg (friction 0.8) and stops
   /// long before anything is damaged.
-  double force_limit_N = 12.0;
+  double force_limit_N = 25.0;
   double speed_mps = 0.05;  ///< along the push line, > 0
   MoveParams approach;
   double tick_s = 0.01;

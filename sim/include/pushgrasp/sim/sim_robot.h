@@ -1,0 +1,120 @@
+#pragma once
+// The robot interfaces of robot/interfaces.h on a running Simulation whose world holds the robot
+// of robot_model.h (AddRobot). Commands step physics while they run; every step applies gravity
+// compensation through qfrc_applied (the robot's own bias forces, so loads it carries still show
+// on the wrist sensors). Sensors: joint angles exact; wrist F/T with a constant bias and white
+// noise per read; odometry that drifts with the distance the base travels. All noise is drawn
+// from SimRobotParams::seed.
+//
+// Ground truth (true base pose, stones in the container, penetration of the robot into the static
+// world) is offered for tests and reports only; the skills never see it.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "pushgrasp/robot/interfaces.h"
+#include "pushgrasp/robot/skills.h"
+#include "pushgrasp/sim/camera_model.h"
+#include "pushgrasp/sim/mujoco_kinematics.h"
+#include "pushgrasp/sim/robot_model.h"
+#include "pushgrasp/sim/sim_camera.h"
+#include "pushgrasp/sim/simulation.h"
+
+namespace pushgrasp::sim {
+
+struct SimRobotParams {
+  RobotModelParams model;  ///< must be the params the world's robot was made with
+  IkParams ik;
+  double ft_bias_N = 0.5;             ///< std of the per-sensor constant force bias, N, >= 0
+  double ft_bias_Nm = 0.05;           ///< torque bias std, N·m, >= 0
+  double ft_noise_N = 0.05;           ///< per-read force noise std, N, >= 0
+  double ft_noise_Nm = 0.005;         ///< per-read torque noise std, N·m, >= 0
+  double odometry_drift = 0.01;       ///< position error std per metre travelled, >= 0
+  double odometry_yaw_drift = 0.005;  ///< heading error std (rad) per metre travelled, >= 0
+  double base_speed_mps = 0.25;       ///< base motion speed, > 0
+  double base_tolerance_m = 0.01;     ///< MoveTo succeeds within this of the target, > 0
+  std::string camera = "S_M";         ///< camera preset of the head (camera_model.h)
+  std::uint64_t seed = 1;
+  void Validate() const;
+};
+
+class SimRobot {
+ public:
+  /// Puts the arms in SafePose, the head on the bed centre and the hand open. Throws
+  /// std::invalid_argument if the world has no robot or params are invalid.
+  SimRobot(Simulation& sim, const SimRobotParams& params = {});
+  ~SimRobot();
+
+  /// The interfaces for the skills (pointers into this object).
+  const robot::Robot& robot() const { return robot_; }
+  const MujocoKinematics& kinematics() const { return *kinematics_; }
+  Simulation& simulation() { return sim_; }
+
+  /// Steps physics n times with gravity compensation and the step callback.
+  void Step(int n = 1);
+  /// Called after every physics step (tests use it to disturb the world).
+  void set_step_callback(std::function<void(Simulation&)> cb) { callback_ = std::move(cb); }
+
+  /// Arm configurations: out of the camera's view, and in front above the bed's walls.
+  Eigen::VectorXd SafePose(robot::ArmSide side) const;
+  Eigen::VectorXd ReadyPose(robot::ArmSide side) const;
+  robot::SafePoseParams SafeMotion(robot::ArmSide side) const;
+  /// Tool pose (W, odometry) to release a held stone above the back container.
+  Eigen::Isometry3d ContainerDropPose() const;
+  /// The carry path for robot::Transport: beside the right shoulder (the line over the shoulder
+  /// itself is out of reach with the hand pointing down), behind it, then the drop pose.
+  std::vector<Eigen::Isometry3d> ContainerPath() const;
+
+  // Ground truth, for tests and reports.
+  robot::Pose2d TrueBasePose() const;
+  /// Indices of the stones whose centre is inside the back container.
+  std::vector<int> StonesInContainer() const;
+  /// Largest penetration (m) of a robot geom into the bed, table, walls or static container since
+  /// the last reset, and the world geom's name.
+  double max_world_penetration_m() const { return max_penetration_m_; }
+  const std::string& max_penetration_geom() const { return max_penetration_geom_; }
+  void ResetPenetration() { max_penetration_m_ = 0, max_penetration_geom_.clear(); }
+  /// The last frame the head camera captured (with labels).
+  const std::optional<SimFrame>& last_frame() const { return last_frame_; }
+  /// Joint positions and contact-free teleport (tests set up poses with it).
+  void SetArmPose(robot::ArmSide side, const Eigen::VectorXd& q);
+
+ private:
+  class ArmImpl;
+  class HandImpl;
+  class FtImpl;
+  class BaseImpl;
+  class HeadImpl;
+  class CameraImpl;
+  friend class ArmImpl;
+  friend class HandImpl;
+  friend class FtImpl;
+  friend class BaseImpl;
+  friend class HeadImpl;
+  friend class CameraImpl;
+
+  Simulation& sim_;
+  SimRobotParams params_;
+  std::unique_ptr<MujocoKinematics> kinematics_;
+  std::unique_ptr<ArmImpl> arms_[2];
+  std::unique_ptr<HandImpl> hand_;
+  std::unique_ptr<FtImpl> ft_[2];
+  std::unique_ptr<BaseImpl> base_;
+  std::unique_ptr<HeadImpl> head_;
+  std::unique_ptr<CameraImpl> camera_;
+  robot::Robot robot_;
+  std::function<void(Simulation&)> callback_;
+  std::vector<int> robot_dofs_;
+  std::vector<char> is_world_static_geom_, is_robot_geom_;
+  double max_penetration_m_ = 0.0;
+  std::string max_penetration_geom_;
+  std::optional<SimFrame> last_frame_;
+  int container_body_ = -1;
+};
+
+}  // namespace pushgrasp::sim

@@ -1,0 +1,67 @@
+#pragma once
+// One skill on a freshly generated scene, the way `pushgrasp sim skill` and the skill tests run it:
+// build and settle the scenario with the robot, capture a head frame, detect (S1 organized
+// segmenter + S2 hypotheses), pick the target from what was detected, run the skill through the
+// robot interfaces, and record the ground truth beside the robot's own verdict. The decisions use
+// the frame and the robot's sensors only; the ground truth is read after the skill, for scoring.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "pushgrasp/robot/skills.h"
+#include "pushgrasp/sim/sim_robot.h"
+
+namespace pushgrasp::sim {
+
+enum class TrialSkill { kGrasp, kPush, kBoulderPush };
+std::string ToString(TrialSkill s);
+/// "grasp", "push", "boulder-push"; throws std::invalid_argument for anything else.
+TrialSkill ParseTrialSkill(const std::string& name);
+
+struct SkillTrialParams {
+  std::string scenario = "single";  ///< preset name or file (ResolveScenario)
+  std::uint64_t seed = 1;
+  TrialSkill skill = TrialSkill::kGrasp;
+  bool transport = true;  ///< grasp: carry a lifted stone to the container
+  SimRobotParams robot;
+  robot::SweepGraspParams grasp;
+  robot::TransportParams carry;
+  robot::PushParams push;
+  double push_length_m = 0.15;  ///< loose-stone push: line length, centred on the stone
+  /// Rod tip height above the detected support plane: 0.4 x the segment height, clamped to
+  /// [push_min_clearance_m, push_clearance_m] (the gravel bumps reach ~1 cm above the plane).
+  double push_clearance_m = 0.02;
+  double push_min_clearance_m = 0.008;
+  /// Called after every physics step while the stone is carried (tests use it to knock the stone
+  /// out of the hand).
+  std::function<void(Simulation&)> during_transport;
+};
+
+struct SkillTrialResult {
+  // What the robot saw and did.
+  int num_segments = 0;
+  int num_hypotheses = 0;
+  bool has_target = false;  ///< a hypothesis (grasp) or a segment (push) to act on
+  Eigen::Vector3d target_W = Eigen::Vector3d::Zero();
+  robot::GraspSkillResult grasp;
+  bool transported = false;
+  robot::TransportResult transport;
+  robot::PushResult push;
+  // Ground truth, read after the skill.
+  bool truth_lifted = false;           ///< stone 0 more than 3 cm above the gravel after the lift
+  bool truth_in_container = false;     ///< stone 0 in the robot's container at the end
+  double truth_stone_moved_m = 0.0;    ///< horizontal displacement of stone 0
+  double truth_boulder_moved_m = 0.0;  ///< displacement of the boulder (it is static)
+  double max_penetration_m = 0.0;      ///< robot into bed, table, walls, static container
+  std::string penetration_geom;
+  double cycle_wall_s = 0.0;  ///< wall time of the skill (grasp + transport, or the push)
+  double total_wall_s = 0.0;  ///< including scene generation and settling
+  double sim_time_s = 0.0;
+};
+
+/// Runs the trial. Throws std::invalid_argument / ScenarioError for bad params.
+SkillTrialResult RunSkillTrial(const SkillTrialParams& params);
+
+}  // namespace pushgrasp::sim

@@ -1,0 +1,185 @@
+#include "pushgrasp/sim/skill_trial.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "pushgrasp/core/grasp/hypotheses.h"
+#include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pushgrasp/sim/robot_model.h"
+#include "pushgrasp/sim/scenario.h"
+
+namespace pushgrasp::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+Eigen::Vector3d BodyPos(const Simulation& sim, const char* name) {
+  const int b = mj_name2id(sim.model(), mjOBJ_BODY, name);
+  if (b < 0) return Eigen::Vector3d::Zero();
+  const double* p = sim.data()->xpos + 3 * b;
+  return {p[0], p[1], p[2]};
+}
+
+// Height of the detected support plane (in W) at (x, y).
+double PlaneZ(const Plane& plane_W, double x, double y) {
+  const Eigen::Vector3f n = plane_W.normal;
+  return -(n.x() * x + n.y() * y + plane_W.d) / n.z();
+}
+
+}  // namespace
+
+std::string ToString(TrialSkill s) {
+  switch (s) {
+    case TrialSkill::kGrasp:
+      return "grasp";
+    case TrialSkill::kPush:
+      return "push";
+    case TrialSkill::kBoulderPush:
+      return "boulder-push";
+  }
+  return "?";
+}
+
+TrialSkill ParseTrialSkill(const std::string& name) {
+  if (name == "grasp") return TrialSkill::kGrasp;
+  if (name == "push") return TrialSkill::kPush;
+  if (name == "boulder-push") return TrialSkill::kBoulderPush;
+  throw std::invalid_argument("skill: expected grasp, push or boulder-push, got '" + name + "'");
+}
+
+SkillTrialResult RunSkillTrial(const SkillTrialParams& p) {
+  const auto t_start = Clock::now();
+  SkillTrialResult res;
+  ScenarioParams sp = ResolveScenario(p.scenario);
+  sp.seed = p.seed;
+  WorldSpec spec = BuildScenarioWorld(sp);
+  AddRobot(&spec, p.robot.model);
+  Simulation sim(std::move(spec));
+  SimRobotParams rp = p.robot;
+  rp.seed = DeriveSeed(p.seed, 0x40b07);
+  SimRobot robot(sim, rp);
+  sim.Settle(sp);
+  const robot::Robot& R = robot.robot();
+  const bool has_stone = sim.num_stones() > 0;
+  const Eigen::Vector3d stone0 = has_stone
+                                     ? Eigen::Vector3d(sim.Truth().stones[0].X_WS.translation())
+                                     : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d boulder0 = BodyPos(sim, "boulder");
+
+  // Perception on one head frame.
+  const robot::CameraFrame frame = R.camera->Capture();
+  PointCloud cloud;
+  DepthToCloud(frame.depth, frame.intrinsics, &cloud);
+  OrganizedSegmenter segmenter;
+  SegmentationResult seg;
+  segmenter.Segment(cloud, std::nullopt, &seg);
+  GraspWorkspace ws;
+  GraspResult grasps;
+  GraspParams gp;
+  // The hand closes across a stone's narrow side (thumb opposite two fingers); hypotheses that
+  // close across the long side fail more often with it.
+  gp.both_orientations = false;
+  GenerateHypotheses(seg, gp, &ws, &grasps);
+  res.num_segments = static_cast<int>(seg.segments.size());
+  res.num_hypotheses = static_cast<int>(grasps.hypotheses.size());
+  const Eigen::Isometry3f X_WC = frame.X_WC.cast<float>();
+  const Plane plane_W = TransformPlane(X_WC, seg.plane_C);
+  const auto t_skill = Clock::now();
+
+  if (p.skill == TrialSkill::kGrasp) {
+    // Among the hypotheses, the reachable one farthest from the joint limits (S4's criterion).
+    const robot::JointLimits limits = R.kinematics->Limits(robot::ArmSide::kRight);
+    const Eigen::VectorXd q_ready = robot.ReadyPose(robot::ArmSide::kRight);
+    double best = -std::numeric_limits<double>::infinity();
+    Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+    for (const auto& h : grasps.hypotheses) {
+      const Eigen::Isometry3d X = TransformHypothesis(X_WC, h).X_FG.cast<double>();
+      Eigen::VectorXd q;
+      if (!robot::Reachable(*R.kinematics, robot::ArmSide::kRight, X, R.base->Odometry(), q_ready,
+                            &q))
+        continue;
+      const double d = robot::LimitDistance(limits, q);
+      if (d > best) best = d, X_WG = X, res.has_target = true;
+    }
+    if (res.has_target) {
+      res.target_W = X_WG.translation();
+      robot::MoveJoints(R, robot::ArmSide::kRight, q_ready, 1.0);
+      res.grasp = robot::SweepGrasp(R, X_WG, p.grasp);
+      res.truth_lifted = has_stone && sim.Truth().stones[0].clearance_above_bed_m > 0.03;
+      if (p.transport && res.grasp.outcome == robot::GraspOutcome::kGrasped) {
+        if (p.during_transport) robot.set_step_callback(p.during_transport);
+        res.transport = robot::Transport(R, robot.ContainerPath(), p.carry);
+        robot.set_step_callback({});
+        res.transported = true;
+      }
+      robot::MoveToSafePose(R, robot::ArmSide::kRight, robot.SafeMotion(robot::ArmSide::kRight));
+    }
+  } else {
+    // Push target: the graspable-sized segment (loose stone) or the largest segment that is not
+    // the bed's walls (boulder), from the frame only.
+    const bool boulder = p.skill == TrialSkill::kBoulderPush;
+    int target = -1;
+    double target_size = boulder ? 0.0 : std::numeric_limits<double>::infinity();
+    for (const auto& b : grasps.boxes) {
+      const Eigen::Vector3f size = b.trimmed.size();
+      const double extent = std::max(size.x(), size.y());
+      if (extent > 0.4) continue;  // the walls around the bed
+      const bool big = b.verdict == BoxVerdict::kTooWide || b.verdict == BoxVerdict::kTooTall;
+      const bool ok = boulder ? (big && extent > target_size)
+                              : (b.verdict == BoxVerdict::kGraspable && extent < target_size);
+      if (ok) target = b.segment_id, target_size = extent;
+    }
+    double height = 0.0;
+    for (const auto& s : seg.segments) {
+      if (s.id != target) continue;
+      res.has_target = true;
+      height = s.max_height_m;
+      res.target_W = X_WC.cast<double>() * s.centroid_C.cast<double>();
+    }
+    if (res.has_target) {
+      const BedParams& bed = sim.spec().params.bed;
+      Eigen::Vector3d dir = Eigen::Vector3d(bed.center_x_m, bed.center_y_m, 0) - res.target_W;
+      dir.z() = 0;
+      if (dir.norm() < 0.05) dir = Eigen::Vector3d::UnitY();
+      dir.normalize();
+      Eigen::Vector3d start, end;
+      if (boulder) {
+        start = res.target_W - (0.5 * target_size + 0.06) * dir;
+        end = res.target_W;
+      } else {
+        start = res.target_W - 0.5 * p.push_length_m * dir;
+        end = res.target_W + 0.5 * p.push_length_m * dir;
+      }
+      // Low enough to hit the segment below its middle, never lower than min clearance.
+      const double clearance = std::clamp(0.6 * height, p.push_min_clearance_m, p.push_clearance_m);
+      start.z() = PlaneZ(plane_W, start.x(), start.y()) + clearance;
+      end.z() = PlaneZ(plane_W, end.x(), end.y()) + clearance;
+      robot::MoveJoints(R, robot::ArmSide::kLeft, robot.ReadyPose(robot::ArmSide::kLeft), 1.0);
+      res.push = robot::Push(R, start, end, p.push);
+      robot::MoveToSafePose(R, robot::ArmSide::kLeft, robot.SafeMotion(robot::ArmSide::kLeft));
+    }
+  }
+  res.cycle_wall_s = Since(t_skill);
+  if (has_stone) {
+    const Eigen::Vector3d s1 = sim.Truth().stones[0].X_WS.translation();
+    res.truth_stone_moved_m = (s1 - stone0).head<2>().norm();
+    const auto in = robot.StonesInContainer();
+    res.truth_in_container = std::find(in.begin(), in.end(), 0) != in.end();
+  }
+  res.truth_boulder_moved_m = (BodyPos(sim, "boulder") - boulder0).norm();
+  res.max_penetration_m = robot.max_world_penetration_m();
+  res.penetration_geom = robot.max_penetration_geom();
+  res.sim_time_s = sim.time();
+  res.total_wall_s = Since(t_start);
+  return res;
+}
+
+}  // namespace pushgrasp::sim

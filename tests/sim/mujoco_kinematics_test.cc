@@ -1,0 +1,145 @@
+#include "pushgrasp/sim/mujoco_kinematics.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "pushgrasp/core/random.h"
+#include "pushgrasp/robot/skills.h"
+#include "pushgrasp/sim/robot_model.h"
+#include "pushgrasp/sim/scenario.h"
+#include "pushgrasp/sim/simulation.h"
+
+namespace pushgrasp::sim {
+namespace {
+
+using robot::ArmSide;
+
+class MujocoKinematicsTest : public ::testing::Test {
+ protected:
+  MujocoKinematicsTest() : sim_(Spec()), kin_(sim_.model()) {}
+  static WorldSpec Spec() {
+    WorldSpec spec = BuildScenarioWorld(ScenarioPreset("single"));
+    AddRobot(&spec);
+    return spec;
+  }
+  Eigen::VectorXd RandomQ(Rng& rng, ArmSide side, double margin = 0.1) const {
+    const robot::JointLimits l = kin_.Limits(side);
+    Eigen::VectorXd q(7);
+    for (int i = 0; i < 7; ++i) q[i] = rng.Uniform(l.lower[i] + margin, l.upper[i] - margin);
+    return q;
+  }
+  Simulation sim_;
+  MujocoKinematics kin_;
+};
+
+TEST_F(MujocoKinematicsTest, LimitsAreRealAndSevenJoints) {
+  for (ArmSide side : {ArmSide::kLeft, ArmSide::kRight}) {
+    const robot::JointLimits l = kin_.Limits(side);
+    ASSERT_EQ(l.lower.size(), 7);
+    EXPECT_EQ(kin_.num_joints(side), 7);
+    for (int i = 0; i < 7; ++i) {
+      EXPECT_LT(l.lower[i], 0.0);
+      EXPECT_GT(l.upper[i], 0.0);
+      EXPECT_LT(l.upper[i], 3.2) << "joint " << i;
+    }
+  }
+}
+
+// FK(IK(x)) for poses made reachable by construction (FK of random joints), solved from a
+// different seed; also the measured IK time and success rate.
+TEST_F(MujocoKinematicsTest, IkReproducesRandomReachablePoses) {
+  Rng rng(11);
+  int solved = 0, total = 0;
+  double us = 0.0;
+  for (ArmSide side : {ArmSide::kLeft, ArmSide::kRight}) {
+    const robot::JointLimits limits = kin_.Limits(side);
+    for (int k = 0; k < 50; ++k) {
+      const Eigen::Isometry3d X = kin_.ToolPose(side, RandomQ(rng, side));
+      const Eigen::VectorXd seed = RandomQ(rng, side);
+      const auto t0 = std::chrono::steady_clock::now();
+      const robot::IkResult ik = kin_.SolveIk(side, X, seed);
+      us +=
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      ++total;
+      EXPECT_TRUE(limits.Contains(ik.q));
+      if (!ik.reachable) continue;
+      ++solved;
+      const Eigen::Isometry3d X_ik = kin_.ToolPose(side, ik.q);
+      EXPECT_LT(robot::PositionError(X, X_ik), 1e-3);
+      EXPECT_LT(robot::OrientationError(X, X_ik), 0.01);
+    }
+  }
+  std::printf("IK: %d/%d random reachable poses solved, %.0f us per call\n", solved, total,
+              us / total);
+  EXPECT_GE(solved, 95);
+}
+
+TEST_F(MujocoKinematicsTest, WarmStartedIkIsFast) {
+  // The skills' case: small steps from the current joints.
+  Rng rng(3);
+  const Eigen::VectorXd q = RandomQ(rng, ArmSide::kRight, 0.5);
+  Eigen::Isometry3d X = kin_.ToolPose(ArmSide::kRight, q);
+  const auto t0 = std::chrono::steady_clock::now();
+  int ok = 0;
+  for (int k = 0; k < 200; ++k) {
+    X.translation().z() -= 0.0005;
+    ok += kin_.SolveIk(ArmSide::kRight, X, q).reachable;
+  }
+  const double us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+      200;
+  std::printf("IK warm-started: %.1f us per call\n", us);
+  EXPECT_EQ(ok, 200);
+  EXPECT_LT(us, 2000.0);
+}
+
+TEST_F(MujocoKinematicsTest, OutOfReachIsUnreachableNeverAWrongSolution) {
+  Rng rng(5);
+  for (ArmSide side : {ArmSide::kLeft, ArmSide::kRight}) {
+    const robot::JointLimits limits = kin_.Limits(side);
+    for (const Eigen::Vector3d& p :
+         {Eigen::Vector3d(2.5, 0, 1), Eigen::Vector3d(0.2, 0, 3.0), Eigen::Vector3d(1.6, 1.2, 0.7),
+          Eigen::Vector3d(0.15, side == ArmSide::kLeft ? -1.4 : 1.4, 0.9)}) {
+      const robot::IkResult ik =
+          kin_.SolveIk(side, robot::RodPose(p, Eigen::Vector3d::UnitX()), RandomQ(rng, side));
+      EXPECT_FALSE(ik.reachable) << p.transpose();
+      EXPECT_TRUE(limits.Contains(ik.q));
+      EXPECT_GT(ik.position_error_m, 1e-3);
+    }
+  }
+}
+
+TEST_F(MujocoKinematicsTest, ReachesTheBedFromTheOrigin) {
+  int ok = 0, n = 0;
+  for (double x : {0.5, 0.75, 1.0})
+    for (double y : {-0.35, 0.0, 0.35}) {
+      ++n;
+      ok += kin_.SolveIk(ArmSide::kRight, robot::RodPose({x, y, 0.8}, Eigen::Vector3d::UnitY()),
+                         Eigen::VectorXd::Zero(7))
+                .reachable;
+    }
+  EXPECT_EQ(ok, n);
+}
+
+TEST_F(MujocoKinematicsTest, CameraPoseIsTheDefaultHeadPoseWhenPointedAtTheBed) {
+  const Eigen::Isometry3d X = kin_.CameraPose(0.0, std::atan2(1.6 - 0.75, 0.65));
+  const Eigen::Isometry3d ref = HeadCameraPose();
+  EXPECT_LT(robot::PositionError(X, ref), 1e-6);
+  EXPECT_LT(robot::OrientationError(X, ref), 1e-6);
+}
+
+TEST(IkParamsTest, ValidateNamesTheField) {
+  IkParams p;
+  p.max_iterations = 0;
+  try {
+    p.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_iterations"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace pushgrasp::sim
