@@ -3,7 +3,7 @@ target_link_libraries(pushgrasp PRIVATE pushgrasp::core pushgrasp::io pushgrasp:
   pushgrasp::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
 pushgrasp_target_defaults(pushgrasp)
 if(PUSHGRASP_BUILD_SIM)
-  target_sources(pushgrasp PRIVATE sim.cc)
+  target_sources(pushgrasp PRIVATE sim.cc run.cc)
   target_sources(pushgrasp PRIVATE sim_skill.cc)
   target_link_libraries(pushgrasp PRIVATE pushgrasp::sim pushgrasp::robot)
   target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_WITH_SIM)

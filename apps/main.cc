@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
 #ifdef PUSHGRASP_WITH_SIM
   pushgrasp::apps::AddSimCommand(app);
   pushgrasp::apps::AddBenchCommand(app);
+  pushgrasp::apps::AddRunCommand(app);
 #endif
   try {
     app.parse(argc, argv);

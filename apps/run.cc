@@ -1,0 +1,321 @@
+// pushgrasp run: one simulated stone-collection trial, closed loop (paper Fig. 2), with a run
+// folder: config.yaml, log.jsonl, steps/NNN.png, summary.json.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "commands.h"
+#include "pushgrasp/core/random.h"
+#include "pushgrasp/io/atomic_file.h"
+#include "pushgrasp/io/config.h"
+#include "pushgrasp/io/error.h"
+#include "pushgrasp/io/image.h"
+#include "pushgrasp/reference/pcl_segmenter.h"
+#include "pushgrasp/robot/collection.h"
+#include "pushgrasp/sim/robot_model.h"
+#include "pushgrasp/sim/scenario.h"
+#include "pushgrasp/sim/sim_robot.h"
+#include "pushgrasp/viz/overview.h"
+
+namespace pushgrasp::apps {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct RunOptions {
+  std::string scenario = "pile";
+  std::int64_t seed = -1;
+  std::string camera = "S_M";
+  std::string config;
+  std::string backend = "organized";
+  bool no_push = false;
+  int max_actions = PipelineParams{}.max_actions;
+  std::string out;
+  bool quiet = false;
+};
+
+json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// Writes the log and the pictures as the loop goes, and the progress line.
+class RunRecorder final : public robot::CollectionObserver {
+ public:
+  RunRecorder(const fs::path& dir, sim::Simulation& sim, bool quiet)
+      : dir_(dir),
+        sim_(sim),
+        quiet_(quiet),
+        log_(dir / "log.jsonl"),
+        t0_(std::chrono::steady_clock::now()) {
+    if (!log_) throw IoError((dir / "log.jsonl").string() + ": cannot open for writing");
+    fs::create_directories(dir / "steps");
+  }
+
+  void OnFrame(const robot::CameraFrame& frame, const PointCloud& cloud,
+               const SegmentationResult& seg, const GraspResult& grasps) override {
+    frame_ = &frame;
+    cloud_ = &cloud;
+    seg_ = &seg;
+    grasps_ = &grasps;
+    ++frames_;
+    Write({{"type", "perception"},
+           {"frame", frames_},
+           {"sim_time_s", sim_.time()},
+           {"status", ToString(seg.status)},
+           {"segments", seg.segments.size()},
+           {"hypotheses", grasps.hypotheses.size()},
+           {"timing_ms",
+            {{"outlier_removal", seg.timing.outlier_ms},
+             {"plane", seg.timing.plane_ms},
+             {"clustering", seg.timing.cluster_ms},
+             {"hypotheses", grasps.timing.total_ms}}}});
+  }
+
+  void OnDecision(int index, const Decision& d, const PipelineState& state,
+                  double planning_ms) override {
+    json j = {{"type", "decision"},
+              {"action", index},
+              {"decision", ToString(d.type)},
+              {"reason", d.reason},
+              {"theta_prime", d.selection.candidates.size()},
+              {"theta_exec", d.selection.num_executable},
+              {"planning_ms", planning_ms},
+              {"sim_time_s", sim_.time()}};
+    if (d.type == ActionType::kGrasp) {
+      j["grasp"] = {{"position", Vec(d.grasp.X_FG.translation().cast<double>())},
+                    {"segment", d.grasp.segment_id}};
+    } else if (d.type == ActionType::kPush) {
+      j["push"] = {{"kind", ToString(d.push.kind)},
+                   {"start", Vec(d.push.start_W)},
+                   {"end", Vec(d.push.end_W)}};
+    } else if (d.type == ActionType::kStop) {
+      j["stop"] = ToString(d.stop);
+    }
+    Write(j);
+    if (cloud_ && frame_) {
+      viz::OverviewInput in;
+      in.cloud_C = cloud_;
+      in.intrinsics = &frame_->intrinsics;
+      in.segmentation = seg_;
+      in.grasps = grasps_;
+      in.decision = &d;
+      in.X_WC = frame_->X_WC;
+      char name[32];
+      std::snprintf(name, sizeof name, "%03d.png", index);
+      WritePngRgb(dir_ / "steps" / name, viz::RenderOverview(in));
+    }
+    collected_ = state.counts.samples;
+    Progress(index);
+  }
+
+  void OnGrasp(int index, const robot::GraspSkillResult& g, const robot::TransportResult* t,
+               GraspReport report) override {
+    Write({{"type", "outcome"},
+           {"action", index},
+           {"skill", "grasp"},
+           {"grasp", robot::ToString(g.outcome)},
+           {"transport", t ? std::string(robot::ToString(t->outcome)) : std::string("none")},
+           {"load_N", g.load_N},
+           {"collected", report == GraspReport::kCollected},
+           {"sim_time_s", sim_.time()}});
+    collected_ += report == GraspReport::kCollected;
+    Progress(index + 1);
+  }
+
+  void OnPush(int index, const robot::PushResult& p, PushReport report) override {
+    Write({{"type", "outcome"},
+           {"action", index},
+           {"skill", "push"},
+           {"push", robot::ToString(p.outcome)},
+           {"pushed_m", p.pushed_m},
+           {"max_force_N", p.max_force_N},
+           {"too_heavy", report == PushReport::kTooHeavy},
+           {"sim_time_s", sim_.time()}});
+    Progress(index + 1);
+  }
+
+  void Finish() {
+    if (!quiet_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  void Write(const json& j) {
+    log_ << j.dump() << "\n";
+    log_.flush();
+    if (!log_) throw IoError((dir_ / "log.jsonl").string() + ": write failed");
+  }
+  void Progress(int actions) {
+    if (quiet_) return;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    std::fprintf(stderr, "\raction %d | collected %d | frames %d | sim %.1f s | wall %.1f s   ",
+                 actions, collected_, frames_, sim_.time(), wall);
+  }
+
+  fs::path dir_;
+  sim::Simulation& sim_;
+  bool quiet_;
+  std::ofstream log_;
+  std::chrono::steady_clock::time_point t0_;
+  const robot::CameraFrame* frame_ = nullptr;
+  const PointCloud* cloud_ = nullptr;
+  const SegmentationResult* seg_ = nullptr;
+  const GraspResult* grasps_ = nullptr;
+  int frames_ = 0;
+  int collected_ = 0;
+};
+
+std::string Indent(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line)) out += "  " + line + "\n";
+  return out;
+}
+
+int RunTrial(const RunOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  sim::ScenarioParams scenario;
+  try {
+    scenario = sim::ResolveScenario(o.scenario);
+  } catch (const sim::ScenarioError& e) {
+    throw ConfigError(e.what());
+  }
+  if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+  const Config config = o.config.empty() ? Config{} : LoadConfig(o.config);
+  if (o.max_actions < 1) throw ConfigError("--max-actions must be >= 1");
+
+  const fs::path dir =
+      o.out.empty() ? fs::path("runs") / (scenario.name + "-seed" + std::to_string(scenario.seed))
+                    : fs::path(o.out);
+  fs::create_directories(dir);
+
+  sim::ScenarioReport report;
+  sim::WorldSpec spec = sim::BuildScenarioWorld(scenario, {}, &report);
+  sim::AddRobot(&spec);
+  sim::Simulation simulation(spec);
+  sim::SimRobotParams robot_params;
+  robot_params.camera = o.camera;
+  robot_params.seed = DeriveSeed(scenario.seed, 0x40b07);
+  sim::SimRobot sim_robot(simulation, robot_params);
+  simulation.Settle(scenario);
+  int stones_total = 0;
+  for (const sim::StoneTruth& s : simulation.Truth().stones) stones_total += s.in_workspace;
+
+  const sim::BedParams& bed = spec.params.bed;
+  robot::CollectionParams p;
+  p.pipeline.filter = config.filter;
+  p.pipeline.max_actions = o.max_actions;
+  p.pipeline.allow_push = !o.no_push;
+  p.pipeline.workspace_centre_W = {bed.center_x_m, bed.center_y_m, bed.surface_z_m};
+  constexpr double kWallMargin = 0.02;  // keeps the inner faces of the walls out of the region
+  WorkspaceRegion region;
+  region.min_W = {bed.center_x_m - 0.5 * bed.length_m + kWallMargin,
+                  bed.center_y_m - 0.5 * bed.width_m + kWallMargin};
+  region.max_W = {bed.center_x_m + 0.5 * bed.length_m - kWallMargin,
+                  bed.center_y_m + 0.5 * bed.width_m - kWallMargin};
+  region.floor_z_W = bed.surface_z_m;
+  p.workspace = region;
+  p.pipeline.seed = DeriveSeed(scenario.seed, 0x91be);
+  p.grasp = config.grasp;
+  p.safe_right = sim_robot.SafeMotion(robot::ArmSide::kRight);
+  p.safe_left = sim_robot.SafeMotion(robot::ArmSide::kLeft);
+  const robot::Pose2d start = sim_robot.robot().base->Odometry();
+  p.views = {{start, p.pipeline.workspace_centre_W}};
+  p.pipeline.num_views = 1;
+  p.X_BT_drop = start.ToIsometry().inverse() * sim_robot.ContainerDropPose();
+  p.frame_period_s = 1.0 / sim::CameraPreset(o.camera).fps;
+
+  WriteTextFile(dir / "config.yaml",
+                "run:\n  scenario: " + scenario.name +
+                    "\n  seed: " + std::to_string(scenario.seed) + "\n  camera: " + o.camera +
+                    "\n  backend: " + o.backend + "\n  push: " + (o.no_push ? "false" : "true") +
+                    "\n  max_actions: " + std::to_string(o.max_actions) + "\n" +
+                    ConfigToYaml(config) + "scenario:\n" + Indent(sim::ScenarioToYaml(scenario)));
+
+  std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
+  RunRecorder recorder(dir, simulation, o.quiet);
+  const robot::CollectionResult r =
+      robot::RunCollection(sim_robot.robot(), *segmenter, p, &recorder);
+  recorder.Finish();
+  sim_robot.robot().hand->Wait(0.5);  // let the last stone settle in the container
+
+  const int collected = static_cast<int>(sim_robot.StonesInContainer().size());
+  double planning = 0.0;
+  for (double ms : r.planning_ms) planning += ms;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const json summary = {
+      {"scenario", scenario.name},
+      {"seed", scenario.seed},
+      {"camera", o.camera},
+      {"backend", o.backend},
+      {"push", !o.no_push},
+      {"stones_total", stones_total},
+      {"stones_collected", collected},
+      {"stones_collected_sensed", r.counts.samples},
+      {"grasps", r.counts.grasps},
+      {"grasp_failures", r.counts.grasp_failures},
+      {"pushes", r.counts.pushes},
+      {"push_failures", r.counts.push_failures},
+      {"scans", r.scans},
+      {"actions", r.counts.actions},
+      {"frames", r.frames},
+      {"stop_reason", ToString(r.stop)},
+      {"stop_detail", r.stop_detail},
+      {"sim_time_s", simulation.time()},
+      {"wall_time_s", wall},
+      {"planning_ms_per_action", r.planning_ms.empty() ? 0.0 : planning / r.planning_ms.size()}};
+  WriteTextFile(dir / "summary.json", summary.dump(2) + "\n");
+
+  std::printf(
+      "%-26s %s\n", "scenario",
+      (scenario.name + " (seed " + std::to_string(scenario.seed) + ", camera " + o.camera + ")")
+          .c_str());
+  std::printf("%-26s %d / %d\n", "stones collected", collected, stones_total);
+  std::printf("%-26s %d (%d failed)\n", "grasps", r.counts.grasps, r.counts.grasp_failures);
+  std::printf("%-26s %d (%d too heavy)\n", "pushes", r.counts.pushes, r.counts.push_failures);
+  std::printf("%-26s %d\n", "actions", r.counts.actions);
+  std::printf("%-26s %s\n", "stop reason", std::string(ToString(r.stop)).c_str());
+  std::printf("%-26s %.1f s simulated, %.1f s wall\n", "time", simulation.time(), wall);
+  std::printf("%-26s %.1f ms\n", "planning per action",
+              summary["planning_ms_per_action"].get<double>());
+  std::printf("run folder: %s\n", dir.string().c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run one simulated stone-collection trial: the robot perceives, grasps and pushes until the\n"
+      "workspace is empty, the action budget is spent or nothing more can be done. Writes a run\n"
+      "folder (config.yaml, log.jsonl, steps/NNN.png, summary.json) and prints a summary.\n"
+      "Exit codes: 0 the trial ran (whatever it collected), 1 failure, 2 bad options or config,\n"
+      "3 unreadable input file.");
+  cmd->add_option("--scenario", o->scenario,
+                  "scenario preset (pile, scatter, single, boulder_near, boulder_far, "
+                  "boulder_line), a YAML file, or vpg:FILE")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the trial (default: the scenario's)");
+  cmd->add_option("--camera", o->camera, "head camera: A, S_H, S_M or S_L")
+      ->check(CLI::IsMember({"A", "S_H", "S_M", "S_L"}))
+      ->capture_default_str();
+  cmd->add_option("--config", o->config, "perception YAML config (see `pushgrasp config`)");
+  cmd->add_option("--backend", o->backend, "S1 backend: organized or pcl")
+      ->check(CLI::IsMember({"organized", "pcl"}))
+      ->capture_default_str();
+  cmd->add_flag("--no-push", o->no_push, "forbid pushing (the paper's ablation)");
+  cmd->add_option("--max-actions", o->max_actions, "action budget (grasps + pushes)")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "run folder (default: runs/<scenario>-seed<seed>)");
+  cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->callback([o] { RunCommand("run", [&] { return RunTrial(*o); }); });
+}
+
+}  // namespace pushgrasp::apps
