@@ -17,7 +17,7 @@ constexpr double kLink = 0.275;  // half of a 0.55 m arm segment
 // Limits per joint (rad): rolls +-170 deg, shoulder and wrist pitch +-120 deg, elbow +-150 deg,
 // the last roll +-175 deg.
 constexpr double kLimits[7] = {2.967, 2.094, 2.967, 2.618, 2.967, 2.094, 3.054};
-constexpr double kRadii[7] = {0.055, 0.05, 0.045, 0.042, 0.038, 0.035, 0.035};
+constexpr double kRadii[7] = {0.02, 0.05, 0.045, 0.042, 0.038, 0.035, 0.035};
 
 // The collision class of arm/tool geoms: collide with the world (contype 1) and stones, not with
 // each other (contype 4 & conaffinity 1 == 0).

@@ -59,6 +59,7 @@ void SimRobotParams::Validate() const {
   req(odometry_yaw_drift >= 0, "odometry_yaw_drift");
   req(base_speed_mps > 0, "base_speed_mps");
   req(base_tolerance_m > 0, "base_tolerance_m");
+  req(noslip_iterations >= 0, "noslip_iterations");
 }
 
 class SimRobot::ArmImpl final : public robot::Arm {
@@ -317,6 +318,7 @@ SimRobot::SimRobot(Simulation& sim, const SimRobotParams& params) : sim_(sim), p
     is_robot_geom_[static_cast<std::size_t>(g)] = m->body_rootid[m->geom_bodyid[g]] == root;
     is_world_static_geom_[static_cast<std::size_t>(g)] = m->geom_bodyid[g] == 0;
   }
+  UseNoslip(params_.noslip_iterations);
   SetArmPose(ArmSide::kLeft, SafePose(ArmSide::kLeft));
   SetArmPose(ArmSide::kRight, SafePose(ArmSide::kRight));
   hand_->CommandClosure(0.0);
@@ -330,6 +332,11 @@ SimRobot::SimRobot(Simulation& sim, const SimRobotParams& params) : sim_(sim), p
   }
   mj_forward(mm, d);
   for (int j : robot_dofs_) d->qfrc_applied[j] = d->qfrc_bias[j];
+}
+
+void SimRobot::UseNoslip(int iterations) {
+  // The only model option the robot changes: a runtime solver setting (no recompilation).
+  const_cast<mjModel*>(sim_.model())->opt.noslip_iterations = iterations;
 }
 
 SimRobot::~SimRobot() = default;

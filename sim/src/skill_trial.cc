@@ -74,46 +74,59 @@ SkillTrialResult RunSkillTrial(const SkillTrialParams& p) {
                                      : Eigen::Vector3d::Zero();
   const Eigen::Vector3d boulder0 = BodyPos(sim, "boulder");
 
-  // Perception on one head frame.
-  const robot::CameraFrame frame = R.camera->Capture();
-  PointCloud cloud;
-  DepthToCloud(frame.depth, frame.intrinsics, &cloud);
+  // Perception on one head frame (arms in their safe pose, out of view).
   OrganizedSegmenter segmenter;
   SegmentationResult seg;
-  segmenter.Segment(cloud, std::nullopt, &seg);
   GraspWorkspace ws;
   GraspResult grasps;
-  GraspParams gp;
-  // The hand closes across a stone's narrow side (thumb opposite two fingers); hypotheses that
-  // close across the long side fail more often with it.
-  gp.both_orientations = false;
-  GenerateHypotheses(seg, gp, &ws, &grasps);
+  PointCloud cloud;
+  Eigen::Isometry3f X_WC = Eigen::Isometry3f::Identity();
+  auto detect = [&] {
+    const robot::CameraFrame frame = R.camera->Capture();
+    DepthToCloud(frame.depth, frame.intrinsics, &cloud);
+    segmenter.Segment(cloud, std::nullopt, &seg);
+    GraspParams gp;
+    // The hand closes across a stone's narrow side (thumb opposite two fingers); hypotheses that
+    // close across the long side fail more often with it.
+    gp.both_orientations = false;
+    GenerateHypotheses(seg, gp, &ws, &grasps);
+    X_WC = frame.X_WC.cast<float>();
+  };
+  detect();
   res.num_segments = static_cast<int>(seg.segments.size());
   res.num_hypotheses = static_cast<int>(grasps.hypotheses.size());
-  const Eigen::Isometry3f X_WC = frame.X_WC.cast<float>();
   const Plane plane_W = TransformPlane(X_WC, seg.plane_C);
   const auto t_skill = Clock::now();
 
   if (p.skill == TrialSkill::kGrasp) {
-    // Among the hypotheses, the reachable one farthest from the joint limits (S4's criterion).
     const robot::JointLimits limits = R.kinematics->Limits(robot::ArmSide::kRight);
     const Eigen::VectorXd q_ready = robot.ReadyPose(robot::ArmSide::kRight);
-    double best = -std::numeric_limits<double>::infinity();
-    Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
-    for (const auto& h : grasps.hypotheses) {
-      const Eigen::Isometry3d X = TransformHypothesis(X_WC, h).X_FG.cast<double>();
-      Eigen::VectorXd q;
-      if (!robot::Reachable(*R.kinematics, robot::ArmSide::kRight, X, R.base->Odometry(), q_ready,
-                            &q))
-        continue;
-      const double d = robot::LimitDistance(limits, q);
-      if (d > best) best = d, X_WG = X, res.has_target = true;
-    }
-    if (res.has_target) {
+    for (int attempt = 0; attempt < p.grasp_attempts; ++attempt) {
+      if (attempt > 0) detect();  // a fresh frame: the failed sweep may have moved the stone
+      // Among the hypotheses, the reachable one farthest from the joint limits (S4's criterion).
+      double best = -std::numeric_limits<double>::infinity();
+      bool found = false;
+      Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+      for (const auto& h : grasps.hypotheses) {
+        const Eigen::Isometry3d X = TransformHypothesis(X_WC, h).X_FG.cast<double>();
+        Eigen::VectorXd q;
+        if (!robot::Reachable(*R.kinematics, robot::ArmSide::kRight, X, R.base->Odometry(), q_ready,
+                              &q))
+          continue;
+        const double d = robot::LimitDistance(limits, q);
+        if (d > best) best = d, X_WG = X, found = true;
+      }
+      if (!found) break;
+      res.has_target = true;
       res.target_W = X_WG.translation();
       robot::MoveJoints(R, robot::ArmSide::kRight, q_ready, 1.0);
       res.grasp = robot::SweepGrasp(R, X_WG, p.grasp);
       res.truth_lifted = has_stone && sim.Truth().stones[0].clearance_above_bed_m > 0.03;
+      res.attempts.push_back({res.grasp.outcome, res.truth_lifted});
+      if (res.grasp.outcome == robot::GraspOutcome::kGrasped) break;
+      robot::MoveToSafePose(R, robot::ArmSide::kRight, robot.SafeMotion(robot::ArmSide::kRight));
+    }
+    if (res.has_target) {
       if (p.transport && res.grasp.outcome == robot::GraspOutcome::kGrasped) {
         if (p.during_transport) robot.set_step_callback(p.during_transport);
         res.transport = robot::Transport(R, robot.ContainerPath(), p.carry);

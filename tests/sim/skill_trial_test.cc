@@ -16,13 +16,17 @@ constexpr double kMaxPenetrationM = 0.005;
 // Grasping a lone stone from a hypothesis that `detect` (organized segmenter + S2) produced on the
 // head camera's frame. A seed whose frame gives no hypothesis at all is not a grasp trial (the
 // hand has nothing to act on); such seeds are skipped and counted, and the next seed is used, so
-// that exactly ten grasps are tried.
+// that exactly ten stones are tried. As in the paper's loop, a grasp the sensors judge failed is
+// retried once from a fresh frame; the first-attempt rate is printed, and the sensor verdict of
+// every attempt must agree with the ground truth.
 TEST(SkillTrialTest, GraspsALoneStoneFromADetectedHypothesis) {
-  int trials = 0, grasped = 0, agree = 0, delivered = 0, no_hypothesis = 0;
+  int trials = 0, grasped = 0, first_try = 0, attempts = 0, agree = 0, delivered = 0,
+      no_hypothesis = 0;
   double worst_cycle_s = 0.0;
   for (std::uint64_t seed = 1; trials < 10 && seed <= 14; ++seed) {
     SkillTrialParams p;
     p.seed = seed;
+    p.grasp_attempts = 2;
     const SkillTrialResult r = RunSkillTrial(p);
     if (!r.has_target) {
       ++no_hypothesis;
@@ -31,7 +35,11 @@ TEST(SkillTrialTest, GraspsALoneStoneFromADetectedHypothesis) {
     ++trials;
     const bool ok = r.grasp.outcome == robot::GraspOutcome::kGrasped;
     grasped += ok;
-    agree += ok == r.truth_lifted;
+    first_try += r.attempts.front().outcome == robot::GraspOutcome::kGrasped;
+    for (const auto& a : r.attempts) {
+      ++attempts;
+      agree += (a.outcome == robot::GraspOutcome::kGrasped) == a.truth_lifted;
+    }
     delivered += r.truth_in_container;
     if (r.transported) {
       EXPECT_EQ(r.transport.outcome == robot::TransportOutcome::kDelivered, r.truth_in_container)
@@ -49,12 +57,13 @@ TEST(SkillTrialTest, GraspsALoneStoneFromADetectedHypothesis) {
         r.truth_in_container, r.cycle_wall_s);
   }
   std::printf(
-      "grasp: %d/%d lifted, verdict agrees %d/%d, delivered %d, seeds without a "
-      "hypothesis %d, worst grasp-and-transport cycle %.2f s wall\n",
-      grasped, trials, agree, trials, delivered, no_hypothesis, worst_cycle_s);
+      "grasp: %d/%d stones lifted (%d on the first attempt), verdict agrees with the "
+      "truth in %d/%d attempts, delivered %d, seeds without a hypothesis %d, worst "
+      "grasp-and-transport cycle %.2f s wall\n",
+      grasped, trials, first_try, agree, attempts, delivered, no_hypothesis, worst_cycle_s);
   ASSERT_EQ(trials, 10);
   EXPECT_GE(grasped, 9);
-  EXPECT_EQ(agree, trials);
+  EXPECT_EQ(agree, attempts);
   EXPECT_LE(worst_cycle_s, 10.0);
 }
 

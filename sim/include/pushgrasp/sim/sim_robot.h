@@ -39,6 +39,7 @@ struct SimRobotParams {
   double base_speed_mps = 0.25;       ///< base motion speed, > 0
   double base_tolerance_m = 0.01;     ///< MoveTo succeeds within this of the target, > 0
   std::string camera = "S_M";         ///< camera preset of the head (camera_model.h)
+  int noslip_iterations = 5;          ///< see SimRobot::UseNoslip, >= 0
   std::uint64_t seed = 1;
   void Validate() const;
 };
@@ -55,6 +56,9 @@ class SimRobot {
   const MujocoKinematics& kinematics() const { return *kinematics_; }
   Simulation& simulation() { return sim_; }
 
+  /// Sets MuJoCo's noslip iterations (0 = off). The notes on 2.2.2 measured 5 to stop a held stone
+  /// slipping (0.5 mm instead of 2-4 mm); SimRobotParams::noslip_iterations is applied at start.
+  void UseNoslip(int iterations);
   /// Steps physics n times with gravity compensation and the step callback.
   void Step(int n = 1);
   /// Called after every physics step (tests use it to disturb the world).

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "pushgrasp/robot/skills.h"
 #include "pushgrasp/sim/sim_robot.h"
@@ -25,6 +26,9 @@ struct SkillTrialParams {
   std::uint64_t seed = 1;
   TrialSkill skill = TrialSkill::kGrasp;
   bool transport = true;  ///< grasp: carry a lifted stone to the container
+  /// Grasp attempts, each from a freshly captured and detected frame (the paper's loop retries
+  /// after a sensed failure), >= 1.
+  int grasp_attempts = 1;
   SimRobotParams robot;
   robot::SweepGraspParams grasp;
   robot::TransportParams carry;
@@ -45,7 +49,12 @@ struct SkillTrialResult {
   int num_hypotheses = 0;
   bool has_target = false;  ///< a hypothesis (grasp) or a segment (push) to act on
   Eigen::Vector3d target_W = Eigen::Vector3d::Zero();
-  robot::GraspSkillResult grasp;
+  robot::GraspSkillResult grasp;  ///< the last attempt
+  struct Attempt {
+    robot::GraspOutcome outcome;
+    bool truth_lifted;
+  };
+  std::vector<Attempt> attempts;
   bool transported = false;
   robot::TransportResult transport;
   robot::PushResult push;
