@@ -69,6 +69,19 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Straight up first, then the joint-space move to the safe pose: a joint-space path from a tool
+// down on the gravel can sweep through the bed or the box walls. False when the arm did not get
+// to its safe pose (then it may hide the workspace from the camera).
+bool Retreat(const Robot& robot, ArmSide side, const SafePoseParams& safe) {
+  constexpr double kLift = 0.15;
+  constexpr double kTolerance = 0.05;  // rad, joint-space distance to the safe pose
+  Eigen::Isometry3d X = MeasuredToolPose(robot, side);
+  X.translation().z() += kLift;
+  MoveToolLinear(robot, side, X);
+  MoveToSafePose(robot, side, safe);
+  return (robot.arm(side).JointPositions() - safe.q_safe).norm() < kTolerance;
+}
+
 void ReturnToView(const Robot& robot, const ScanView& view) {
   const Pose2d now = robot.base->Odometry();
   if (std::abs(now.x_m - view.base.x_m) > 1e-3 || std::abs(now.y_m - view.base.y_m) > 1e-3 ||
@@ -153,18 +166,28 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       }
       const bool collected = t && t->outcome == TransportOutcome::kDelivered;
       const auto outcome = collected ? GraspReport::kCollected : GraspReport::kFailed;
-      MoveToSafePose(robot, ArmSide::kRight, params.safe_right);
+      const bool retreated = Retreat(robot, ArmSide::kRight, params.safe_right);
       ReturnToView(robot, params.views[static_cast<std::size_t>(view)]);
       ReportGrasp(d.grasp, outcome, params.pipeline, &state);
       obs.OnGrasp(index, g, t ? &*t : nullptr, outcome);
+      if (!retreated) {
+        result.stop = StopReason::kRobotFault;
+        result.stop_detail = "the hand arm did not get back to its safe pose";
+        break;
+      }
     } else {
       const PushResult p = Push(robot, d.push.start_W, d.push.end_W, params.push);
       // An unreachable push cannot change the scene either: it counts as a failed one.
       const auto outcome =
           p.outcome == PushOutcome::kDone ? PushReport::kDone : PushReport::kTooHeavy;
-      MoveToSafePose(robot, ArmSide::kLeft, params.safe_left);
+      const bool retreated = Retreat(robot, ArmSide::kLeft, params.safe_left);
       ReportPush(d.push, outcome, params.pipeline, &state);
       obs.OnPush(index, p, outcome);
+      if (!retreated) {
+        result.stop = StopReason::kRobotFault;
+        result.stop_detail = "the rod arm did not get back to its safe pose";
+        break;
+      }
     }
   }
   result.counts = state.counts;

@@ -50,6 +50,8 @@ std::string_view ToString(StopReason reason) {
       return "action_budget";
     case StopReason::kNothingToDo:
       return "nothing_to_do";
+    case StopReason::kRobotFault:
+      return "robot_fault";
   }
   return "unknown";
 }

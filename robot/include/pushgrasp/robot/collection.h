@@ -90,8 +90,9 @@ class KinematicsReachability final : public ReachabilityModel {
   BasePlacementParams placement_;
 };
 
-/// Runs the loop until the pipeline stops. Throws std::invalid_argument for bad params and
-/// std::runtime_error when a decision waits for frames forever.
+/// Runs the loop until the pipeline stops, or with StopReason::kRobotFault when an arm cannot get
+/// back to its safe pose (it would hide the workspace). Throws std::invalid_argument for bad params
+/// and std::runtime_error when a decision waits for frames forever.
 CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
                                const CollectionParams& params, CollectionObserver* observer);
 

@@ -57,7 +57,14 @@ struct Observation {
 };
 
 enum class ActionType { kObserve, kGrasp, kPush, kScan, kStop };
-enum class StopReason { kNone, kTargetReached, kWorkspaceEmpty, kActionBudget, kNothingToDo };
+enum class StopReason {
+  kNone,
+  kTargetReached,
+  kWorkspaceEmpty,
+  kActionBudget,
+  kNothingToDo,
+  kRobotFault,  ///< set by the loop, not by Decide: the robot could not carry out an action
+};
 std::string_view ToString(ActionType type);
 std::string_view ToString(StopReason reason);
 
