@@ -21,6 +21,7 @@
 #include "commands.h"
 #include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pushgrasp/core/perception/workspace.h"
 #include "pushgrasp/io/config.h"
 #include "pushgrasp/io/image.h"
 #include "pushgrasp/io/pcd.h"
@@ -59,6 +60,7 @@ struct BenchOptions {
   std::vector<std::string> inputs;
   std::string scale_dir;
   bool json = false;
+  bool crop = false;
 };
 
 struct BenchFrame {
@@ -90,6 +92,13 @@ std::vector<BenchFrame> RenderFrames(const BenchOptions& o, sim::CameraModelPara
   sim::ScenarioParams p = sim::ResolveScenario(o.scenario);
   p.stones.count = stones;
   p.stones.num_scanned = std::min(p.stones.num_scanned, stones);
+  // Crowded scenes for the scale study: smaller stones that may nearly touch (the bed then holds
+  // 50).
+  if (stones > 10) {
+    p.scatter.min_gap_m = std::min(p.scatter.min_gap_m, 0.005);
+    p.scatter.margin_m = std::min(p.scatter.margin_m, 0.02);
+    p.stones.max_size_m = std::min(p.stones.max_size_m, 0.06);
+  }
   sim::ScenarioReport report;
   sim::Simulation simulation(sim::BuildScenarioWorld(p, {}, &report));
   simulation.Settle(p);
@@ -98,8 +107,18 @@ std::vector<BenchFrame> RenderFrames(const BenchOptions& o, sim::CameraModelPara
   for (int f = 0; f < o.frames; ++f) {
     const sim::SimFrame frame =
         camera.Capture(simulation, DeriveSeed(p.seed, 0xbe2c0 + static_cast<unsigned>(f)));
-    DepthToCloud(frame.depth, frame.intrinsics, &frames[f].cloud_C);
+    PointCloud& cloud = frames[f].cloud_C;
+    DepthToCloud(frame.depth, frame.intrinsics, &cloud);
     frames[f].labels = frame.labels;
+    if (o.crop) {
+      // As the pipeline does before S1; what the crop removes is not asked of either backend.
+      std::vector<std::uint8_t> before(cloud.size());
+      for (std::size_t i = 0; i < cloud.size(); ++i) before[i] = cloud.points[i].allFinite();
+      CropToWorkspace(frame.X_WC, WorkspaceRegion{}, &cloud);
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (before[i] && !cloud.points[i].allFinite()) frames[f].labels[i] = 0;
+      }
+    }
   }
   return frames;
 }
@@ -108,8 +127,16 @@ std::vector<BenchFrame> RenderFrames(const BenchOptions& o, sim::CameraModelPara
 // each way). Stones with fewer than `min_pixels` labelled pixels are not counted.
 struct Quality {
   int segments = 0, stones = 0, matched = 0;
+  std::map<std::string, int> unmatched;  // segments matching no stone, by their main truth label
   double iou_sum = 0.0;
   double precision() const { return segments ? static_cast<double>(matched) / segments : 1.0; }
+  /// Precision over the segments on the bed: those mostly on walls, table, container or robot
+  /// (label "other", which the pipeline's workspace crop removes) left out.
+  double bed_precision() const {
+    const auto it = unmatched.find("other");
+    const int n = segments - (it == unmatched.end() ? 0 : it->second);
+    return n > 0 ? static_cast<double>(matched) / n : 1.0;
+  }
   double recall() const { return stones ? static_cast<double>(matched) / stones : 1.0; }
 };
 
@@ -136,7 +163,17 @@ void Score(const std::vector<std::uint16_t>& labels, const SegmentationResult& s
     if (best >= 0.5 && stone_pixels[best_label] >= min_pixels) {
       ++q->matched;
       q->iou_sum += best;
+      continue;
     }
+    std::map<int, int> all;
+    for (const std::int32_t i : seg.SegmentIndices(s)) ++all[labels[static_cast<std::size_t>(i)]];
+    const int main = std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) {
+                       return a.second < b.second;
+                     })->first;
+    ++q->unmatched[main >= sim::kLabelStoneBase ? "stone_part" : main == sim::kLabelBed ? "bed"
+                   : main == sim::kLabelBoulder                  ? "boulder"
+                   : main == sim::kLabelOther                    ? "other"
+                                                                 : "none"];
   }
 }
 
@@ -213,12 +250,14 @@ json Summary(const BackendRun& r) {
          {"samples", r.total_ms.size()}};
   if (r.quality.stones > 0 || r.quality.segments > 0) {
     j["quality"] = {{"precision", r.quality.precision()},
+                    {"bed_precision", r.quality.bed_precision()},
                     {"recall", r.quality.recall()},
                     {"mean_iou_matched",
                      r.quality.matched ? r.quality.iou_sum / r.quality.matched : 0.0},
                     {"segments", r.quality.segments},
                     {"stones", r.quality.stones},
-                    {"matched", r.quality.matched}};
+                    {"matched", r.quality.matched},
+                    {"unmatched_segments", r.quality.unmatched}};
   }
   return j;
 }
@@ -242,19 +281,20 @@ json BenchCamera(const std::string& name, const std::vector<BenchFrame>& frames,
 void PrintCamera(const json& j) {
   std::printf("\n%s %dx%d, %d frames\n", j["camera"].get<std::string>().c_str(),
               j["width"].get<int>(), j["height"].get<int>(), j["frames"].get<int>());
-  std::printf("%-10s %8s %8s %8s | %8s %8s %8s %9s %7s %5s %5s %9s\n", "backend", "outlier",
+  std::printf("%-10s %8s %8s %8s | %8s %8s %8s %9s %7s %5s %5s %17s\n", "backend", "outlier",
               "plane", "cluster", "S1 cpu", "S2 cpu", "S1+S2", "per hyp", "allocs", "segs",
-              "hyps", "P / R");
+              "hyps", "P / P bed / R");
   for (const char* b : {"pcl", "organized"}) {
     const json& s = j[b];
     std::string pr = "-";
     if (s.contains("quality")) {
       char buf[32];
-      std::snprintf(buf, sizeof(buf), "%.3f/%.3f", s["quality"]["precision"].get<double>(),
+      std::snprintf(buf, sizeof(buf), "%.3f/%.3f/%.3f", s["quality"]["precision"].get<double>(),
+                    s["quality"]["bed_precision"].get<double>(),
                     s["quality"]["recall"].get<double>());
       pr = buf;
     }
-    std::printf("%-10s %8.3f %8.3f %8.3f | %8.3f %8.3f %8.3f %9.4f %7.0f %5d %5d %9s\n", b,
+    std::printf("%-10s %8.3f %8.3f %8.3f | %8.3f %8.3f %8.3f %9.4f %7.0f %5d %5d %17s\n", b,
                 s["outlier_ms"].get<double>(), s["plane_ms"].get<double>(),
                 s["cluster_ms"].get<double>(), s["s1_cpu_ms"].get<double>(),
                 s["s2_cpu_ms"].get<double>(), s["s1s2_cpu_ms"].get<double>(),
@@ -386,6 +426,8 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--scale-study", opt->scale_dir,
                   "also run the scale study (resolution, number of stones) and write PNG plots "
                   "into this folder");
+  cmd->add_flag("--crop", opt->crop,
+                "crop simulated frames to the default workspace region first (as the pipeline)");
   cmd->add_flag("--json", opt->json, "print the report as one JSON object on stdout");
   cmd->callback([opt] { RunCommand("bench", [&] { return RunBench(*opt); }); });
 }
