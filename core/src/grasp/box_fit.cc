@@ -37,7 +37,7 @@ void Extremes(const Eigen::Vector2f* p, std::size_t n, std::size_t e[8]) {
   for (int d = 0; d < 4; ++d) best[d + 4] = best[d];
   std::fill(e, e + 8, 0);
   std::size_t i = 0;
-  if (n >= 16) {
+  if (n >= 16 && detail::HasAvx2()) {
     V8 hi[4], lo[4];
     I8 hi_i[4], lo_i[4];
     for (int d = 0; d < 4; ++d) hi[d] = lo[d] = Splat(best[d]), hi_i[d] = lo_i[d] = I8{};
@@ -83,7 +83,7 @@ PUSHGRASP_CLONES
 std::size_t DropInsideOctagon(Eigen::Vector2f* p, std::size_t n, const Eigen::Vector2f oct[8],
                               float x0, float x1, float y0, float y1) {
   std::size_t kept = 0, i = 0;
-  for (; i + detail::kLanes <= n; i += detail::kLanes) {
+  for (; detail::HasAvx2() && i + detail::kLanes <= n; i += detail::kLanes) {
     V8 x, y;
     Deinterleave2(p + i, &x, &y);
     const I8 in_box = (x > Splat(x0)) & (x < Splat(x1)) & (y > Splat(y0)) & (y < Splat(y1));

@@ -148,7 +148,7 @@ int ClassifyRow(const Eigen::Vector3f* p, const float* mean, int w, float thresh
   using detail::V8;
   I8 kept8 = {}, above8 = {};
   int u = 0;
-  for (; u + detail::kLanes <= w; u += detail::kLanes) {
+  for (; detail::HasAvx2() && u + detail::kLanes <= w; u += detail::kLanes) {
     V8 x, y, z;
     detail::Deinterleave(p + u, &x, &y, &z);
     const I8 k = detail::Load(mean + u) <= Splat(threshold);

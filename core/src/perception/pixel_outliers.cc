@@ -32,7 +32,7 @@ int LoadRow(const Eigen::Vector3f* p, const std::uint8_t* keep, int w, float* x,
   const V8 far = Splat(kFar);
   I8 count = {};
   int u = 0;
-  for (; u + kLanes <= w; u += kLanes) {
+  for (; HasAvx2() && u + kLanes <= w; u += kLanes) {
     V8 px, py, pz;
     Deinterleave(p + u, &px, &py, &pz);
     const I8 ok = keep ? LoadMask(keep + u) : Finite(px) & Finite(py) & Finite(pz);
@@ -135,13 +135,40 @@ void RowMeansK(DirectionRows c, DirectionRows p, const float* z, int w, int k, b
   }
 }
 
+// The same statistic one pixel at a time, for CPUs without AVX2 (there the 8-lane code of the
+// default clone is lowered to slow scalar sequences). Same operations, same floats.
+inline void Sort2(float& a, float& b) {  // minss / maxss, no branch
+  const float lo = std::min(a, b);
+  b = std::max(a, b);
+  a = lo;
+}
+
+void RowMeansScalar(const DirectionRows& c, const DirectionRows& p, const float* z, int w, int k,
+                    bool normalized, float* out) {
+  for (int u = 0; u < w; ++u) {
+    const int i = u + 1;
+    float d[8] = {c.right[i],      c.right[i - 1],     c.down[i],      p.down[i],
+                  c.down_right[i], p.down_right[i - 1], c.down_left[i], p.down_left[i + 1]};
+    Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
+    Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
+    Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
+    Sort2(d[2], d[4]), Sort2(d[3], d[5]);
+    Sort2(d[1], d[4]), Sort2(d[3], d[6]);
+    Sort2(d[1], d[2]), Sort2(d[3], d[4]), Sort2(d[5], d[6]);
+    float s = 0.0f;
+    for (int j = 0; j < k; ++j) s += d[j];
+    const float m = s * (1.0f / (static_cast<float>(k) * (normalized ? z[i] : 1.0f)));
+    out[u] = (z[i] != kFar) & (m < kNoNeighbours) ? m : kInf;
+  }
+}
+
 // Sum, sum of squares and count of the finite values of a row, in 8 lanes.
 PUSHGRASP_CLONES
 void RowStatistics(const float* m, int w, double* sum, double* sq_sum, int* n) {
   V8 s = Splat(0.0f), q = Splat(0.0f);
   I8 c = {};
   int u = 0;
-  for (; u + kLanes <= w; u += kLanes) {
+  for (; HasAvx2() && u + kLanes <= w; u += kLanes) {
     const V8 x = Load(m + u);
     const auto use = x < Splat(kInf);
     s += use ? x : Splat(0.0f);
@@ -210,7 +237,9 @@ OutlierStatistics ComputePixelOutlierMeans(const PointCloud& cloud, int k, doubl
     const DirectionRows c = read(d);
     const DirectionRows p = read(dirs(v - 1));
     float* out = ws->mean.data() + static_cast<std::size_t>(v) * w;
-    if (k == 4) {
+    if (!HasAvx2()) {
+      RowMeansScalar(c, p, cz, w, k, depth_normalized, out);
+    } else if (k == 4) {
       RowMeans4(c, p, cz, w, depth_normalized, out);
     } else {
       RowMeansK(c, p, cz, w, k, depth_normalized, out);

@@ -54,6 +54,18 @@ inline void Deinterleave(const Eigen::Vector3f* p, V8* x, V8* y, V8* z) {
                          I8{0, 1, 2, 3, 4, 9, 12, 15});
 }
 
+/// Whether the CPU runs the AVX2 clones. Where it does not, GCC lowers the 8-lane code of the
+/// default clone to slow scalar sequences; callers with a scalar loop at hand use that instead.
+inline bool HasAvx2() {
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__) && \
+    !defined(PUSHGRASP_NO_SIMD_CLONES)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+#else
+  return false;
+#endif
+}
+
 /// Lanes whose value is finite (x - x is 0 for finite x, NaN otherwise).
 inline I8 Finite(V8 x) { return (x - x) == Splat(0.0f); }
 
