@@ -348,12 +348,12 @@ json ScaleStudy(const BenchOptions& o, const Config& config) {
   fs::create_directories(o.scale_dir);
   viz::PlotParams p;
   p.log_y = true;
-  p.y_label = "MS PER FRAME";
-  p.title = "S1+S2 COST PER FRAME VS RESOLUTION - S_M NOISE";
+  p.y_label = "CPU MS PER FRAME - LOG SCALE";
+  p.title = "S1/S2 COST PER FRAME VS RESOLUTION - " + std::to_string(o.stones) + " STONES - S-M NOISE";
   p.x_label = "MEGAPIXELS";
   WritePngRgb(fs::path(o.scale_dir) / "scale_resolution.png",
               viz::RenderLinePlot({res_pcl, res_org}, p));
-  p.title = "S1+S2 COST PER FRAME VS STONES - S_M 320X240";
+  p.title = "S1/S2 COST PER FRAME VS NUMBER OF STONES - S-M 320X240";
   p.x_label = "STONES";
   WritePngRgb(fs::path(o.scale_dir) / "scale_stones.png",
               viz::RenderLinePlot({st_pcl, st_org}, p));

@@ -64,7 +64,7 @@ RgbImage RenderLinePlot(const std::vector<PlotSeries>& series, const PlotParams&
     y1 = y1 > y0 ? y1 + 0.05 * (y1 - y0) : y0 + 1;
   }
   RgbImage img = MakeImage(params.width, params.height, kWhite);
-  const int left = 80, right = params.width - 20, top = 40, bottom = params.height - 50;
+  const int left = 80, right = params.width - 20, top = 56, bottom = params.height - 50;
   auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (right - left); };
   auto py = [&](double y) { return bottom - (y - y0) / (y1 - y0) * (bottom - top); };
   const Rgb grey{210, 210, 210};
@@ -88,10 +88,10 @@ RgbImage RenderLinePlot(const std::vector<PlotSeries>& series, const PlotParams&
   }
   DrawLine(img, left, bottom, right, bottom, kBlack, 2);
   DrawLine(img, left, top, left, bottom, kBlack, 2);
-  DrawText(img, (params.width - TextWidth(params.title, 2)) / 2, 10, params.title, kBlack, 2);
+  DrawText(img, (params.width - TextWidth(params.title, 2)) / 2, 8, params.title, kBlack, 2);
   DrawText(img, (left + right - TextWidth(params.x_label, 2)) / 2, params.height - 22,
            params.x_label, kBlack, 2);
-  DrawText(img, 8, top - 24, params.y_label, kBlack, 2);
+  DrawText(img, 8, top - 22, params.y_label, kBlack, 2);
   int legend_y = top + 8;
   for (const PlotSeries& s : series) {
     bool have = false;
