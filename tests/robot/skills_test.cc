@@ -1,0 +1,196 @@
+#include "pushgrasp/robot/skills.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "fakes.h"
+
+namespace pushgrasp::robot {
+namespace {
+
+using ::testing::_;
+using ::testing::AnyNumber;
+using testing::FakeRobot;
+using testing::Fingers;
+using ::testing::Return;
+
+TEST(GuardedMoveTest, StopsAtTheSurfaceItTouches) {
+  FakeRobot f;
+  f.world.surface_z_m = 0.3;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
+  const GuardedMoveResult r = GuardedMove(f.robot, ArmSide::kRight, -Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(r.outcome, GuardedOutcome::kContact);
+  EXPECT_NEAR(r.X_WT_contact.translation().z(), 0.3, 0.001);
+  EXPECT_NEAR(r.travel_m, 0.1, 0.001);
+  EXPECT_GT(r.force_N, GuardedMoveParams{}.contact_force_N);
+}
+
+TEST(GuardedMoveTest, FailsAtTheStatedDepth) {
+  FakeRobot f;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
+  GuardedMoveParams p;
+  p.max_travel_m = 0.07;
+  const GuardedMoveResult r = GuardedMove(f.robot, ArmSide::kRight, -Eigen::Vector3d::UnitZ(), p);
+  EXPECT_EQ(r.outcome, GuardedOutcome::kNoContact);
+  EXPECT_NEAR(r.travel_m, 0.07, 1e-3);
+}
+
+TEST(GuardedMoveTest, UnreachableLineIsAnOutcome) {
+  FakeRobot f;
+  f.kin.reach_m = 0.65;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
+  const GuardedMoveResult r = GuardedMove(f.robot, ArmSide::kRight, Eigen::Vector3d::UnitX());
+  EXPECT_EQ(r.outcome, GuardedOutcome::kUnreachable);
+}
+
+TEST(GuardedMoveTest, ParamsNameTheBadField) {
+  GuardedMoveParams p;
+  p.speed_mps = -1;
+  try {
+    p.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("speed_mps"));
+  }
+}
+
+TEST(SweepGraspTest, SensorVerdictGraspedWhenFingersBlockedAndLoaded) {
+  FakeRobot f;
+  f.world.surface_z_m = 0.0;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.3});
+  // The load appears once the hand closes (a stone in it).
+  EXPECT_CALL(f.hand, CommandClosure(_)).Times(AnyNumber()).WillRepeatedly([&](double c) {
+    if (c >= 1.0) f.world.load_N = 1.0;
+  });
+  Eigen::Isometry3d X_WG = RodPose({0.5, 0.0, 0.02}, Eigen::Vector3d::UnitY());
+  const GraspSkillResult r = SweepGrasp(f.robot, X_WG);
+  EXPECT_EQ(r.outcome, GraspOutcome::kGrasped);
+  EXPECT_NEAR(r.load_N, 1.0, 0.05);
+  EXPECT_EQ(r.contact.outcome, GuardedOutcome::kContact);
+}
+
+TEST(SweepGraspTest, SensorVerdictNotLiftedWhenTheFingersCloseOnNothing) {
+  FakeRobot f;
+  f.world.surface_z_m = 0.0;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.3});
+  ON_CALL(f.hand, FingerAngles()).WillByDefault(Return(Fingers(9.6)));
+  const GraspSkillResult r =
+      SweepGrasp(f.robot, RodPose({0.5, 0.0, 0.02}, Eigen::Vector3d::UnitY()));
+  EXPECT_EQ(r.outcome, GraspOutcome::kNotLifted);
+}
+
+TEST(SweepGraspTest, UnreachableHypothesisIsAnOutcome) {
+  FakeRobot f;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.3});
+  const GraspSkillResult r =
+      SweepGrasp(f.robot, RodPose({3.0, 0.0, 0.02}, Eigen::Vector3d::UnitY()));
+  EXPECT_EQ(r.outcome, GraspOutcome::kUnreachable);
+}
+
+TEST(TransportTest, FingersClosingOnNothingMeanDropped) {
+  FakeRobot f;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
+  int reads = 0;
+  ON_CALL(f.hand, FingerAngles()).WillByDefault([&] { return Fingers(++reads > 20 ? 9.6 : 5.0); });
+  EXPECT_CALL(f.hand, CommandClosure(0.0)).Times(0);  // never opens: it has nothing to release
+  const std::vector<Eigen::Isometry3d> path = {
+      Eigen::Isometry3d(Eigen::Translation3d(0.2, -0.4, 0.5)),
+      Eigen::Isometry3d(Eigen::Translation3d(-0.2, -0.3, 0.5))};
+  const TransportResult r = Transport(f.robot, path);
+  EXPECT_EQ(r.outcome, TransportOutcome::kDropped);
+  EXPECT_GT(r.dropped_at_s, 0.0);
+}
+
+TEST(TransportTest, DeliversAndOpensTheHand) {
+  FakeRobot f;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
+  EXPECT_CALL(f.hand, CommandClosure(_)).Times(AnyNumber());
+  EXPECT_CALL(f.hand, CommandClosure(0.0)).Times(::testing::AtLeast(1));
+  const TransportResult r =
+      Transport(f.robot, Eigen::Isometry3d(Eigen::Translation3d(-0.2, -0.3, 0.5)));
+  EXPECT_EQ(r.outcome, TransportOutcome::kDelivered);
+  EXPECT_NEAR(
+      (MeasuredToolPose(f.robot, ArmSide::kRight).translation() - Eigen::Vector3d(-0.2, -0.3, 0.5))
+          .norm(),
+      0.0, 1e-6);
+}
+
+TEST(TransportTest, UnreachablePathIsAnOutcome) {
+  FakeRobot f;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
+  const TransportResult r =
+      Transport(f.robot, Eigen::Isometry3d(Eigen::Translation3d(2.0, 0, 0.5)));
+  EXPECT_EQ(r.outcome, TransportOutcome::kUnreachable);
+}
+
+TEST(PushTest, DoneWhenNothingResists) {
+  FakeRobot f;
+  f.PlaceTool(ArmSide::kLeft, {0.4, 0.2, 0.5});
+  const PushResult r = Push(f.robot, {0.5, 0.2, 0.1}, {0.7, 0.2, 0.1});
+  EXPECT_EQ(r.outcome, PushOutcome::kDone);
+  EXPECT_NEAR(r.pushed_m, 0.2, 1e-3);
+  EXPECT_GT(MeasuredToolPose(f.robot, ArmSide::kLeft).translation().z(), 0.15);  // retracted
+}
+
+TEST(PushTest, TooHeavyWhenTheForceExceedsTheLimit) {
+  FakeRobot f;
+  f.world.wall_x_m = 0.6;
+  f.PlaceTool(ArmSide::kLeft, {0.4, 0.2, 0.5});
+  const PushResult r = Push(f.robot, {0.5, 0.2, 0.1}, {0.7, 0.2, 0.1});
+  EXPECT_EQ(r.outcome, PushOutcome::kTooHeavy);
+  EXPECT_NEAR(r.pushed_m, 0.1, 0.01);
+  EXPECT_GT(r.max_force_N, PushParams{}.force_limit_N);
+  EXPECT_LT(MeasuredToolPose(f.robot, ArmSide::kLeft).translation().x(), 0.6);  // backed off
+}
+
+TEST(BasePlacementTest, FindsTheClosestBasePoseThatReaches) {
+  testing::FakeKinematics k;
+  k.reach_m = 0.8;
+  const Eigen::Isometry3d X = RodPose({1.2, 0.0, 0.1}, Eigen::Vector3d::UnitX());
+  EXPECT_FALSE(Reachable(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7)));
+  BasePlacementParams p;
+  p.max_x_m = 1.0;
+  const auto pose = FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p);
+  ASSERT_TRUE(pose.has_value());
+  EXPECT_TRUE(Reachable(k, ArmSide::kRight, X, *pose, Eigen::VectorXd::Zero(7)));
+  EXPECT_NEAR(pose->x_m, 0.4, p.step_m + 1e-9);
+  EXPECT_NEAR(pose->y_m, 0.0, 1e-9);
+  p.max_x_m = 0.0;
+  EXPECT_FALSE(FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p));
+}
+
+TEST(BasePlacementTest, RelocateMovesOnlyWhenNeeded) {
+  FakeRobot f;
+  f.kin.reach_m = 0.8;
+  BasePlacementParams p;
+  p.max_x_m = 1.0;
+  EXPECT_EQ(
+      RelocateBase(f.robot, ArmSide::kRight, RodPose({0.5, 0, 0.1}, Eigen::Vector3d::UnitX()), p),
+      RelocateOutcome::kNotNeeded);
+  EXPECT_EQ(
+      RelocateBase(f.robot, ArmSide::kRight, RodPose({1.2, 0, 0.1}, Eigen::Vector3d::UnitX()), p),
+      RelocateOutcome::kMoved);
+  EXPECT_EQ(f.base.moves, 1);
+}
+
+TEST(SafePoseTest, GoesThroughReadyToSafe) {
+  FakeRobot f;
+  SafePoseParams p;
+  p.q_ready = Eigen::VectorXd::Constant(7, 0.5);
+  p.q_safe = Eigen::VectorXd::Constant(7, -0.5);
+  MoveToSafePose(f.robot, ArmSide::kRight, p);
+  EXPECT_TRUE(f.arm.JointPositions().isApprox(p.q_safe));
+  EXPECT_GT(f.arm.servo_calls, 100);
+  p.q_safe.resize(0);
+  EXPECT_THROW(p.Validate(), std::invalid_argument);
+}
+
+TEST(RodPoseTest, PointsDownWithXAlongTheLine) {
+  const Eigen::Isometry3d X = RodPose({1, 2, 3}, {0, 2, 5});
+  EXPECT_TRUE(X.linear().col(2).isApprox(-Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(X.linear().col(0).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_NEAR(X.linear().determinant(), 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace pushgrasp::robot
