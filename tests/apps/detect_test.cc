@@ -2,13 +2,14 @@
 // run as a user would run it, and its JSON report and exit code are checked.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "testing/cli.h"
 
 namespace {
 
@@ -17,22 +18,10 @@ using nlohmann::json;
 
 const std::string kData = PUSHGRASP_REAL_DATA_DIR;
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-};
+using pushgrasp::testing::CliRun;
 
 CliRun Detect(const std::string& args) {
-  const std::string cmd = std::string(PUSHGRASP_CLI) + " detect " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[65536];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return pushgrasp::testing::RunCli(std::string(PUSHGRASP_CLI) + " detect " + args);
 }
 
 json DetectJson(const std::string& args) {

@@ -1,5 +1,5 @@
 # Shared fixtures for tests and benchmarks: synthetic scenes built in code and their scoring.
-add_library(pushgrasp_testing synthetic_scene.cc segmentation_score.cc)
+add_library(pushgrasp_testing synthetic_scene.cc cli.cc segmentation_score.cc)
 add_library(pushgrasp::testing ALIAS pushgrasp_testing)
 target_include_directories(pushgrasp_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pushgrasp_testing PUBLIC pushgrasp::core)

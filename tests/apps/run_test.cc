@@ -1,0 +1,70 @@
+// End-to-end test of `pushgrasp run`: the trial harness writes its run folder and reports a
+// summary whatever the trial collects.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "testing/cli.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+int RunTrial(const std::string& args, std::string* out = nullptr) {
+  const pushgrasp::testing::CliRun r =
+      pushgrasp::testing::RunCli(std::string(PUSHGRASP_CLI) + " run " + args);
+  if (out) *out = r.out;
+  return r.code;
+}
+
+TEST(RunTest, WritesTheRunFolderAndASummary) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_test";
+  fs::remove_all(dir);
+  std::string out;
+  ASSERT_EQ(
+      RunTrial("--scenario single --seed 3 --max-actions 2 --quiet --out " + dir.string(), &out),
+      0);
+  EXPECT_NE(out.find("stones collected"), std::string::npos) << out;
+  EXPECT_NE(out.find("run folder: " + dir.string()), std::string::npos) << out;
+  std::ifstream summary_file(dir / "summary.json");
+  const json summary = json::parse(summary_file);
+  for (const char* key :
+       {"stones_total", "stones_collected", "grasps", "grasp_failures", "pushes", "push_failures",
+        "actions", "stop_reason", "sim_time_s", "wall_time_s", "planning_ms_per_action"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["stones_total"], 1);
+  EXPECT_LE(summary["actions"].get<int>(), 2);
+  EXPECT_GT(summary["sim_time_s"].get<double>(), 0.0);
+  EXPECT_TRUE(fs::exists(dir / "config.yaml"));
+  // Every log line is JSON; there are perception lines and at least one decision.
+  std::ifstream log(dir / "log.jsonl");
+  std::string line;
+  int perception = 0, decisions = 0;
+  while (std::getline(log, line)) {
+    const json j = json::parse(line);
+    perception += j["type"] == "perception";
+    decisions += j["type"] == "decision";
+  }
+  EXPECT_GE(perception, 10);  // a decision waits for kappa fresh frames
+  EXPECT_GE(decisions, 1);
+  // One picture per decision.
+  int pictures = 0;
+  for (const auto& e : fs::directory_iterator(dir / "steps"))
+    pictures += e.path().extension() == ".png";
+  EXPECT_EQ(pictures, decisions);
+}
+
+TEST(RunTest, BadOptionsAreUsageErrors) {
+  EXPECT_EQ(RunTrial("--scenario no_such_scenario --quiet --out /tmp/pushgrasp_run_test_bad"), 2);
+  EXPECT_EQ(RunTrial("--camera X --quiet"), 2);
+  EXPECT_EQ(RunTrial("--max-actions 0 --quiet --out /tmp/pushgrasp_run_test_bad"), 2);
+}
+
+}  // namespace
