@@ -226,7 +226,10 @@ int RunTrial(const RunOptions& o) {
   const robot::Pose2d start = sim_robot.robot().base->Odometry();
   p.views = {{start, p.pipeline.workspace_centre_W}};
   p.pipeline.num_views = 1;
-  p.X_BT_drop = start.ToIsometry().inverse() * sim_robot.ContainerDropPose();
+  p.carry_path_B.clear();
+  for (const Eigen::Isometry3d& X_WT : sim_robot.ContainerPath()) {
+    p.carry_path_B.push_back(start.ToIsometry().inverse() * X_WT);
+  }
   p.frame_period_s = 1.0 / sim::CameraPreset(o.camera).fps;
 
   WriteTextFile(dir / "config.yaml",

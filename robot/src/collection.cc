@@ -16,6 +16,7 @@ void CollectionParams::Validate() const {
   push.Validate();
   placement.Validate();
   if (views.empty()) fail("views must hold at least one view");
+  if (carry_path_B.empty()) fail("carry_path_B must hold at least the drop pose");
   if (!(frame_period_s > 0)) fail("frame_period_s must be > 0");
   if (max_frames_per_decision < 1) fail("max_frames_per_decision must be >= 1");
   if (workspace) workspace->Validate();
@@ -158,11 +159,16 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       const Candidate& chosen =
           d.selection.candidates[static_cast<std::size_t>(d.selection.chosen)];
       if (!chosen.reach.reachable) RelocateBase(robot, ArmSide::kRight, X_WG, params.placement);
+      if (params.safe_right.q_ready.size() > 0) {
+        MoveJoints(robot, ArmSide::kRight, params.safe_right.q_ready, params.safe_right.duration_s);
+      }
       const GraspSkillResult g = SweepGrasp(robot, X_WG, params.sweep);
       std::optional<TransportResult> t;
       if (g.outcome == GraspOutcome::kGrasped) {
-        t = Transport(robot, robot.base->Odometry().ToIsometry() * params.X_BT_drop,
-                      params.transport);
+        const Eigen::Isometry3d X_WB = robot.base->Odometry().ToIsometry();
+        std::vector<Eigen::Isometry3d> path_W;
+        for (const Eigen::Isometry3d& X_BT : params.carry_path_B) path_W.push_back(X_WB * X_BT);
+        t = Transport(robot, path_W, params.transport);
       }
       const bool collected = t && t->outcome == TransportOutcome::kDelivered;
       const auto outcome = collected ? GraspReport::kCollected : GraspReport::kFailed;
@@ -176,6 +182,9 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
         break;
       }
     } else {
+      if (params.safe_left.q_ready.size() > 0) {
+        MoveJoints(robot, ArmSide::kLeft, params.safe_left.q_ready, params.safe_left.duration_s);
+      }
       const PushResult p = Push(robot, d.push.start_W, d.push.end_W, params.push);
       // An unreachable push cannot change the scene either: it counts as a failed one.
       const auto outcome =

@@ -41,8 +41,9 @@ struct CollectionParams {
   std::optional<WorkspaceRegion> workspace;
   /// The views of the workspace, >= 1; the run starts at the first.
   std::vector<ScanView> views;
-  /// Where the hand releases a stone, in the base frame B (the container rides on the base).
-  Eigen::Isometry3d X_BT_drop = Eigen::Isometry3d::Identity();
+  /// The carry path of a lifted stone in the base frame B (the container rides on the base): tool
+  /// poses the hand passes through, the last one where it releases the stone; >= 1 pose.
+  std::vector<Eigen::Isometry3d> carry_path_B = {Eigen::Isometry3d::Identity()};
   /// Seconds the camera waits between frames (its frame period), > 0.
   double frame_period_s = 1.0 / 15.0;
   /// A decision that has waited this many frames without an action is an error, >= 1.
