@@ -13,7 +13,7 @@ stones:
   density_kg_m3: 2600
   num_scanned: 1            # stones with the scanned shape (augmented_stacking/stone_0.ply)
 pile:
-  box_inner_m: 0.16
+  box_inner_m: 0.12
   box_height_m: 0.3
   offset_m: [0.0, 0.0]      # box centre relative to the bed centre
   hold_s: 0.6

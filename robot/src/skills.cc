@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -405,16 +406,27 @@ PushResult Push(const Robot& r, const Eigen::Vector3d& start_W, const Eigen::Vec
   constexpr ArmSide kSide = ArmSide::kLeft;
   PushResult res;
   const Eigen::Vector3d line = end_W - start_W;
-  const Eigen::Isometry3d X_start = RodPose(start_W, line);
-  const Eigen::Isometry3d X_end = RodPose(end_W, line);
-  Eigen::Isometry3d X_above = X_start;
-  X_above.translation().z() += p.approach_height_m;
   const Pose2d base = r.base->Odometry();
   const Eigen::VectorXd q_now = r.arm(kSide).JointPositions();
-  if (!Reachable(*r.kinematics, kSide, X_start, base, q_now) ||
-      !Reachable(*r.kinematics, kSide, X_end, base, q_now) ||
-      MoveToolJoint(r, kSide, X_above, 1.2, p.tick_s) != MoveOutcome::kDone)
-    return res;
+  // The rod is symmetric about its axis: every turn about it pushes alike. The first turn whose
+  // start and end are both reachable is used for the whole stroke.
+  std::optional<Eigen::Isometry3d> start;
+  for (const double turn : {0.0, 0.5, -0.5, 1.0, 0.25, -0.25, 0.75, -0.75}) {
+    const Eigen::AngleAxisd about_axis(turn * M_PI, Eigen::Vector3d::UnitZ());
+    const Eigen::Isometry3d X_s = RodPose(start_W, line) * about_axis;
+    const Eigen::Isometry3d X_e = RodPose(end_W, line) * about_axis;
+    Eigen::VectorXd q_s;
+    if (Reachable(*r.kinematics, kSide, X_s, base, q_now, &q_s) &&
+        Reachable(*r.kinematics, kSide, X_e, base, q_s)) {
+      start = X_s;
+      break;
+    }
+  }
+  if (!start) return res;
+  const Eigen::Isometry3d X_start = *start;
+  Eigen::Isometry3d X_above = X_start;
+  X_above.translation().z() += p.approach_height_m;
+  if (MoveToolJoint(r, kSide, X_above, 1.2, p.tick_s) != MoveOutcome::kDone) return res;
   const Eigen::Vector3d tare = TareForce(r, kSide, 5, p.tick_s);
   auto horizontal_force = [&] {
     Eigen::Vector3d f = ForceInWorld(r, kSide, r.ft(kSide).Read()) - tare;

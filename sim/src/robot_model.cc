@@ -85,10 +85,13 @@ std::string Hand() {
   return x.str();
 }
 
-std::string Rod() {
+// Contact priority 2: the rod's contacts take its own low friction (smooth metal on stone), so it
+// slides along a stone's face instead of wedging the stone into the gravel.
+std::string Rod(double friction) {
   std::ostringstream x;
   x << "          <geom type=\"capsule\" fromto=\"0 0 0.02 0 0 0.288\" size=\"0.012\" " << kCollide
-    << " friction=\"0.3 0.01 0.001\" solref=\"-100000 -300\" "
+    << " priority=\"2\" friction=\"" << F(friction)
+    << " 0.01 0.001\" solref=\"-100000 -300\" "
        "rgba=\"0.3 0.3 0.35 1\"/>\n"
     << "          <site name=\"l_tool\" pos=\"0 0 0.3\" size=\"0.005\"/>\n";
   return x.str();
@@ -107,6 +110,7 @@ void RobotModelParams::Validate() const {
   req(base_force_limit > 0, "base_force_limit");
   req(grip_force_limit > 0, "grip_force_limit");
   req(finger_friction > 0, "finger_friction");
+  req(rod_friction > 0, "rod_friction");
   req(container_inner_m > 0, "container_inner_m");
   req(container_depth_m > 0, "container_depth_m");
   req(container_floor_z_m > 0, "container_floor_z_m");
@@ -166,7 +170,7 @@ RobotMjcf MakeRobotMjcf(const RobotModelParams& p) {
       << " mass=\"0.5\" rgba=\"0.3 0.5 0.3 1\"/>\n";
   x << "      </body>\n";
   Arm(x, 'r', -0.22, Hand());
-  Arm(x, 'l', 0.22, Rod());
+  Arm(x, 'l', 0.22, Rod(p.rod_friction));
   x << "    </body>\n";
   m.worldbody = x.str();
 

@@ -71,7 +71,13 @@ void Simulation::DrivePourBox() {
 void Simulation::Step(int n) {
   for (int i = 0; i < n; ++i) {
     DrivePourBox();
+    const double t = data_->time;
     mj_step(model_.get(), data_.get());
+    const mjWarningStat* w = data_->warning;
+    if (w[mjWARN_BADQACC].number + w[mjWARN_BADQVEL].number + w[mjWARN_BADQPOS].number > 0) {
+      throw SimulationDiverged("simulation: the physics diverged at t = " + std::to_string(t) +
+                               " s (MuJoCo reset the state)");
+    }
   }
 }
 

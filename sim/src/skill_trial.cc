@@ -10,6 +10,8 @@
 
 #include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pushgrasp/core/push/push.h"
+#include "pushgrasp/core/random.h"
 #include "pushgrasp/sim/robot_model.h"
 #include "pushgrasp/sim/scenario.h"
 
@@ -26,12 +28,6 @@ Eigen::Vector3d BodyPos(const Simulation& sim, const char* name) {
   if (b < 0) return Eigen::Vector3d::Zero();
   const double* p = sim.data()->xpos + 3 * b;
   return {p[0], p[1], p[2]};
-}
-
-// Height of the detected support plane (in W) at (x, y).
-double PlaneZ(const Plane& plane_W, double x, double y) {
-  const Eigen::Vector3f n = plane_W.normal;
-  return -(n.x() * x + n.y() * y + plane_W.d) / n.z();
 }
 
 }  // namespace
@@ -95,7 +91,6 @@ SkillTrialResult RunSkillTrial(const SkillTrialParams& p) {
   detect();
   res.num_segments = static_cast<int>(seg.segments.size());
   res.num_hypotheses = static_cast<int>(grasps.hypotheses.size());
-  const Plane plane_W = TransformPlane(X_WC, seg.plane_C);
   const auto t_skill = Clock::now();
 
   if (p.skill == TrialSkill::kGrasp) {
@@ -150,33 +145,25 @@ SkillTrialResult RunSkillTrial(const SkillTrialParams& p) {
                               : (b.verdict == BoxVerdict::kGraspable && extent < target_size);
       if (ok) target = b.segment_id, target_size = extent;
     }
-    double height = 0.0;
-    for (const auto& s : seg.segments) {
-      if (s.id != target) continue;
+    // The loop's own S5 planner: a stroke through the box centre toward the workspace centre,
+    // starting outside the footprint, the rod tip just above the support plane.
+    PushTarget push_target;
+    push_target.segment_id = target;
+    push_target.X_WP = X_WC.cast<double>() * seg.X_CP.cast<double>();
+    for (const auto& b : grasps.boxes) {
+      if (b.segment_id != target) continue;
       res.has_target = true;
-      height = s.max_height_m;
-      res.target_W = X_WC.cast<double>() * s.centroid_C.cast<double>();
+      push_target.box = b.trimmed;
+      res.target_W = push_target.X_WP * b.trimmed.center_P().cast<double>();
     }
     if (res.has_target) {
       const BedParams& bed = sim.spec().params.bed;
-      Eigen::Vector3d dir = Eigen::Vector3d(bed.center_x_m, bed.center_y_m, 0) - res.target_W;
-      dir.z() = 0;
-      if (dir.norm() < 0.05) dir = Eigen::Vector3d::UnitY();
-      dir.normalize();
-      Eigen::Vector3d start, end;
-      if (boulder) {
-        start = res.target_W - (0.5 * target_size + 0.06) * dir;
-        end = res.target_W;
-      } else {
-        start = res.target_W - 0.5 * p.push_length_m * dir;
-        end = res.target_W + 0.5 * p.push_length_m * dir;
-      }
-      // Low enough to hit the segment below its middle, never lower than min clearance.
-      const double clearance = std::clamp(0.6 * height, p.push_min_clearance_m, p.push_clearance_m);
-      start.z() = PlaneZ(plane_W, start.x(), start.y()) + clearance;
-      end.z() = PlaneZ(plane_W, end.x(), end.y()) + clearance;
+      Rng rng(DeriveSeed(p.seed, 0x5e5));
+      const PushPlan plan = PlanPush(
+          push_target, PushKind::kMoveObject,
+          Eigen::Vector3d(bed.center_x_m, bed.center_y_m, bed.surface_z_m), p.planner, &rng);
       robot::MoveJoints(R, robot::ArmSide::kLeft, robot.ReadyPose(robot::ArmSide::kLeft), 1.0);
-      res.push = robot::Push(R, start, end, p.push);
+      res.push = robot::Push(R, plan.start_W, plan.end_W, p.push);
       robot::MoveToSafePose(R, robot::ArmSide::kLeft, robot.SafeMotion(robot::ArmSide::kLeft));
     }
   }

@@ -74,10 +74,12 @@ TEST(SkillTrialTest, AStoneForcedOutOfTheHandIsReportedDropped) {
   int stone_body = -1;
   p.during_transport = [&](Simulation& sim) {
     if (stone_body < 0) stone_body = mj_name2id(sim.model(), mjOBJ_BODY, "stone_0");
-    // 0.4 s into the carry, a hard sideways shove for 0.1 s knocks the stone out.
+    // 0.4 s into the carry, a hard shove sideways and down for 0.1 s knocks the stone out.
     ++steps;
     double* f = sim.data()->xfrc_applied + 6 * stone_body;
-    f[1] = (steps > 200 && steps <= 250) ? 60.0 : 0.0;
+    const bool shove = steps > 200 && steps <= 250;
+    f[1] = shove ? 60.0 : 0.0;
+    f[2] = shove ? -60.0 : 0.0;
   };
   const SkillTrialResult r = RunSkillTrial(p);
   ASSERT_EQ(r.grasp.outcome, robot::GraspOutcome::kGrasped);

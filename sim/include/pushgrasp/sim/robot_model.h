@@ -33,6 +33,8 @@ struct RobotModelParams {
   double base_force_limit = 800.0;  ///< N, > 0
   double grip_force_limit = 0.6;    ///< tendon force limit (torque per finger joint), N·m, > 0
   double finger_friction = 1.0;     ///< sliding friction of fingers, > 0
+  /// Sliding friction of the rod, > 0; its contacts take this value (contact priority 2).
+  double rod_friction = 0.5;
   /// The back container: floor centre in the base frame and inner size, metres.
   double container_x_m = -0.2;
   double container_y_m = -0.3;

@@ -6,7 +6,7 @@
 //   seed: 1
 //   settle_time_s: 1.5
 //   stones: {count: 5, min_size_m: 0.03, max_size_m: 0.08, density_kg_m3: 2600, num_scanned: 1}
-//   pile: {box_inner_m: 0.16, box_height_m: 0.3, offset_m: [0, 0], hold_s: 0.6, lift_s: 0.5,
+//   pile: {box_inner_m: 0.12, box_height_m: 0.3, offset_m: [0, 0], hold_s: 0.6, lift_s: 0.5,
 //          lift_height_m: 0.3}
 //   scatter: {min_gap_m: 0.04, margin_m: 0.06}
 //   boulder: {side: near, size_m: 0.2, offset_m: [0.0, 0.12], gap_m: 0.01, sink_m: 0.03}
@@ -52,7 +52,7 @@ struct StoneSetParams {
 /// The paper's pouring: stones dropped into an upturned box resting on the gravel, which is then
 /// lifted away so the pile slumps and some stones roll off.
 struct PileParams {
-  double box_inner_m = 0.16;                  ///< inner side of the square box, > stones.max_size_m
+  double box_inner_m = 0.12;                  ///< inner side of the square box, > stones.max_size_m
   double box_height_m = 0.3;                  ///< > 0
   std::vector<double> offset_m = {0.0, 0.0};  ///< box centre relative to the bed centre (x, y)
   double hold_s = 0.6;                        ///< time before lifting, >= 0

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -54,6 +55,13 @@ struct SettleReport {
   int buffer_overflows = 0;
 };
 
+/// The physics diverged: MuJoCo found NaN/huge accelerations, positions or velocities and reset
+/// its state (the world went back to its initial configuration), so nothing after it is valid.
+class SimulationDiverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Simulation {
  public:
   /// Compiles the world. Throws std::runtime_error if MuJoCo rejects it.
@@ -72,7 +80,8 @@ class Simulation {
   const WorldSpec& spec() const { return spec_; }
   double time() const;
 
-  /// Advances n steps, driving the pour box along its script.
+  /// Advances n steps, driving the pour box along its script. Throws SimulationDiverged (naming
+  /// the simulated time) when MuJoCo had to reset an unstable state.
   void Step(int n = 1);
   /// Runs the pour-box script to its end, then settle_s; then keeps stepping until every stone is
   /// slower than rest_speed_mps or max_s of settling have passed.

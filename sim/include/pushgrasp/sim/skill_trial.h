@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "pushgrasp/core/push/push.h"
 #include "pushgrasp/robot/skills.h"
 #include "pushgrasp/sim/sim_robot.h"
 
@@ -33,11 +34,7 @@ struct SkillTrialParams {
   robot::SweepGraspParams grasp;
   robot::TransportParams carry;
   robot::PushParams push;
-  double push_length_m = 0.15;  ///< loose-stone push: line length, centred on the stone
-  /// Rod tip height above the detected support plane: 0.4 x the segment height, clamped to
-  /// [push_min_clearance_m, push_clearance_m] (the gravel bumps reach ~1 cm above the plane).
-  double push_clearance_m = 0.02;
-  double push_min_clearance_m = 0.008;
+  PushPlannerParams planner;  ///< S5's stroke geometry, as the loop plans it
   /// Called after every physics step while the stone is carried (tests use it to knock the stone
   /// out of the hand).
   std::function<void(Simulation&)> during_transport;

@@ -43,7 +43,11 @@ struct BedParams {
   double pebble_coverage = 3.0;    ///< pebble footprint area / bed area (layers), > 0
   double wall_height_m = 0.06;     ///< wall top above surface_z_m, > 0
   double wall_thickness_m = 0.02;  ///< > 0
-  double friction = 0.8;           ///< sliding friction of bed and walls, > 0
+  /// Sliding friction of the gravel and the walls, > 0. The gravel's contacts take its value
+  /// whatever touches it (the bed geom has contact priority 1). 0.5, not a rock's 0.6-0.8: on the
+  /// rigid heightfield a pushed stone cannot plough the pebbles aside, and at 0.8 it jammed against
+  /// them (lone 5 cm stones took 80-120 N to push; 5-25 N at 0.5).
+  double friction = 0.5;
   void Validate() const;
 };
 
@@ -79,9 +83,9 @@ struct WorldParams {
 /// The default head-camera pose: at (0.1, 0, 1.6) m looking at the bed centre, image x to the
 /// robot's right. Optical frame convention of core/types.h (z forward, y down).
 Eigen::Isometry3d HeadCameraPose(const WorldParams& world = {});
-/// Camera pose at `eye` looking at `target`, image x horizontal (camera roll 0); for a vertical view
-/// image x is z_C x x_W (looking down: the robot's right, -y). Throws std::invalid_argument when
-/// eye == target.
+/// Camera pose at `eye` looking at `target`, image x horizontal (camera roll 0); for a vertical
+/// view image x is z_C x x_W (looking down: the robot's right, -y). Throws std::invalid_argument
+/// when eye == target.
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
 
 /// A heightfield: heights in metres above the bed's lowest point z0_m, row-major, row r at
