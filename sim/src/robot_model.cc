@@ -86,12 +86,14 @@ std::string Hand() {
 }
 
 // Contact priority 2: the rod's contacts take its own low friction (smooth metal on stone), so it
-// slides along a stone's face instead of wedging the stone into the gravel.
+// slides along a stone's face instead of wedging the stone into the gravel, and its own solref: a
+// time constant, which MuJoCo scales with the light stones' mass (a fixed stiffness would make
+// their contacts unstable at the 2 ms step).
 std::string Rod(double friction) {
   std::ostringstream x;
   x << "          <geom type=\"capsule\" fromto=\"0 0 0.02 0 0 0.288\" size=\"0.012\" " << kCollide
     << " priority=\"2\" friction=\"" << F(friction)
-    << " 0.01 0.001\" solref=\"-100000 -300\" "
+    << " 0.01 0.001\" solref=\"0.01 1\" "
        "rgba=\"0.3 0.3 0.35 1\"/>\n"
     << "          <site name=\"l_tool\" pos=\"0 0 0.3\" size=\"0.005\"/>\n";
   return x.str();

@@ -209,8 +209,9 @@ std::string WorldToMjcf(const WorldSpec& spec) {
   const double z0 = spec.bed.z0_m, table_top = z0 - kBedBase;
   const double cx = bed.center_x_m, cy = bed.center_y_m, hl = 0.5 * bed.length_m,
                hw = 0.5 * bed.width_m, t = bed.wall_thickness_m;
-  x << "    <geom name=\"bed\" type=\"hfield\" hfield=\"bed\" priority=\"1\" pos=\""
-    << Vec({cx, cy, z0}) << "\"/>\n";
+  // Priority 1: the gravel's contacts take its friction and the stones' contact time constant.
+  x << "    <geom name=\"bed\" type=\"hfield\" hfield=\"bed\" priority=\"1\" solref=\""
+    << Num(ph.stone_solref_s) << " 1\" pos=\"" << Vec({cx, cy, z0}) << "\"/>\n";
   x << Box("table", {cx, cy, 0.5 * table_top}, {hl + t + 0.05, hw + t + 0.05, 0.5 * table_top},
            "rgba=\"0.5 0.4 0.3 1\"");
   const double wall_top = bed.surface_z_m + bed.wall_height_m;
