@@ -10,6 +10,7 @@ pushgrasp_add_library(sim
     src/sim_camera.cc
     src/robot_model.cc
     src/mujoco_kinematics.cc
+    src/grasp_samples.cc
     src/sim_robot.cc
     src/skill_trial.cc
   PUBLIC_DEPS pushgrasp::core pushgrasp::robot
