@@ -2,15 +2,22 @@
 // robot::Kinematics on the simulator's own mjModel (the same model physics runs), with a private
 // mjData. The base frame B is the robot_base body with its x/y/yaw joints at zero.
 //
-// IK: damped least squares on the tool site's 6D Jacobian (mj_jacSite), step
+// IK: damped least squares on the tool site's 6D Jacobian, step
 // dq = J^T (J J^T + lambda^2 I)^-1 e, clamped to 0.25 rad per joint and to the joint limits after
 // every step. Converged when the position error is below position_tol_m and the orientation error
 // below orientation_tol_rad; a start that stalls or runs out of iterations is restarted from a
 // seeded random configuration (up to `restarts` times). Only a converged solution within the limits
 // is "reachable"; anything else is reported unreachable with the best attempt.
+//
+// The solver's forward kinematics and Jacobian run on the arm's serial chain only (the bodies from
+// the first arm joint to the tool site, read from the mjModel at construction: the same offsets,
+// axes and anchors mj_kinematics uses, and the hinge Jacobian mj_jacSite gives), not on the whole
+// world: 0.5 us instead of about 4 us per iteration on the ten-stone scene
+// (benchmarks/selection_benchmark). ToolPose and CameraPose use mj_kinematics itself.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 
 #include "pushgrasp/robot/kinematics.h"
@@ -49,6 +56,7 @@ class MujocoKinematics final : public robot::Kinematics {
 
  private:
   struct ArmIndex;
+  void BuildChain(const std::array<int, 7>& joints, ArmIndex* arm) const;
   void SetArm(const ArmIndex& a, const Eigen::VectorXd& q) const;
   Eigen::Isometry3d SitePose(int site) const;
   const mjModel_* m_;
