@@ -9,8 +9,9 @@
 // - BM_S3/<n>: one SelectGrasp over n hypotheses, nothing failed yet. Counters: ms per
 //   hypothesis, `reachable` (from here), `relocation` (only after a base move), `unreachable`,
 //   `ik_calls` and `ik_iterations` per SelectGrasp.
-// - BM_S3Check/here, BM_S3Check/relocation: one KinematicsReachability::Check of a hypothesis
-//   reachable from the current base pose, and of one reachable only after a base move.
+// - BM_S3Check/case:0|1|2: one KinematicsReachability::Check of a pose reachable from the current
+//   base pose (0), of one reachable only after a base move (1, a bed hypothesis moved sideways
+//   beyond the bed) and of an unreachable one (2, moved 2 m away): FindBasePose's grid search.
 // - BM_IkWarmStarted: the skills' case (was the timing of a unit test): 200 targets 0.5 mm apart
 //   going down, each solved from the same nearby joints; time per call.
 // - BM_IkRandom: FK of random joints solved from other random joints (restarts included).
@@ -18,6 +19,7 @@
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "pushgrasp/core/action/selection.h"
@@ -117,38 +119,45 @@ void BM_S3(benchmark::State& state) {
   state.counters["per_hypothesis"] =
       benchmark::Counter(iters * n, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_S3)
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_S3)->Arg(1)->Arg(2)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Unit(
+    benchmark::kMillisecond);
 
-// The first hypothesis of the sample set reachable from here (want_here) or only after a move.
-const FilteredHypothesis* FindHypothesis(bool want_here) {
+// A pose of the three kinds: reachable from here (0); reachable only after a base move (1): a bed
+// hypothesis moved sideways beyond the bed until it needs one; unreachable (2): one moved 2 m
+// further away than the bed.
+std::optional<Eigen::Isometry3d> CheckCase(int kind) {
   S3Scene& s = Scene();
   for (const FilteredHypothesis& h : s.hypotheses) {
-    const Reachability r = s.reachability.Check(h.hypothesis.X_FG.cast<double>());
-    if (want_here ? r.reachable : r.needs_relocation) return &h;
+    Eigen::Isometry3d X = h.hypothesis.X_FG.cast<double>();
+    if (kind == 0 && s.reachability.Check(X).reachable) return X;
+    if (kind == 2) {
+      X.translation().x() += 2.0;
+      if (!s.reachability.Check(X).needs_relocation) return X;
+      continue;
+    }
+    for (const double dy : {0.3, 0.4, 0.5, 0.6}) {
+      Eigen::Isometry3d Y = X;
+      Y.translation().y() += dy;
+      if (kind == 1 && s.reachability.Check(Y).needs_relocation) return Y;
+    }
   }
-  return nullptr;
+  return std::nullopt;
 }
 
 void BM_S3Check(benchmark::State& state) {
-  const FilteredHypothesis* h = FindHypothesis(state.range(0) == 0);
-  if (!h) {
-    state.SkipWithError("no such hypothesis in the sample set");
+  const std::optional<Eigen::Isometry3d> X = CheckCase(static_cast<int>(state.range(0)));
+  if (!X) {
+    state.SkipWithError("no such pose found");
     return;
   }
-  const Eigen::Isometry3d X = h->hypothesis.X_FG.cast<double>();
-  for (auto _ : state) benchmark::DoNotOptimize(Scene().reachability.Check(X));
+  S3Scene& s = Scene();
+  s.counting.calls = s.counting.iterations = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(s.reachability.Check(*X));
+  const double iters = static_cast<double>(state.iterations());
+  state.counters["ik_calls"] = static_cast<double>(s.counting.calls) / iters;
+  state.counters["ik_iterations"] = static_cast<double>(s.counting.iterations) / iters;
 }
-BENCHMARK(BM_S3Check)->ArgName("relocation")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_S3Check)->ArgName("case")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_IkWarmStarted(benchmark::State& state) {
   const sim::MujocoKinematics& kin = Scene().sim_robot.kinematics();

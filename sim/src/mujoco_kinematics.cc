@@ -36,6 +36,9 @@ struct MujocoKinematics::ArmIndex {
   Eigen::Vector3d root_pos = Eigen::Vector3d::Zero();
   Eigen::Matrix3d site_rot = Eigen::Matrix3d::Identity();
   Eigen::Vector3d site_pos = Eigen::Vector3d::Zero();
+  // The first joint's anchor in B and an upper bound of the tool site's distance from it.
+  Eigen::Vector3d shoulder = Eigen::Vector3d::Zero();
+  double reach_m = 0.0;
 };
 
 namespace {
@@ -113,7 +116,8 @@ MujocoKinematics::MujocoKinematics(const mjModel* m, const IkParams& params)
     }
     a->site = Id(m, mjOBJ_SITE, std::string(1, c) + "_tool");
     arm_joints[s] = {};
-    for (int i = 0; i < 7; ++i) arm_joints[s][i] = Id(m, mjOBJ_JOINT, names[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < 7; ++i)
+      arm_joints[s][i] = Id(m, mjOBJ_JOINT, names[static_cast<std::size_t>(i)]);
     arms_[s] = std::move(a);
   }
   camera_site_ = Id(m, mjOBJ_SITE, RobotNames::kCameraSite);
@@ -145,7 +149,8 @@ void MujocoKinematics::BuildChain(const std::array<int, 7>& joints, ArmIndex* a)
     if (m_->body_jntnum[b] == 1) {
       const int j = m_->body_jntadr[b];
       const auto it = std::find(joints.begin(), joints.end(), j);
-      if (it == joints.end() || m_->jnt_type[j] != mjJNT_HINGE) fail("a joint that is not the arm's");
+      if (it == joints.end() || m_->jnt_type[j] != mjJNT_HINGE)
+        fail("a joint that is not the arm's");
       l.joint = static_cast<int>(it - joints.begin());
       l.axis = Eigen::Map<const Eigen::Vector3d>(m_->jnt_axis + 3 * j).normalized();
       l.anchor = Eigen::Map<const Eigen::Vector3d>(m_->jnt_pos + 3 * j);
@@ -160,6 +165,17 @@ void MujocoKinematics::BuildChain(const std::array<int, 7>& joints, ArmIndex* a)
   a->root_rot = QuatToMatrix(d_->xquat + 4 * parent);
   a->site_pos = Eigen::Map<const Eigen::Vector3d>(m_->site_pos + 3 * a->site);
   a->site_rot = QuatToMatrix(m_->site_quat + 4 * a->site);
+  // The site's offset from the first anchor is a sum of rotated link offsets: bounded by the sum
+  // of their lengths (each joint's rotation about its anchor moves the body origin by at most
+  // twice the anchor's offset).
+  ChainPose fk;
+  ChainFk(a->chain, a->root_rot, a->root_pos, a->site_rot, a->site_pos,
+          Eigen::Matrix<double, 7, 1>::Zero(), &fk);
+  a->shoulder = fk.anchors.col(0);
+  a->reach_m = a->chain[0].anchor.norm() + a->site_pos.norm();
+  for (std::size_t k = 1; k < a->chain.size(); ++k) {
+    a->reach_m += a->chain[k].pos.norm() + 2.0 * a->chain[k].anchor.norm();
+  }
 }
 
 MujocoKinematics::~MujocoKinematics() { mj_deleteData(d_); }
@@ -199,7 +215,8 @@ Eigen::Isometry3d MujocoKinematics::CameraPose(double pan, double tilt) const {
 robot::IkResult MujocoKinematics::SolveIk(robot::ArmSide side, const Eigen::Isometry3d& X_BT,
                                           const Eigen::VectorXd& q_seed) const {
   const ArmIndex& a = *arms_[side == robot::ArmSide::kLeft ? 0 : 1];
-  if (q_seed.size() != 7) throw std::invalid_argument("MujocoKinematics: q_seed must have 7 joints");
+  if (q_seed.size() != 7)
+    throw std::invalid_argument("MujocoKinematics: q_seed must have 7 joints");
   const IkParams& p = params_;
   const Eigen::Map<const Eigen::Matrix<double, 7, 1>> lower(a.limits.lower.data());
   const Eigen::Map<const Eigen::Matrix<double, 7, 1>> upper(a.limits.upper.data());
@@ -211,10 +228,20 @@ robot::IkResult MujocoKinematics::SolveIk(robot::ArmSide side, const Eigen::Isom
   const Eigen::Matrix3d R_target = X_BT.linear();
   const Eigen::Vector3d p_target = X_BT.translation();
   const double lambda2 = p.damping * p.damping;
+  if ((p_target - a.shoulder).norm() > a.reach_m + p.position_tol_m) {
+    // Out of the arm's reach: no joint values can get there; the clamped seed is the attempt.
+    for (int i = 0; i < 7; ++i) best_q[i] = std::clamp(q_seed[i], lower[i], upper[i]);
+    ChainFk(a.chain, a.root_rot, a.root_pos, a.site_rot, a.site_pos, best_q, &fk);
+    best.q = best_q;
+    best.position_error_m = (p_target - fk.p).norm();
+    best.orientation_error_rad = std::abs(Eigen::AngleAxisd(R_target * fk.R.transpose()).angle());
+    return best;
+  }
   for (int start = 0; start <= p.restarts; ++start) {
     Eigen::Matrix<double, 7, 1> q;
     for (int i = 0; i < 7; ++i)
-      q[i] = start == 0 ? std::clamp(q_seed[i], lower[i], upper[i]) : rng.Uniform(lower[i], upper[i]);
+      q[i] =
+          start == 0 ? std::clamp(q_seed[i], lower[i], upper[i]) : rng.Uniform(lower[i], upper[i]);
     double prev = 1e300;
     int stall = 0;
     for (int it = 0; it < p.max_iterations; ++it) {

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdio>
 
 #include "pushgrasp/core/random.h"
@@ -48,20 +47,16 @@ TEST_F(MujocoKinematicsTest, LimitsAreRealAndSevenJoints) {
 }
 
 // FK(IK(x)) for poses made reachable by construction (FK of random joints), solved from a
-// different seed; also the measured IK time and success rate.
+// different seed (its cost per call is BM_IkRandom in benchmarks/selection_benchmark).
 TEST_F(MujocoKinematicsTest, IkReproducesRandomReachablePoses) {
   Rng rng(11);
   int solved = 0, total = 0;
-  double us = 0.0;
   for (ArmSide side : {ArmSide::kLeft, ArmSide::kRight}) {
     const robot::JointLimits limits = kin_.Limits(side);
     for (int k = 0; k < 50; ++k) {
       const Eigen::Isometry3d X = kin_.ToolPose(side, RandomQ(rng, side));
       const Eigen::VectorXd seed = RandomQ(rng, side);
-      const auto t0 = std::chrono::steady_clock::now();
       const robot::IkResult ik = kin_.SolveIk(side, X, seed);
-      us +=
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       ++total;
       EXPECT_TRUE(limits.Contains(ik.q));
       if (!ik.reachable) continue;
@@ -71,28 +66,25 @@ TEST_F(MujocoKinematicsTest, IkReproducesRandomReachablePoses) {
       EXPECT_LT(robot::OrientationError(X, X_ik), 0.01);
     }
   }
-  std::printf("IK: %d/%d random reachable poses solved, %.0f us per call\n", solved, total,
-              us / total);
+  std::printf("IK: %d/%d random reachable poses solved\n", solved, total);
   EXPECT_GE(solved, 95);
 }
 
-TEST_F(MujocoKinematicsTest, WarmStartedIkIsFast) {
-  // The skills' case: small steps from the current joints.
+// The skills' case: small steps from the current joints all solve (its cost per call is
+// BM_IkWarmStarted in benchmarks/selection_benchmark).
+TEST_F(MujocoKinematicsTest, WarmStartedIkSolvesEveryStep) {
   Rng rng(3);
   const Eigen::VectorXd q = RandomQ(rng, ArmSide::kRight, 0.5);
   Eigen::Isometry3d X = kin_.ToolPose(ArmSide::kRight, q);
-  const auto t0 = std::chrono::steady_clock::now();
   int ok = 0;
   for (int k = 0; k < 200; ++k) {
     X.translation().z() -= 0.0005;
-    ok += kin_.SolveIk(ArmSide::kRight, X, q).reachable;
+    const robot::IkResult ik = kin_.SolveIk(ArmSide::kRight, X, q);
+    ok += ik.reachable;
+    if (ik.reachable)
+      EXPECT_LT(robot::PositionError(X, kin_.ToolPose(ArmSide::kRight, ik.q)), 1e-3);
   }
-  const double us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
-      200;
-  std::printf("IK warm-started: %.1f us per call\n", us);
   EXPECT_EQ(ok, 200);
-  EXPECT_LT(us, 2000.0);
 }
 
 TEST_F(MujocoKinematicsTest, OutOfReachIsUnreachableNeverAWrongSolution) {
@@ -105,6 +97,19 @@ TEST_F(MujocoKinematicsTest, OutOfReachIsUnreachableNeverAWrongSolution) {
       const robot::IkResult ik =
           kin_.SolveIk(side, robot::RodPose(p, Eigen::Vector3d::UnitX()), RandomQ(rng, side));
       EXPECT_FALSE(ik.reachable) << p.transpose();
+      EXPECT_TRUE(limits.Contains(ik.q));
+      EXPECT_GT(ik.position_error_m, 1e-3);
+    }
+    // Within the sphere of the arm's length but out of reach: 2 cm short of the straight arm's
+    // tool position (q = 0 stretches the arm forward), with the tool pointing down, so the last
+    // link points away from the rest of the arm. These are solved (and fail), not rejected early.
+    const Eigen::Vector3d stretched = kin_.ToolPose(side, Eigen::VectorXd::Zero(7)).translation();
+    for (const Eigen::Vector3d& dir : {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}) {
+      const robot::IkResult ik =
+          kin_.SolveIk(side, robot::RodPose(stretched - 0.02 * Eigen::Vector3d::UnitX(), dir),
+                       RandomQ(rng, side));
+      EXPECT_FALSE(ik.reachable);
+      EXPECT_GT(ik.iterations, 0);
       EXPECT_TRUE(limits.Contains(ik.q));
       EXPECT_GT(ik.position_error_m, 1e-3);
     }

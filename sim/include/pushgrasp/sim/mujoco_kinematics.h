@@ -6,8 +6,9 @@
 // dq = J^T (J J^T + lambda^2 I)^-1 e, clamped to 0.25 rad per joint and to the joint limits after
 // every step. Converged when the position error is below position_tol_m and the orientation error
 // below orientation_tol_rad; a start that stalls or runs out of iterations is restarted from a
-// seeded random configuration (up to `restarts` times). Only a converged solution within the limits
-// is "reachable"; anything else is reported unreachable with the best attempt.
+// seeded random configuration (up to `restarts` times). A target farther from the first joint's
+// anchor than the chain's total length is unreachable without iterating. Only a converged solution
+// within the limits is "reachable"; anything else is reported unreachable with the best attempt.
 //
 // The solver's forward kinematics and Jacobian run on the arm's serial chain only (the bodies from
 // the first arm joint to the tool site, read from the mjModel at construction: the same offsets,
