@@ -1,7 +1,9 @@
 // pushgrasp bench: S1 + S2 of both backends on the same frames in one process (simulated frames of
 // a scatter scene with ground-truth labels, or organized PCD files), with per-stage medians, the
-// pcl/organized ratio, quality against the truth, allocations per frame and peak RSS; optionally a
-// scale study (cost against resolution and against the number of stones) plotted to PNG.
+// pcl/organized ratio, quality against the truth, allocations per frame and peak RSS; S3 with IK
+// (core's SelectGrasp over the simulated robot's KinematicsReachability) for 50 hypotheses on the
+// bed; optionally a scale study (cost against resolution, against the number of stones, and S3's
+// cost against the number of hypotheses) plotted to PNG.
 
 #include <sys/resource.h>
 #include <time.h>
@@ -15,10 +17,12 @@
 #include <map>
 #include <new>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "commands.h"
+#include "pushgrasp/core/action/selection.h"
 #include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
 #include "pushgrasp/core/perception/workspace.h"
@@ -26,7 +30,11 @@
 #include "pushgrasp/io/image.h"
 #include "pushgrasp/io/pcd.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
+#include "pushgrasp/robot/collection.h"
+#include "pushgrasp/sim/grasp_samples.h"
+#include "pushgrasp/sim/robot_model.h"
 #include "pushgrasp/sim/sim_camera.h"
+#include "pushgrasp/sim/sim_robot.h"
 #include "pushgrasp/sim/simulation.h"
 #include "pushgrasp/viz/plot.h"
 
@@ -170,10 +178,11 @@ void Score(const std::vector<std::uint16_t>& labels, const SegmentationResult& s
     const int main = std::max_element(all.begin(), all.end(), [](const auto& a, const auto& b) {
                        return a.second < b.second;
                      })->first;
-    ++q->unmatched[main >= sim::kLabelStoneBase ? "stone_part" : main == sim::kLabelBed ? "bed"
-                   : main == sim::kLabelBoulder                  ? "boulder"
-                   : main == sim::kLabelOther                    ? "other"
-                                                                 : "none"];
+    ++q->unmatched[main >= sim::kLabelStoneBase ? "stone_part"
+                   : main == sim::kLabelBed     ? "bed"
+                   : main == sim::kLabelBoulder ? "boulder"
+                   : main == sim::kLabelOther   ? "other"
+                                                : "none"];
   }
 }
 
@@ -225,39 +234,42 @@ std::pair<BackendRun, BackendRun> RunBoth(const std::vector<BenchFrame>& frames,
   }
   for (const BenchFrame& f : frames) {
     RunOnce(pcl, f, config.grasp, &seg, &ws, &grasps, &runs[0]);
-    if (!f.labels.empty()) Score(f.labels, seg, config.segmentation.cluster.min_points, &runs[0].quality);
+    if (!f.labels.empty())
+      Score(f.labels, seg, config.segmentation.cluster.min_points, &runs[0].quality);
     for (int r = 0; r < repeat; ++r) {
       RunOnce(organized, f, config.grasp, &seg, &ws, &grasps, &runs[1]);
     }
-    if (!f.labels.empty()) Score(f.labels, seg, config.segmentation.cluster.min_points, &runs[1].quality);
+    if (!f.labels.empty())
+      Score(f.labels, seg, config.segmentation.cluster.min_points, &runs[1].quality);
   }
   return {runs[0], runs[1]};
 }
 
 json Summary(const BackendRun& r) {
-  json j{{"outlier_ms", Median(r.outlier_ms)},
-         {"plane_ms", Median(r.plane_ms)},
-         {"cluster_ms", Median(r.cluster_ms)},
-         {"s1_cpu_ms", Median(r.s1_ms)},
-         {"s2_cpu_ms", Median(r.s2_ms)},
-         {"s1s2_cpu_ms", Median(r.total_ms)},
-         {"per_hypothesis_ms", Median(r.per_hypothesis_ms)},
-         {"allocations_per_frame", Median(r.allocations)},
-         {"max_allocations_per_frame",
-          r.allocations.empty() ? 0.0 : *std::max_element(r.allocations.begin(), r.allocations.end())},
-         {"segments", r.segments},
-         {"hypotheses", r.hypotheses},
-         {"samples", r.total_ms.size()}};
+  json j{
+      {"outlier_ms", Median(r.outlier_ms)},
+      {"plane_ms", Median(r.plane_ms)},
+      {"cluster_ms", Median(r.cluster_ms)},
+      {"s1_cpu_ms", Median(r.s1_ms)},
+      {"s2_cpu_ms", Median(r.s2_ms)},
+      {"s1s2_cpu_ms", Median(r.total_ms)},
+      {"per_hypothesis_ms", Median(r.per_hypothesis_ms)},
+      {"allocations_per_frame", Median(r.allocations)},
+      {"max_allocations_per_frame",
+       r.allocations.empty() ? 0.0 : *std::max_element(r.allocations.begin(), r.allocations.end())},
+      {"segments", r.segments},
+      {"hypotheses", r.hypotheses},
+      {"samples", r.total_ms.size()}};
   if (r.quality.stones > 0 || r.quality.segments > 0) {
-    j["quality"] = {{"precision", r.quality.precision()},
-                    {"bed_precision", r.quality.bed_precision()},
-                    {"recall", r.quality.recall()},
-                    {"mean_iou_matched",
-                     r.quality.matched ? r.quality.iou_sum / r.quality.matched : 0.0},
-                    {"segments", r.quality.segments},
-                    {"stones", r.quality.stones},
-                    {"matched", r.quality.matched},
-                    {"unmatched_segments", r.quality.unmatched}};
+    j["quality"] = {
+        {"precision", r.quality.precision()},
+        {"bed_precision", r.quality.bed_precision()},
+        {"recall", r.quality.recall()},
+        {"mean_iou_matched", r.quality.matched ? r.quality.iou_sum / r.quality.matched : 0.0},
+        {"segments", r.quality.segments},
+        {"stones", r.quality.stones},
+        {"matched", r.quality.matched},
+        {"unmatched_segments", r.quality.unmatched}};
   }
   return j;
 }
@@ -282,8 +294,8 @@ void PrintCamera(const json& j) {
   std::printf("\n%s %dx%d, %d frames\n", j["camera"].get<std::string>().c_str(),
               j["width"].get<int>(), j["height"].get<int>(), j["frames"].get<int>());
   std::printf("%-10s %8s %8s %8s | %8s %8s %8s %9s %7s %5s %5s %17s\n", "backend", "outlier",
-              "plane", "cluster", "S1 cpu", "S2 cpu", "S1+S2", "per hyp", "allocs", "segs",
-              "hyps", "P / P bed / R");
+              "plane", "cluster", "S1 cpu", "S2 cpu", "S1+S2", "per hyp", "allocs", "segs", "hyps",
+              "P / P bed / R");
   for (const char* b : {"pcl", "organized"}) {
     const json& s = j[b];
     std::string pr = "-";
@@ -301,9 +313,68 @@ void PrintCamera(const json& j) {
                 s["per_hypothesis_ms"].get<double>(), s["allocations_per_frame"].get<double>(),
                 s["segments"].get<int>(), s["hypotheses"].get<int>(), pr.c_str());
   }
-  std::printf("pcl/organized: S1 %.1fx, S1+S2 %.1fx  (stage columns: the segmenter's wall time; "
-              "the rest thread CPU time; medians, ms)\n",
-              j["ratio_s1"].get<double>(), j["ratio_s1s2"].get<double>());
+  std::printf(
+      "pcl/organized: S1 %.1fx, S1+S2 %.1fx  (stage columns: the segmenter's wall time; "
+      "the rest thread CPU time; medians, ms)\n",
+      j["ratio_s1"].get<double>(), j["ratio_s1s2"].get<double>());
+}
+
+// S3 with IK: the robot at the origin in front of the bed of the bench's scene, arms in their safe
+// pose; theta' = the first n of sim::BedGraspHypotheses (boxes of 3-8 cm anywhere on the bed),
+// nothing failed yet. SelectGrasp runs `repeat` times per n after one untimed run; medians of
+// thread CPU time.
+class S3Bench {
+ public:
+  S3Bench(const BenchOptions& o, int max_hypotheses)
+      : simulation_(Spec(o)),
+        robot_(simulation_),
+        reachability_(robot_.robot(), robot::SweepGraspParams{}, robot::BasePlacementParams{}),
+        hypotheses_(sim::BedGraspHypotheses(simulation_.spec().params.bed, max_hypotheses)) {}
+
+  json Run(int n, int repeat) const {
+    const std::span<const FilteredHypothesis> theta(hypotheses_.data(),
+                                                    static_cast<std::size_t>(n));
+    GraspSelection sel = SelectGrasp(theta, {}, reachability_, SelectionParams{});
+    std::vector<double> ms;
+    for (int r = 0; r < repeat; ++r) {
+      const double t0 = ThreadCpuMs();
+      sel = SelectGrasp(theta, {}, reachability_, SelectionParams{});
+      ms.push_back(ThreadCpuMs() - t0);
+    }
+    int here = 0, reloc = 0;
+    for (const Candidate& c : sel.candidates) {
+      here += c.reach.reachable;
+      reloc += c.reach.needs_relocation;
+    }
+    return {{"hypotheses", n},   {"s3_cpu_ms", Median(ms)}, {"per_hypothesis_ms", Median(ms) / n},
+            {"reachable", here}, {"relocation", reloc},     {"unreachable", n - here - reloc},
+            {"samples", repeat}};
+  }
+
+ private:
+  static sim::WorldSpec Spec(const BenchOptions& o) {
+    sim::ScenarioParams p = sim::ResolveScenario(o.scenario);
+    p.stones.count = o.stones;
+    p.stones.num_scanned = std::min(p.stones.num_scanned, o.stones);
+    sim::WorldSpec spec = sim::BuildScenarioWorld(p);
+    sim::AddRobot(&spec);
+    return spec;
+  }
+  sim::Simulation simulation_;
+  sim::SimRobot robot_;
+  robot::KinematicsReachability reachability_;
+  std::vector<FilteredHypothesis> hypotheses_;
+};
+
+constexpr int kS3Hypotheses = 50;
+
+void PrintS3(const json& j) {
+  std::printf(
+      "S3 with IK, %3d hypotheses: %8.3f ms  (%.3f ms per hypothesis; reachable %d, after "
+      "a base move %d, unreachable %d; median thread CPU)\n",
+      j["hypotheses"].get<int>(), j["s3_cpu_ms"].get<double>(),
+      j["per_hypothesis_ms"].get<double>(), j["reachable"].get<int>(), j["relocation"].get<int>(),
+      j["unreachable"].get<int>());
 }
 
 // Cost per frame against resolution (S_M noise, `stones` stones) and against the number of stones
@@ -345,18 +416,36 @@ json ScaleStudy(const BenchOptions& o, const Config& config) {
     }
   }
   j["stones"] = st;
+  const int counts[] = {1, 2, 5, 10, 20, 50, 100, 200};
+  const S3Bench s3(o, counts[std::size(counts) - 1]);
+  viz::PlotSeries s3_series{"S3 WITH IK", viz::kBlue, {}, {}};
+  json s3j = json::array();
+  if (!o.json) std::printf("\n");
+  for (const int n : counts) {
+    const json r = s3.Run(n, std::max(o.repeat, 5));
+    s3_series.x.push_back(n);
+    s3_series.y.push_back(r["s3_cpu_ms"].get<double>());
+    s3j.push_back(r);
+    if (!o.json) PrintS3(r);
+  }
+  j["s3"] = s3j;
   fs::create_directories(o.scale_dir);
   viz::PlotParams p;
   p.log_y = true;
   p.y_label = "CPU MS PER FRAME - LOG SCALE";
-  p.title = "S1/S2 COST PER FRAME VS RESOLUTION - " + std::to_string(o.stones) + " STONES - S-M NOISE";
+  p.title =
+      "S1/S2 COST PER FRAME VS RESOLUTION - " + std::to_string(o.stones) + " STONES - S-M NOISE";
   p.x_label = "MEGAPIXELS";
   WritePngRgb(fs::path(o.scale_dir) / "scale_resolution.png",
               viz::RenderLinePlot({res_pcl, res_org}, p));
   p.title = "S1/S2 COST PER FRAME VS NUMBER OF STONES - S-M 320X240";
   p.x_label = "STONES";
-  WritePngRgb(fs::path(o.scale_dir) / "scale_stones.png",
-              viz::RenderLinePlot({st_pcl, st_org}, p));
+  WritePngRgb(fs::path(o.scale_dir) / "scale_stones.png", viz::RenderLinePlot({st_pcl, st_org}, p));
+  p.log_y = false;
+  p.y_label = "CPU MS PER SELECTION";
+  p.title = "S3 COST VS NUMBER OF HYPOTHESES - IK FOR EVERY HYPOTHESIS";
+  p.x_label = "HYPOTHESES";
+  WritePngRgb(fs::path(o.scale_dir) / "scale_s3.png", viz::RenderLinePlot({s3_series}, p));
   return j;
 }
 
@@ -364,7 +453,8 @@ int RunBench(const BenchOptions& o) {
   const Config config = o.config.empty() ? Config{} : LoadConfig(o.config);
   config.segmentation.Validate();
   config.grasp.Validate();
-  if (o.frames < 1 || o.repeat < 1) throw std::invalid_argument("--frames and --repeat must be >= 1");
+  if (o.frames < 1 || o.repeat < 1)
+    throw std::invalid_argument("--frames and --repeat must be >= 1");
   json report;
   report["command"] = "bench";
   json cameras = json::array();
@@ -373,7 +463,8 @@ int RunBench(const BenchOptions& o) {
     for (const std::string& in : o.inputs) {
       BenchFrame f;
       f.cloud_C = ReadPointCloud(in);
-      if (!f.cloud_C.organized()) throw std::invalid_argument(in + ": bench needs organized clouds");
+      if (!f.cloud_C.organized())
+        throw std::invalid_argument(in + ": bench needs organized clouds");
       frames.push_back(std::move(f));
     }
     cameras.push_back(BenchCamera("files", frames, config, o.repeat));
@@ -393,6 +484,13 @@ int RunBench(const BenchOptions& o) {
     if (!o.json) PrintCamera(c);
   }
   report["cameras"] = cameras;
+  if (o.inputs.empty() && o.scale_dir.empty()) {
+    report["s3"] = S3Bench(o, kS3Hypotheses).Run(kS3Hypotheses, std::max(o.repeat, 5));
+    if (!o.json) {
+      std::printf("\n");
+      PrintS3(report["s3"]);
+    }
+  }
   if (!o.scale_dir.empty()) report["scale_study"] = ScaleStudy(o, config);
   report["peak_rss_mb"] = PeakRssMb();
   if (o.json) {
@@ -400,7 +498,8 @@ int RunBench(const BenchOptions& o) {
   } else {
     std::printf("\npeak RSS of this process (sim, renderer and PCL included): %.1f MB\n",
                 report["peak_rss_mb"].get<double>());
-    if (!o.scale_dir.empty()) std::printf("wrote %s/scale_{resolution,stones}.png\n", o.scale_dir.c_str());
+    if (!o.scale_dir.empty())
+      std::printf("wrote %s/scale_{resolution,stones,s3}.png\n", o.scale_dir.c_str());
   }
   return kExitOk;
 }
@@ -413,7 +512,8 @@ void AddBenchCommand(CLI::App& app) {
       "bench",
       "S1 + S2 of the pcl and organized backends on the same frames in one process: per-stage\n"
       "medians, per-hypothesis time, the pcl/organized ratio, quality against ground truth\n"
-      "(object precision/recall at IoU >= 0.5), allocations per frame and peak RSS.\n"
+      "(object precision/recall at IoU >= 0.5), allocations per frame and peak RSS; S3 with IK\n"
+      "for 50 hypotheses on the bed in front of the simulated robot.\n"
       "Frames: simulated (a scatter scene of --stones stones) or organized PCD/PLY files.");
   cmd->add_option("INPUT", opt->inputs, "organized PCD/PLY frames instead of simulated ones");
   cmd->add_option("--camera", opt->camera, "A, S_H, S_M, S_L or all")
@@ -423,9 +523,11 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--stones", opt->stones, "stones in the scene, default 10");
   cmd->add_option("--scenario", opt->scenario, "scenario preset or file, default scatter");
   cmd->add_option("--config", opt->config, "YAML config (defaults: the paper's parameters)");
-  cmd->add_option("--scale-study", opt->scale_dir,
-                  "also run the scale study (resolution, number of stones) and write PNG plots "
-                  "into this folder");
+  cmd->add_option(
+      "--scale-study", opt->scale_dir,
+      "also run the scale study (resolution, number of stones, S3 against the number of "
+      "hypotheses) and write PNG plots "
+      "into this folder");
   cmd->add_flag("--crop", opt->crop,
                 "crop simulated frames to the default workspace region first (as the pipeline)");
   cmd->add_flag("--json", opt->json, "print the report as one JSON object on stdout");
