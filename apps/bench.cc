@@ -218,10 +218,26 @@ void RunOnce(Segmenter& segmenter, const BenchFrame& frame, const GraspParams& g
   }
 }
 
+// One pass reading every coordinate of the cloud: the memory floor of any per-frame stage.
+float ReadPass(const PointCloud& cloud) {
+  const float* p = cloud.points.data()->data();
+  const std::size_t n = 3 * cloud.points.size();
+  float acc[8] = {};
+  for (std::size_t i = 0; i + 8 <= n; i += 8) {
+    for (int k = 0; k < 8; ++k) acc[k] += p[i + static_cast<std::size_t>(k)];
+  }
+  float sum = 0.0f;
+  for (const float a : acc) sum += a;
+  return sum;
+}
+
 // Both backends over the same frames, interleaved frame by frame: PCL once per frame, the
-// organized backend `repeat` times. One untimed warm-up pass first (steady state).
+// organized backend `repeat` times, each followed by the floor (one ReadPass of the frame, thread
+// CPU ms into `floor_ms`). One untimed warm-up pass first (steady state).
 std::pair<BackendRun, BackendRun> RunBoth(const std::vector<BenchFrame>& frames,
-                                          const Config& config, int repeat) {
+                                          const Config& config, int repeat,
+                                          std::vector<double>* floor_ms) {
+  volatile float sink = 0.0f;
   PclSegmenter pcl(config.segmentation);
   OrganizedSegmenter organized(config.segmentation);
   SegmentationResult seg;
@@ -238,6 +254,9 @@ std::pair<BackendRun, BackendRun> RunBoth(const std::vector<BenchFrame>& frames,
       Score(f.labels, seg, config.segmentation.cluster.min_points, &runs[0].quality);
     for (int r = 0; r < repeat; ++r) {
       RunOnce(organized, f, config.grasp, &seg, &ws, &grasps, &runs[1]);
+      const double t0 = ThreadCpuMs();
+      sink = sink + ReadPass(f.cloud_C);
+      floor_ms->push_back(ThreadCpuMs() - t0);
     }
     if (!f.labels.empty())
       Score(f.labels, seg, config.segmentation.cluster.min_points, &runs[1].quality);
@@ -276,7 +295,8 @@ json Summary(const BackendRun& r) {
 
 json BenchCamera(const std::string& name, const std::vector<BenchFrame>& frames,
                  const Config& config, int repeat) {
-  const auto [pcl, organized] = RunBoth(frames, config, repeat);
+  std::vector<double> floor_ms;
+  const auto [pcl, organized] = RunBoth(frames, config, repeat, &floor_ms);
   json j;
   j["camera"] = name;
   j["width"] = frames.empty() ? 0 : frames[0].cloud_C.width;
@@ -287,6 +307,8 @@ json BenchCamera(const std::string& name, const std::vector<BenchFrame>& frames,
   const double o = Median(organized.total_ms), o1 = Median(organized.s1_ms);
   j["ratio_s1s2"] = o > 0 ? Median(pcl.total_ms) / o : 0.0;
   j["ratio_s1"] = o1 > 0 ? Median(pcl.s1_ms) / o1 : 0.0;
+  j["floor_read_ms"] = Median(floor_ms);
+  j["organized_over_floor"] = Median(floor_ms) > 0 ? o / Median(floor_ms) : 0.0;
   return j;
 }
 
@@ -317,6 +339,10 @@ void PrintCamera(const json& j) {
       "pcl/organized: S1 %.1fx, S1+S2 %.1fx  (stage columns: the segmenter's wall time; "
       "the rest thread CPU time; medians, ms)\n",
       j["ratio_s1"].get<double>(), j["ratio_s1s2"].get<double>());
+  std::printf(
+      "memory floor (one pass reading the cloud): %.3f ms; organized S1+S2 = %.1fx the "
+      "floor\n",
+      j["floor_read_ms"].get<double>(), j["organized_over_floor"].get<double>());
 }
 
 // S3 with IK: the robot at the origin in front of the bed of the bench's scene, arms in their safe

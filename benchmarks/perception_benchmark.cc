@@ -39,16 +39,17 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "perception/pixel_outliers.h"
 #include "pushgrasp/core/filter/temporal_filter.h"
 #include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
-#include "perception/pixel_outliers.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
 #include "testing/segmentation_score.h"
 #include "testing/synthetic_scene.h"
@@ -126,6 +127,19 @@ double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// One pass reading every coordinate of the cloud: the least any per-frame stage must do.
+float ReadPass(const PointCloud& cloud) {
+  const float* p = cloud.points.data()->data();
+  const std::size_t n = 3 * cloud.points.size();
+  float acc[8] = {};
+  for (std::size_t i = 0; i + 8 <= n; i += 8) {
+    for (int k = 0; k < 8; ++k) acc[k] += p[i + static_cast<std::size_t>(k)];
+  }
+  float sum = 0.0f;
+  for (const float a : acc) sum += a;
+  return sum;
 }
 
 void Resolutions(benchmark::internal::Benchmark* b) {
@@ -238,6 +252,31 @@ void BM_S1KnownPlane(benchmark::State& state) {
 }
 BENCHMARK(BM_S1KnownPlane)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
 
+void BM_Floor(benchmark::State& state) {
+  const Frames& f = FramesFor(static_cast<int>(state.range(0)));
+  const bool copy = state.range(1) != 0;
+  std::vector<Eigen::Vector3f> dst(f.scenes[0].cloud_C.size());
+  std::size_t frame = 0;
+  for (auto _ : state) {
+    const PointCloud& cloud = f.scenes[frame].cloud_C;
+    if (copy) {
+      std::memcpy(static_cast<void*>(dst.data()), cloud.points.data(),
+                  cloud.size() * sizeof(Eigen::Vector3f));
+      benchmark::DoNotOptimize(dst.data());
+      benchmark::ClobberMemory();
+    } else {
+      benchmark::DoNotOptimize(ReadPass(cloud));
+    }
+    frame = (frame + 1) % f.scenes.size();
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(f.scenes[0].cloud_C.size() * 12));
+}
+BENCHMARK(BM_Floor)
+    ->ArgNames({"width", "copy"})
+    ->ArgsProduct({{640, 320, 214}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
 void BM_FitPlaneLeastSquares(benchmark::State& state) {
   const Frames& f = FramesFor(static_cast<int>(state.range(0)));
   const testing::SyntheticScene& scene = f.scenes[0];
@@ -266,7 +305,8 @@ std::vector<Eigen::Vector3f> LargestSegment(const Frames& f) {
 }
 
 void BM_ConvexHull(benchmark::State& state) {
-  const std::vector<Eigen::Vector3f> seg = LargestSegment(FramesFor(static_cast<int>(state.range(0))));
+  const std::vector<Eigen::Vector3f> seg =
+      LargestSegment(FramesFor(static_cast<int>(state.range(0))));
   std::vector<Eigen::Vector2f> projected, hull;
   for (auto _ : state) {
     projected.clear();
@@ -280,7 +320,8 @@ void BM_ConvexHull(benchmark::State& state) {
 BENCHMARK(BM_ConvexHull)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
 
 void BM_MinAreaRectangle(benchmark::State& state) {
-  const std::vector<Eigen::Vector3f> seg = LargestSegment(FramesFor(static_cast<int>(state.range(0))));
+  const std::vector<Eigen::Vector3f> seg =
+      LargestSegment(FramesFor(static_cast<int>(state.range(0))));
   std::vector<Eigen::Vector2f> projected, hull;
   for (const auto& p : seg) projected.push_back(p.head<2>());
   ConvexHull(projected, &hull);
@@ -290,7 +331,8 @@ void BM_MinAreaRectangle(benchmark::State& state) {
 BENCHMARK(BM_MinAreaRectangle)->Apply(Resolutions)->Unit(benchmark::kMicrosecond);
 
 void BM_FitSegmentBox(benchmark::State& state) {
-  const std::vector<Eigen::Vector3f> seg = LargestSegment(FramesFor(static_cast<int>(state.range(0))));
+  const std::vector<Eigen::Vector3f> seg =
+      LargestSegment(FramesFor(static_cast<int>(state.range(0))));
   const GraspParams params;
   GraspWorkspace ws;
   for (auto _ : state) benchmark::DoNotOptimize(FitSegmentBox(1, seg, params, &ws));
@@ -355,7 +397,7 @@ void BM_Ratio(benchmark::State& state) {
   GraspWorkspace ws;
   SegmentationResult seg;
   GraspResult grasps;
-  std::vector<double> s1[2], s1s2[2];
+  std::vector<double> s1[2], s1s2[2], floor;
   double segments[2] = {0.0, 0.0}, hypotheses[2] = {0.0, 0.0};
   Segmenter* backends[2] = {&pcl, &organized};
   std::size_t frame = 0;
@@ -373,6 +415,9 @@ void BM_Ratio(benchmark::State& state) {
       segments[b] = static_cast<double>(seg.segments.size());
       hypotheses[b] = static_cast<double>(grasps.hypotheses.size());
     }
+    const double t0 = ThreadCpuMs();
+    benchmark::DoNotOptimize(ReadPass(cloud));
+    floor.push_back(ThreadCpuMs() - t0);
     frame = (frame + 1) % f.scenes.size();
   }
   const double pcl_s1 = Median(s1[0]), org_s1 = Median(s1[1]);
@@ -383,6 +428,9 @@ void BM_Ratio(benchmark::State& state) {
   state.counters["organized_s1s2_ms"] = org_s1s2;
   state.counters["ratio_s1"] = org_s1 > 0.0 ? pcl_s1 / org_s1 : 0.0;
   state.counters["ratio"] = org_s1s2 > 0.0 ? pcl_s1s2 / org_s1s2 : 0.0;
+  const double floor_ms = Median(floor);
+  state.counters["floor_read_ms"] = floor_ms;
+  state.counters["organized_over_floor"] = floor_ms > 0.0 ? org_s1s2 / floor_ms : 0.0;
   state.counters["pcl_segments"] = segments[0];
   state.counters["organized_segments"] = segments[1];
   state.counters["pcl_hypotheses"] = hypotheses[0];
