@@ -25,9 +25,14 @@ if(PUSHGRASP_BUILD_SIM)
   endif()
   find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
   find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+  # The renderer loads OSMesa (and the LLVM under it) with dlopen on first use, so programs that
+  # never render do not map it: the header, libdl and the library's real path only.
+  get_filename_component(OSMESA_LIBRARY_REAL ${OSMESA_LIBRARY} REALPATH)
   add_library(pushgrasp_osmesa INTERFACE)
-  target_link_libraries(pushgrasp_osmesa INTERFACE ${OSMESA_LIBRARY})
+  target_link_libraries(pushgrasp_osmesa INTERFACE ${CMAKE_DL_LIBS})
   target_include_directories(pushgrasp_osmesa INTERFACE ${OSMESA_INCLUDE_DIR})
+  target_compile_definitions(pushgrasp_osmesa INTERFACE
+    PUSHGRASP_OSMESA_LIBRARY="${OSMESA_LIBRARY_REAL}")
 endif()
 
 # PCL's exported targets drag in VTK/MPI; wrap only the parts we use in one interface target.

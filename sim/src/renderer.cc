@@ -1,15 +1,51 @@
 #include "pushgrasp/sim/renderer.h"
 
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 #include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "pushgrasp/sim/world.h"
 
 namespace pushgrasp::sim {
+
+namespace {
+
+// OSMesa (and the LLVM it runs on, about 50 MB of resident pages once loaded) is loaded on the
+// first renderer, not at program start, so the commands that never render (detect, run on recorded
+// frames) do not carry it. RTLD_GLOBAL: MuJoCo's GL loader looks its functions up in the process.
+struct OsMesaApi {
+  decltype(&OSMesaCreateContextExt) create_context_ext = nullptr;
+  decltype(&OSMesaMakeCurrent) make_current = nullptr;
+  decltype(&OSMesaDestroyContext) destroy_context = nullptr;
+};
+
+const OsMesaApi& OsMesa() {
+  static const OsMesaApi api = [] {
+    void* lib = dlopen(PUSHGRASP_OSMESA_LIBRARY, RTLD_NOW | RTLD_GLOBAL);
+    if (!lib) {
+      const char* e = dlerror();
+      throw std::runtime_error(std::string("OSMesa: cannot load " PUSHGRASP_OSMESA_LIBRARY ": ") +
+                               (e ? e : "unknown error"));
+    }
+    OsMesaApi a;
+    auto load = [lib](auto* fn, const char* name) {
+      *fn = reinterpret_cast<std::remove_pointer_t<decltype(fn)>>(dlsym(lib, name));
+      if (!*fn) throw std::runtime_error(std::string("OSMesa: no symbol ") + name);
+    };
+    load(&a.create_context_ext, "OSMesaCreateContextExt");
+    load(&a.make_current, "OSMesaMakeCurrent");
+    load(&a.destroy_context, "OSMesaDestroyContext");
+    return a;
+  }();
+  return api;
+}
+
+}  // namespace
 
 struct DepthRenderer::Impl {
   OSMesaContext gl = nullptr;
@@ -25,23 +61,23 @@ struct DepthRenderer::Impl {
   std::vector<int> seg_to_geom;
 
   void MakeCurrent() {
-    if (!OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, gl_w, gl_h))
+    if (!OsMesa().make_current(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, gl_w, gl_h))
       throw std::runtime_error("OSMesaMakeCurrent failed");
   }
 
   ~Impl() {
     if (gl) {
-      OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, gl_w, gl_h);
+      OsMesa().make_current(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, gl_w, gl_h);
       mjr_freeContext(&con);
       mjv_freeScene(&scn);
-      OSMesaDestroyContext(gl);
+      OsMesa().destroy_context(gl);
     }
   }
 };
 
 DepthRenderer::DepthRenderer(const mjModel* m) : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  s.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  s.gl = OsMesa().create_context_ext(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (!s.gl) throw std::runtime_error("OSMesa: cannot create an offscreen GL context");
   s.gl_w = 64;
   s.gl_h = 64;
