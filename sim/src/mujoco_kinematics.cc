@@ -3,7 +3,6 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -14,69 +13,16 @@
 
 namespace pushgrasp::sim {
 
-// One body of an arm's serial chain: its fixed offset on the parent body and at most one arm
-// joint (a hinge: axis and anchor in the body frame, angle q - qpos0), as mj_kinematics applies
-// them.
-struct ChainLink {
-  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
-  int joint = -1;  ///< 0..6 into the arm's joints, -1 for a body without a joint
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX(), anchor = Eigen::Vector3d::Zero();
-  double qpos0 = 0.0;
-};
-
 struct MujocoKinematics::ArmIndex {
-  std::vector<int> qpos, dof;
+  std::vector<int> qpos, dof, jnt;
   int site = -1;
   robot::JointLimits limits;
-  // The chain from the first arm joint's body to the tool site's body, starting from the pose of
-  // that body's parent in B (which no arm joint moves), and the site's offset on the last body.
-  std::vector<ChainLink> chain;
-  Eigen::Matrix3d root_rot = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d root_pos = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d site_rot = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d site_pos = Eigen::Vector3d::Zero();
+  // The bodies the arm's joints move (the arm and what it carries), in index order.
+  std::vector<int> moving;
   // The first joint's anchor in B and an upper bound of the tool site's distance from it.
   Eigen::Vector3d shoulder = Eigen::Vector3d::Zero();
   double reach_m = 0.0;
 };
-
-namespace {
-
-Eigen::Matrix3d QuatToMatrix(const mjtNum* q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-}
-
-// The arm's tool pose in B at joints q, with the world axis and anchor of every arm joint (the
-// columns of the 6D Jacobian of a hinge chain are axis x (p_tool - anchor) and axis). The same
-// arithmetic as mj_kinematics on the chain's bodies only.
-struct ChainPose {
-  Eigen::Matrix3d R;
-  Eigen::Vector3d p;
-  Eigen::Matrix<double, 3, 7> axes, anchors;
-};
-
-void ChainFk(const std::vector<ChainLink>& chain, const Eigen::Matrix3d& root_rot,
-             const Eigen::Vector3d& root_pos, const Eigen::Matrix3d& site_rot,
-             const Eigen::Vector3d& site_pos, const Eigen::Matrix<double, 7, 1>& q,
-             ChainPose* out) {
-  Eigen::Matrix3d R = root_rot;
-  Eigen::Vector3d p = root_pos;
-  for (const ChainLink& l : chain) {
-    p += R * l.pos;
-    R = R * l.rot;
-    if (l.joint < 0) continue;
-    const Eigen::Vector3d w = p + R * l.anchor;
-    out->axes.col(l.joint) = R * l.axis;
-    out->anchors.col(l.joint) = w;
-    R = R * Eigen::AngleAxisd(q[l.joint] - l.qpos0, l.axis).toRotationMatrix();
-    p = w - R * l.anchor;
-  }
-  out->p = p + R * site_pos;
-  out->R = R * site_rot;
-}
-
-}  // namespace
 
 void IkParams::Validate() const {
   auto req = [](bool ok, const char* f, const char* w) {
@@ -95,12 +41,41 @@ int Id(const mjModel* m, int type, const std::string& name) {
   if (id < 0) throw std::invalid_argument("MujocoKinematics: the model has no '" + name + "'");
   return id;
 }
+
+double Norm3(const mjtNum* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+// Body i's pose from its parent's and its hinge joints, the arithmetic of mj_kinematics (the same
+// mju_ calls in the same order, so the same bits), then its inertial frame.
+void BodyPose(const mjModel* m, mjData* d, int i) {
+  mjtNum xpos[3], xquat[4], qloc[4], vec[3];
+  const int pid = m->body_parentid[i];
+  mju_rotVecMat(xpos, m->body_pos + 3 * i, d->xmat + 9 * pid);
+  mju_addTo3(xpos, d->xpos + 3 * pid);
+  mju_mulQuat(xquat, d->xquat + 4 * pid, m->body_quat + 4 * i);
+  for (int j = m->body_jntadr[i]; j < m->body_jntadr[i] + m->body_jntnum[i]; ++j) {
+    const int qadr = m->jnt_qposadr[j];
+    mju_rotVecQuat(d->xaxis + 3 * j, m->jnt_axis + 3 * j, xquat);
+    mju_rotVecQuat(d->xanchor + 3 * j, m->jnt_pos + 3 * j, xquat);
+    mju_addTo3(d->xanchor + 3 * j, xpos);
+    mju_axisAngle2Quat(qloc, m->jnt_axis + 3 * j, d->qpos[qadr] - m->qpos0[qadr]);
+    mju_mulQuat(xquat, xquat, qloc);
+    mju_rotVecQuat(vec, m->jnt_pos + 3 * j, xquat);
+    mju_sub3(xpos, d->xanchor + 3 * j, vec);
+  }
+  mju_normalize4(xquat);
+  mju_copy4(d->xquat + 4 * i, xquat);
+  mju_copy3(d->xpos + 3 * i, xpos);
+  mju_quat2Mat(d->xmat + 9 * i, xquat);
+  mj_local2Global(d, d->xipos + 3 * i, d->ximat + 9 * i, m->body_ipos + 3 * i,
+                  m->body_iquat + 4 * i, i, m->body_sameframe[i]);
+}
 }  // namespace
 
 MujocoKinematics::MujocoKinematics(const mjModel* m, const IkParams& params)
     : m_(m), d_(mj_makeData(m)), params_(params) {
   params_.Validate();
-  std::array<int, 7> arm_joints[2];
+  for (const char* b : RobotNames::kBaseJoints) d_->qpos[m->jnt_qposadr[Id(m, mjOBJ_JOINT, b)]] = 0;
+  mj_kinematics(m_, d_);
   for (int s = 0; s < 2; ++s) {
     const char c = s == 0 ? 'l' : 'r';
     auto a = std::make_unique<ArmIndex>();
@@ -109,72 +84,64 @@ MujocoKinematics::MujocoKinematics(const mjModel* m, const IkParams& params)
     a->limits.upper.resize(7);
     for (int i = 0; i < 7; ++i) {
       const int j = Id(m, mjOBJ_JOINT, names[static_cast<std::size_t>(i)]);
+      a->jnt.push_back(j);
       a->qpos.push_back(m->jnt_qposadr[j]);
       a->dof.push_back(m->jnt_dofadr[j]);
       a->limits.lower[i] = m->jnt_range[2 * j];
       a->limits.upper[i] = m->jnt_range[2 * j + 1];
     }
     a->site = Id(m, mjOBJ_SITE, std::string(1, c) + "_tool");
-    arm_joints[s] = {};
-    for (int i = 0; i < 7; ++i)
-      arm_joints[s][i] = Id(m, mjOBJ_JOINT, names[static_cast<std::size_t>(i)]);
+    BuildArm(a.get());
     arms_[s] = std::move(a);
   }
   camera_site_ = Id(m, mjOBJ_SITE, RobotNames::kCameraSite);
   for (int i = 0; i < 2; ++i)
     head_qpos_[i] = m->jnt_qposadr[Id(m, mjOBJ_JOINT, RobotNames::kHeadJoints[i])];
-  for (const char* b : RobotNames::kBaseJoints) d_->qpos[m->jnt_qposadr[Id(m, mjOBJ_JOINT, b)]] = 0;
-  mj_kinematics(m_, d_);
-  for (int s = 0; s < 2; ++s) BuildChain(arm_joints[s], arms_[s].get());
 }
 
-void MujocoKinematics::BuildChain(const std::array<int, 7>& joints, ArmIndex* a) const {
+void MujocoKinematics::BuildArm(ArmIndex* a) {
   auto fail = [](const std::string& what) {
-    throw std::invalid_argument("MujocoKinematics: the arm is not a serial hinge chain: " + what);
+    throw std::invalid_argument("MujocoKinematics: the arm is not a hinge chain: " + what);
   };
-  const int first = m_->jnt_bodyid[joints[0]];
-  std::vector<int> bodies;
-  for (int b = m_->site_bodyid[a->site];; b = m_->body_parentid[b]) {
-    if (b <= 0) fail("the tool site is not below the first arm joint");
-    bodies.push_back(b);
-    if (b == first) break;
-  }
-  std::reverse(bodies.begin(), bodies.end());
-  int found = 0;
-  for (const int b : bodies) {
-    ChainLink l;
-    l.pos = Eigen::Map<const Eigen::Vector3d>(m_->body_pos + 3 * b);
-    l.rot = QuatToMatrix(m_->body_quat + 4 * b);
-    if (m_->body_jntnum[b] > 1) fail("a body with several joints");
-    if (m_->body_jntnum[b] == 1) {
-      const int j = m_->body_jntadr[b];
-      const auto it = std::find(joints.begin(), joints.end(), j);
-      if (it == joints.end() || m_->jnt_type[j] != mjJNT_HINGE)
-        fail("a joint that is not the arm's");
-      l.joint = static_cast<int>(it - joints.begin());
-      l.axis = Eigen::Map<const Eigen::Vector3d>(m_->jnt_axis + 3 * j).normalized();
-      l.anchor = Eigen::Map<const Eigen::Vector3d>(m_->jnt_pos + 3 * j);
-      l.qpos0 = m_->qpos0[m_->jnt_qposadr[j]];
-      ++found;
+  const int first = m_->jnt_bodyid[a->jnt[0]];
+  root_ = m_->body_rootid[first];
+  // Every body below the arm's first body moves with it; only hinges below it.
+  for (int b = first; b < m_->nbody; ++b) {
+    int up = b;
+    while (up > first) up = m_->body_parentid[up];
+    if (up != first) continue;
+    for (int j = m_->body_jntadr[b]; j < m_->body_jntadr[b] + m_->body_jntnum[b]; ++j) {
+      if (m_->jnt_type[j] != mjJNT_HINGE) fail("a joint below the arm that is not a hinge");
     }
-    a->chain.push_back(l);
+    a->moving.push_back(b);
   }
-  if (found != 7) fail("not all 7 arm joints lie between the arm's root and the tool site");
-  const int parent = m_->body_parentid[first];
-  a->root_pos = Eigen::Map<const Eigen::Vector3d>(d_->xpos + 3 * parent);
-  a->root_rot = QuatToMatrix(d_->xquat + 4 * parent);
-  a->site_pos = Eigen::Map<const Eigen::Vector3d>(m_->site_pos + 3 * a->site);
-  a->site_rot = QuatToMatrix(m_->site_quat + 4 * a->site);
-  // The site's offset from the first anchor is a sum of rotated link offsets: bounded by the sum
+  // The site's body must be below the first arm body, and the arm's 7 joints on its way up.
+  std::vector<int> chain;
+  for (int b = m_->site_bodyid[a->site]; b != first; b = m_->body_parentid[b]) {
+    if (b <= 0) fail("the tool site is not below the first arm joint");
+    chain.push_back(b);
+  }
+  int found = 0;
+  for (const int b : chain) {
+    for (int j = m_->body_jntadr[b]; j < m_->body_jntadr[b] + m_->body_jntnum[b]; ++j) {
+      found += std::count(a->jnt.begin(), a->jnt.end(), j) > 0;
+    }
+  }
+  if (found != 6 || m_->body_jntnum[first] != 1 || m_->body_jntadr[first] != a->jnt[0]) {
+    fail("the 7 arm joints are not the joints between the arm's root and the tool site");
+  }
+  // The site's offset from the first anchor is a sum of rotated link offsets, bounded by the sum
   // of their lengths (each joint's rotation about its anchor moves the body origin by at most
   // twice the anchor's offset).
-  ChainPose fk;
-  ChainFk(a->chain, a->root_rot, a->root_pos, a->site_rot, a->site_pos,
-          Eigen::Matrix<double, 7, 1>::Zero(), &fk);
-  a->shoulder = fk.anchors.col(0);
-  a->reach_m = a->chain[0].anchor.norm() + a->site_pos.norm();
-  for (std::size_t k = 1; k < a->chain.size(); ++k) {
-    a->reach_m += a->chain[k].pos.norm() + 2.0 * a->chain[k].anchor.norm();
+  a->shoulder = Eigen::Map<const Eigen::Vector3d>(d_->xanchor + 3 * a->jnt[0]);
+  a->reach_m = Norm3(m_->jnt_pos + 3 * a->jnt[0]) + Norm3(m_->site_pos + 3 * a->site);
+  for (const int b : chain) {
+    a->reach_m += Norm3(m_->body_pos + 3 * b);
+    if (m_->body_jntnum[b] == 1) a->reach_m += 2.0 * Norm3(m_->jnt_pos + 3 * m_->body_jntadr[b]);
+  }
+  robot_bodies_.clear();
+  for (int b = m_->nbody - 1; b > 0; --b) {
+    if (m_->body_rootid[b] == root_) robot_bodies_.push_back(b);
   }
 }
 
@@ -199,6 +166,64 @@ Eigen::Isometry3d MujocoKinematics::SitePose(int site) const {
   return X;
 }
 
+void MujocoKinematics::ArmPoseAndJacobian(const ArmIndex& a, const Eigen::VectorXd& q,
+                                          Eigen::Isometry3d* X_BT,
+                                          Eigen::Matrix<double, 6, 7>* J) const {
+  const mjModel* m = m_;
+  mjData* d = d_;
+  for (int i = 0; i < 7; ++i) d->qpos[a.qpos[static_cast<std::size_t>(i)]] = q[i];
+  for (const int b : a.moving) BodyPose(m, d, b);
+  const int s = a.site;
+  mj_local2Global(d, d->site_xpos + 3 * s, d->site_xmat + 9 * s, m->site_pos + 3 * s,
+                  m->site_quat + 4 * s, m->site_bodyid[s], m->site_sameframe[s]);
+  *X_BT = SitePose(s);
+  // The robot's centre of mass as mj_comPos accumulates it (backward over the bodies, children
+  // into parents before the body's own mass, then normalised); only the robot's subtree.
+  mjtNum* com = d->subtree_com;
+  for (const int b : robot_bodies_) mju_zero3(com + 3 * b);
+  mju_zero3(com + 3 * root_);
+  std::vector<mjtNum>& mass = com_mass_;
+  mass.assign(static_cast<std::size_t>(m->nbody), 0.0);
+  for (const int b : robot_bodies_) {
+    mju_addToScl3(com + 3 * b, d->xipos + 3 * b, m->body_mass[b]);
+    mass[b] += m->body_mass[b];
+    if (b != root_) {
+      const int p = m->body_parentid[b];
+      mju_addTo3(com + 3 * p, com + 3 * b);
+      mass[p] += mass[b];
+    }
+    if (mass[b] < mjMINVAL) {
+      mju_copy3(com + 3 * b, d->xipos + 3 * b);
+    } else {
+      mju_scl3(com + 3 * b, com + 3 * b, 1.0 / mass[b]);
+    }
+  }
+  // mj_jacSite's columns of the arm's hinges: cdof = (axis, axis x (com - anchor)), then
+  // rotation part axis, translation part cdof_lin + cdof_rot x (site - com).
+  mjtNum offset[3], cdof_lin[3], tmp[3], point_offset[3];
+  mju_sub3(point_offset, d->site_xpos + 3 * s, com + 3 * root_);
+  for (int c = 0; c < 7; ++c) {
+    const int j = a.jnt[static_cast<std::size_t>(c)];
+    const mjtNum* axis = d->xaxis + 3 * j;
+    mju_sub3(offset, com + 3 * root_, d->xanchor + 3 * j);
+    mju_cross(cdof_lin, axis, offset);
+    mju_cross(tmp, axis, point_offset);
+    for (int r = 0; r < 3; ++r) {
+      (*J)(r, c) = cdof_lin[r] + tmp[r];
+      (*J)(3 + r, c) = axis[r];
+    }
+  }
+}
+
+void MujocoKinematics::ToolPoseAndJacobian(robot::ArmSide side, const Eigen::VectorXd& q,
+                                           Eigen::Isometry3d* X_BT,
+                                           Eigen::Matrix<double, 6, 7>* J) const {
+  const ArmIndex& a = *arms_[side == robot::ArmSide::kLeft ? 0 : 1];
+  if (q.size() != 7) throw std::invalid_argument("MujocoKinematics: q must have 7 joints");
+  mj_kinematics(m_, d_);
+  ArmPoseAndJacobian(a, q, X_BT, J);
+}
+
 Eigen::Isometry3d MujocoKinematics::ToolPose(robot::ArmSide side, const Eigen::VectorXd& q) const {
   const ArmIndex& a = *arms_[side == robot::ArmSide::kLeft ? 0 : 1];
   SetArm(a, q);
@@ -218,70 +243,67 @@ robot::IkResult MujocoKinematics::SolveIk(robot::ArmSide side, const Eigen::Isom
   if (q_seed.size() != 7)
     throw std::invalid_argument("MujocoKinematics: q_seed must have 7 joints");
   const IkParams& p = params_;
-  const Eigen::Map<const Eigen::Matrix<double, 7, 1>> lower(a.limits.lower.data());
-  const Eigen::Map<const Eigen::Matrix<double, 7, 1>> upper(a.limits.upper.data());
   robot::IkResult best;
-  Eigen::Matrix<double, 7, 1> best_q;
   double best_cost = 1e300;
   Rng rng(p.seed);
-  ChainPose fk;
-  const Eigen::Matrix3d R_target = X_BT.linear();
-  const Eigen::Vector3d p_target = X_BT.translation();
-  const double lambda2 = p.damping * p.damping;
-  if ((p_target - a.shoulder).norm() > a.reach_m + p.position_tol_m) {
+  Eigen::Matrix<double, 6, 7> J;
+  // d_ holds the poses of every body at its qpos (each public call leaves it so: mj_kinematics, or
+  // ArmPoseAndJacobian for the bodies an arm moves), so only the arm's bodies are recomputed.
+  if ((X_BT.translation() - a.shoulder).norm() > a.reach_m + p.position_tol_m) {
     // Out of the arm's reach: no joint values can get there; the clamped seed is the attempt.
-    for (int i = 0; i < 7; ++i) best_q[i] = std::clamp(q_seed[i], lower[i], upper[i]);
-    ChainFk(a.chain, a.root_rot, a.root_pos, a.site_rot, a.site_pos, best_q, &fk);
-    best.q = best_q;
-    best.position_error_m = (p_target - fk.p).norm();
-    best.orientation_error_rad = std::abs(Eigen::AngleAxisd(R_target * fk.R.transpose()).angle());
+    Eigen::VectorXd q(7);
+    for (int i = 0; i < 7; ++i) q[i] = std::clamp(q_seed[i], a.limits.lower[i], a.limits.upper[i]);
+    Eigen::Isometry3d X;
+    ArmPoseAndJacobian(a, q, &X, &J);
+    best.q = q;
+    best.position_error_m = (X_BT.translation() - X.translation()).norm();
+    best.orientation_error_rad =
+        std::abs(Eigen::AngleAxisd(X_BT.linear() * X.linear().transpose()).angle());
     return best;
   }
   for (int start = 0; start <= p.restarts; ++start) {
-    Eigen::Matrix<double, 7, 1> q;
+    Eigen::VectorXd q(7);
     for (int i = 0; i < 7; ++i)
-      q[i] =
-          start == 0 ? std::clamp(q_seed[i], lower[i], upper[i]) : rng.Uniform(lower[i], upper[i]);
+      q[i] = start == 0 ? std::clamp(q_seed[i], a.limits.lower[i], a.limits.upper[i])
+                        : rng.Uniform(a.limits.lower[i], a.limits.upper[i]);
     double prev = 1e300;
     int stall = 0;
     for (int it = 0; it < p.max_iterations; ++it) {
       ++best.iterations;
-      ChainFk(a.chain, a.root_rot, a.root_pos, a.site_rot, a.site_pos, q, &fk);
+      Eigen::Isometry3d X;
+      ArmPoseAndJacobian(a, q, &X, &J);
       Eigen::Matrix<double, 6, 1> e;
-      e.head<3>() = p_target - fk.p;
-      const Eigen::AngleAxisd aa(R_target * fk.R.transpose());
+      e.head<3>() = X_BT.translation() - X.translation();
+      const Eigen::AngleAxisd aa(X_BT.linear() * X.linear().transpose());
       e.tail<3>() = aa.angle() * aa.axis();
       const double ep = e.head<3>().norm(), er = std::abs(aa.angle());
       const double cost = ep + 0.1 * er;
-      const bool converged = ep < p.position_tol_m && er < p.orientation_tol_rad;
-      if (cost < best_cost || converged) {
+      if (cost < best_cost) {
         best_cost = cost;
-        best_q = q;
+        best.q = q;
         best.position_error_m = ep;
         best.orientation_error_rad = er;
       }
-      if (converged) {
+      if (ep < p.position_tol_m && er < p.orientation_tol_rad) {
+        best.q = q;
+        best.position_error_m = ep;
+        best.orientation_error_rad = er;
         best.reachable = true;
-        best.q = best_q;
         return best;
       }
       stall = cost > 0.98 * prev ? stall + 1 : 0;
       if (stall >= 6) break;
       prev = cost;
-      Eigen::Matrix<double, 6, 7> J;
-      for (int c = 0; c < 7; ++c) {
-        J.block<3, 1>(0, c) = fk.axes.col(c).cross(fk.p - fk.anchors.col(c));
-        J.block<3, 1>(3, c) = fk.axes.col(c);
-      }
+      const double lambda2 = p.damping * p.damping;
       const Eigen::Matrix<double, 6, 6> A =
           J * J.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
       Eigen::Matrix<double, 7, 1> dq = J.transpose() * A.ldlt().solve(e);
       const double maxstep = dq.cwiseAbs().maxCoeff();
       if (maxstep > 0.25) dq *= 0.25 / maxstep;
-      q = (q + dq).cwiseMax(lower).cwiseMin(upper);
+      for (int i = 0; i < 7; ++i)
+        q[i] = std::clamp(q[i] + dq[i], a.limits.lower[i], a.limits.upper[i]);
     }
   }
-  best.q = best_q;
   return best;
 }
 

@@ -1,8 +1,11 @@
 #include "pushgrasp/sim/mujoco_kinematics.h"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "pushgrasp/core/random.h"
 #include "pushgrasp/robot/skills.h"
@@ -32,6 +35,59 @@ class MujocoKinematicsTest : public ::testing::Test {
   Simulation sim_;
   MujocoKinematics kin_;
 };
+
+// The solver's own forward kinematics and Jacobian are MuJoCo's, bit for bit, so the solutions are
+// those of mj_kinematics + mj_comPos + mj_jacSite on the whole model.
+TEST_F(MujocoKinematicsTest, SolverKinematicsAreMujocosBitForBit) {
+  const mjModel* m = sim_.model();
+  mjData* d = mj_makeData(m);
+  for (const char* b : RobotNames::kBaseJoints) {
+    d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, b)]] = 0;
+  }
+  std::vector<mjtNum> jacp(3 * m->nv), jacr(3 * m->nv);
+  Rng rng(17);
+  int compared = 0;
+  for (ArmSide side : {ArmSide::kLeft, ArmSide::kRight}) {
+    const char c = side == ArmSide::kLeft ? 'l' : 'r';
+    const int site = mj_name2id(m, mjOBJ_SITE, (std::string(1, c) + "_tool").c_str());
+    const auto names = RobotNames::ArmJoints(c);
+    for (int k = 0; k < 20; ++k) {
+      // Both arms move, so the centre of mass of the whole robot changes between calls.
+      const Eigen::VectorXd q = RandomQ(rng, side), q_other = RandomQ(rng, side);
+      kin_.ToolPose(side == ArmSide::kLeft ? ArmSide::kRight : ArmSide::kLeft, q_other);
+      const auto other = RobotNames::ArmJoints(side == ArmSide::kLeft ? 'r' : 'l');
+      for (int i = 0; i < 7; ++i) {
+        const int j = mj_name2id(m, mjOBJ_JOINT, names[static_cast<std::size_t>(i)].c_str());
+        const int o = mj_name2id(m, mjOBJ_JOINT, other[static_cast<std::size_t>(i)].c_str());
+        d->qpos[m->jnt_qposadr[j]] = q[i];
+        d->qpos[m->jnt_qposadr[o]] = q_other[i];
+      }
+      mj_kinematics(m, d);
+      mj_comPos(m, d);
+      mj_jacSite(m, d, jacp.data(), jacr.data(), site);
+      Eigen::Isometry3d X;
+      Eigen::Matrix<double, 6, 7> J;
+      kin_.ToolPoseAndJacobian(side, q, &X, &J);
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_EQ(X.translation()[r], d->site_xpos[3 * site + r]);
+        for (int col = 0; col < 3; ++col) {
+          EXPECT_EQ(X.linear()(r, col), d->site_xmat[9 * site + 3 * r + col]);
+        }
+      }
+      for (int i = 0; i < 7; ++i) {
+        const int j = mj_name2id(m, mjOBJ_JOINT, names[static_cast<std::size_t>(i)].c_str());
+        const int dof = m->jnt_dofadr[j];
+        for (int r = 0; r < 3; ++r) {
+          EXPECT_EQ(J(r, i), jacp[static_cast<std::size_t>(r * m->nv + dof)]) << "joint " << i;
+          EXPECT_EQ(J(3 + r, i), jacr[static_cast<std::size_t>(r * m->nv + dof)]) << "joint " << i;
+        }
+      }
+      ++compared;
+    }
+  }
+  mj_deleteData(d);
+  EXPECT_EQ(compared, 40);
+}
 
 TEST_F(MujocoKinematicsTest, LimitsAreRealAndSevenJoints) {
   for (ArmSide side : {ArmSide::kLeft, ArmSide::kRight}) {
@@ -81,8 +137,9 @@ TEST_F(MujocoKinematicsTest, WarmStartedIkSolvesEveryStep) {
     X.translation().z() -= 0.0005;
     const robot::IkResult ik = kin_.SolveIk(ArmSide::kRight, X, q);
     ok += ik.reachable;
-    if (ik.reachable)
+    if (ik.reachable) {
       EXPECT_LT(robot::PositionError(X, kin_.ToolPose(ArmSide::kRight, ik.q)), 1e-3);
+    }
   }
   EXPECT_EQ(ok, 200);
 }
@@ -104,7 +161,8 @@ TEST_F(MujocoKinematicsTest, OutOfReachIsUnreachableNeverAWrongSolution) {
     // tool position (q = 0 stretches the arm forward), with the tool pointing down, so the last
     // link points away from the rest of the arm. These are solved (and fail), not rejected early.
     const Eigen::Vector3d stretched = kin_.ToolPose(side, Eigen::VectorXd::Zero(7)).translation();
-    for (const Eigen::Vector3d& dir : {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}) {
+    const Eigen::Vector3d dirs[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
+    for (const Eigen::Vector3d& dir : dirs) {
       const robot::IkResult ik =
           kin_.SolveIk(side, robot::RodPose(stretched - 0.02 * Eigen::Vector3d::UnitX(), dir),
                        RandomQ(rng, side));

@@ -10,16 +10,16 @@
 // anchor than the chain's total length is unreachable without iterating. Only a converged solution
 // within the limits is "reachable"; anything else is reported unreachable with the best attempt.
 //
-// The solver's forward kinematics and Jacobian run on the arm's serial chain only (the bodies from
-// the first arm joint to the tool site, read from the mjModel at construction: the same offsets,
-// axes and anchors mj_kinematics uses, and the hinge Jacobian mj_jacSite gives), not on the whole
-// world: 0.5 us instead of about 4 us per iteration on the ten-stone scene
-// (benchmarks/selection_benchmark). ToolPose and CameraPose use mj_kinematics itself.
+// The solver's forward kinematics and Jacobian are mj_kinematics + mj_comPos + mj_jacSite
+// restricted to what the arm's pose needs: the poses of the bodies the arm moves (the arm and what
+// it carries), the robot's centre of mass and the 7 hinge columns, with the same mju_ operations in
+// the same order, so the same bits (a test checks it), in about a quarter of the time on the
+// ten-stone scene (benchmarks/selection_benchmark). ToolPose and CameraPose use mj_kinematics.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <array>
 #include <memory>
+#include <vector>
 
 #include "pushgrasp/robot/kinematics.h"
 
@@ -50,6 +50,10 @@ class MujocoKinematics final : public robot::Kinematics {
   Eigen::Isometry3d ToolPose(robot::ArmSide side, const Eigen::VectorXd& q) const override;
   robot::IkResult SolveIk(robot::ArmSide side, const Eigen::Isometry3d& X_BT,
                           const Eigen::VectorXd& q_seed) const override;
+  /// The solver's tool pose X_BT and 6D Jacobian (rows: translation, rotation; columns: the arm's
+  /// joints) at q; bit for bit what mj_kinematics, mj_comPos and mj_jacSite give.
+  void ToolPoseAndJacobian(robot::ArmSide side, const Eigen::VectorXd& q, Eigen::Isometry3d* X_BT,
+                           Eigen::Matrix<double, 6, 7>* J) const;
   /// The head camera's pose in B at pan/tilt angles.
   Eigen::Isometry3d CameraPose(double pan_rad, double tilt_rad) const;
 
@@ -57,14 +61,19 @@ class MujocoKinematics final : public robot::Kinematics {
 
  private:
   struct ArmIndex;
-  void BuildChain(const std::array<int, 7>& joints, ArmIndex* arm) const;
+  void BuildArm(ArmIndex* arm);
   void SetArm(const ArmIndex& a, const Eigen::VectorXd& q) const;
+  void ArmPoseAndJacobian(const ArmIndex& a, const Eigen::VectorXd& q, Eigen::Isometry3d* X_BT,
+                          Eigen::Matrix<double, 6, 7>* J) const;
   Eigen::Isometry3d SitePose(int site) const;
   const mjModel_* m_;
   mjData_* d_;
   IkParams params_;
   std::unique_ptr<ArmIndex> arms_[2];
   int camera_site_ = -1;
+  int root_ = 0;                          // the robot's root body
+  std::vector<int> robot_bodies_;         // the robot's bodies, last index first
+  mutable std::vector<double> com_mass_;  // subtree masses while accumulating the centre of mass
   int head_qpos_[2] = {-1, -1};
 };
 
