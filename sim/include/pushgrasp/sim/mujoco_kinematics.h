@@ -13,7 +13,7 @@
 // The solver's forward kinematics and Jacobian are mj_kinematics + mj_comPos + mj_jacSite
 // restricted to what the arm's pose needs: the poses of the bodies the arm moves (the arm and what
 // it carries), the robot's centre of mass and the 7 hinge columns, with the same mju_ operations in
-// the same order, so the same bits (a test checks it), in about a quarter of the time on the
+// the same order, so the same bits (a test checks it), 2.4x faster than the three on the
 // ten-stone scene (benchmarks/selection_benchmark). ToolPose and CameraPose use mj_kinematics.
 
 #include <Eigen/Core>
