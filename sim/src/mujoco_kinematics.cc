@@ -137,7 +137,9 @@ void MujocoKinematics::BuildArm(ArmIndex* a) {
   a->reach_m = Norm3(m_->jnt_pos + 3 * a->jnt[0]) + Norm3(m_->site_pos + 3 * a->site);
   for (const int b : chain) {
     a->reach_m += Norm3(m_->body_pos + 3 * b);
-    if (m_->body_jntnum[b] == 1) a->reach_m += 2.0 * Norm3(m_->jnt_pos + 3 * m_->body_jntadr[b]);
+    for (int j = m_->body_jntadr[b]; j < m_->body_jntadr[b] + m_->body_jntnum[b]; ++j) {
+      a->reach_m += 2.0 * Norm3(m_->jnt_pos + 3 * j);
+    }
   }
   robot_bodies_.clear();
   for (int b = m_->nbody - 1; b > 0; --b) {
