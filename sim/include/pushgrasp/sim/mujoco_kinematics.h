@@ -2,16 +2,24 @@
 // robot::Kinematics on the simulator's own mjModel (the same model physics runs), with a private
 // mjData. The base frame B is the robot_base body with its x/y/yaw joints at zero.
 //
-// IK: damped least squares on the tool site's 6D Jacobian (mj_jacSite), step
+// IK: damped least squares on the tool site's 6D Jacobian, step
 // dq = J^T (J J^T + lambda^2 I)^-1 e, clamped to 0.25 rad per joint and to the joint limits after
 // every step. Converged when the position error is below position_tol_m and the orientation error
 // below orientation_tol_rad; a start that stalls or runs out of iterations is restarted from a
-// seeded random configuration (up to `restarts` times). Only a converged solution within the limits
-// is "reachable"; anything else is reported unreachable with the best attempt.
+// seeded random configuration (up to `restarts` times). A target farther from the first joint's
+// anchor than the chain's total length is unreachable without iterating. Only a converged solution
+// within the limits is "reachable"; anything else is reported unreachable with the best attempt.
+//
+// The solver's forward kinematics and Jacobian are mj_kinematics + mj_comPos + mj_jacSite
+// restricted to what the arm's pose needs: the poses of the bodies the arm moves (the arm and what
+// it carries), the robot's centre of mass and the 7 hinge columns, with the same mju_ operations in
+// the same order, so the same bits (a test checks it), 2.4x faster than the three on the
+// ten-stone scene (benchmarks/selection_benchmark). ToolPose and CameraPose use mj_kinematics.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <vector>
 
 #include "pushgrasp/robot/kinematics.h"
 
@@ -42,6 +50,10 @@ class MujocoKinematics final : public robot::Kinematics {
   Eigen::Isometry3d ToolPose(robot::ArmSide side, const Eigen::VectorXd& q) const override;
   robot::IkResult SolveIk(robot::ArmSide side, const Eigen::Isometry3d& X_BT,
                           const Eigen::VectorXd& q_seed) const override;
+  /// The solver's tool pose X_BT and 6D Jacobian (rows: translation, rotation; columns: the arm's
+  /// joints) at q; bit for bit what mj_kinematics, mj_comPos and mj_jacSite give.
+  void ToolPoseAndJacobian(robot::ArmSide side, const Eigen::VectorXd& q, Eigen::Isometry3d* X_BT,
+                           Eigen::Matrix<double, 6, 7>* J) const;
   /// The head camera's pose in B at pan/tilt angles.
   Eigen::Isometry3d CameraPose(double pan_rad, double tilt_rad) const;
 
@@ -49,13 +61,19 @@ class MujocoKinematics final : public robot::Kinematics {
 
  private:
   struct ArmIndex;
+  void BuildArm(ArmIndex* arm);
   void SetArm(const ArmIndex& a, const Eigen::VectorXd& q) const;
+  void ArmPoseAndJacobian(const ArmIndex& a, const Eigen::VectorXd& q, Eigen::Isometry3d* X_BT,
+                          Eigen::Matrix<double, 6, 7>* J) const;
   Eigen::Isometry3d SitePose(int site) const;
   const mjModel_* m_;
   mjData_* d_;
   IkParams params_;
   std::unique_ptr<ArmIndex> arms_[2];
   int camera_site_ = -1;
+  int root_ = 0;                          // the robot's root body
+  std::vector<int> robot_bodies_;         // the robot's bodies, last index first
+  mutable std::vector<double> com_mass_;  // subtree masses while accumulating the centre of mass
   int head_qpos_[2] = {-1, -1};
 };
 
