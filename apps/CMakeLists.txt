@@ -4,8 +4,11 @@ target_link_libraries(pushgrasp PRIVATE pushgrasp::core pushgrasp::io pushgrasp:
 pushgrasp_target_defaults(pushgrasp)
 if(PUSHGRASP_BUILD_SIM)
   target_sources(pushgrasp PRIVATE sim.cc run.cc)
-  target_sources(pushgrasp PRIVATE sim_skill.cc)
-  target_link_libraries(pushgrasp PRIVATE pushgrasp::sim pushgrasp::robot)
+  target_sources(pushgrasp PRIVATE sim_skill.cc eval.cc)
+  target_link_libraries(pushgrasp PRIVATE pushgrasp::sim pushgrasp::robot pushgrasp::eval)
+  # eval states the source tree's commit in its report.
+  set_source_files_properties(eval.cc PROPERTIES COMPILE_DEFINITIONS
+    "PUSHGRASP_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
   target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_WITH_SIM)
   # bench replaces the global operator new/delete (malloc/free) to count allocations.
   target_sources(pushgrasp PRIVATE bench.cc)

@@ -26,6 +26,7 @@ void AddConfigCommand(CLI::App& app);
 void AddSimCommand(CLI::App& app);    ///< only when built with PUSHGRASP_BUILD_SIM
 void AddBenchCommand(CLI::App& app);  ///< only when built with PUSHGRASP_BUILD_SIM
 void AddRunCommand(CLI::App& app);    ///< only when built with PUSHGRASP_BUILD_SIM
+void AddEvalCommand(CLI::App& app);   ///< only when built with PUSHGRASP_BUILD_SIM
 /// `sim skill` on the `sim` subcommand (apps/sim_skill.cc); only with PUSHGRASP_BUILD_SIM.
 void AddSimSkillCommand(CLI::App& sim_cmd);
 

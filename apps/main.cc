@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   pushgrasp::apps::AddSimCommand(app);
   pushgrasp::apps::AddBenchCommand(app);
   pushgrasp::apps::AddRunCommand(app);
+  pushgrasp::apps::AddEvalCommand(app);
 #endif
   try {
     app.parse(argc, argv);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -35,7 +36,7 @@ struct RunOptions {
   std::string config;
   std::string backend = "organized";
   bool no_push = false;
-  int max_actions = PipelineParams{}.max_actions;
+  std::optional<int> max_actions;  // unset: the config's pipeline.max_actions
   std::string out;
   bool quiet = false;
 };
@@ -89,6 +90,7 @@ class RunRecorder final : public robot::CollectionObserver {
       j["grasp"] = {{"position", Vec(d.grasp.X_FG.translation().cast<double>())},
                     {"segment", d.grasp.segment_id}};
     } else if (d.type == ActionType::kPush) {
+      border_pushes_ += d.push.kind == PushKind::kBorder;
       j["push"] = {{"kind", ToString(d.push.kind)},
                    {"start", Vec(d.push.start_W)},
                    {"end", Vec(d.push.end_W)}};
@@ -135,12 +137,15 @@ class RunRecorder final : public robot::CollectionObserver {
            {"max_force_N", p.max_force_N},
            {"too_heavy", report == PushReport::kTooHeavy},
            {"sim_time_s", sim_.time()}});
+    too_heavy_ += report == PushReport::kTooHeavy;
     Progress(index + 1);
   }
 
   void Finish() {
     if (!quiet_) std::fprintf(stderr, "\n");
   }
+  int border_pushes() const { return border_pushes_; }  ///< pushes decided as kBorder
+  int too_heavy() const { return too_heavy_; }          ///< pushes reported too heavy
 
  private:
   void Write(const json& j) {
@@ -167,6 +172,8 @@ class RunRecorder final : public robot::CollectionObserver {
   const GraspResult* grasps_ = nullptr;
   int frames_ = 0;
   int collected_ = 0;
+  int border_pushes_ = 0;
+  int too_heavy_ = 0;
 };
 
 std::string Indent(const std::string& text) {
@@ -185,8 +192,13 @@ int RunTrial(const RunOptions& o) {
     throw ConfigError(e.what());
   }
   if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
-  const Config config = o.config.empty() ? Config{} : LoadConfig(o.config);
-  if (o.max_actions < 1) throw ConfigError("--max-actions must be >= 1");
+  Config config = o.config.empty() ? Config{} : LoadConfig(o.config);
+  if (o.max_actions) {  // the CLI overrides the config
+    if (*o.max_actions < 1) throw ConfigError("--max-actions must be >= 1");
+    config.pipeline.max_actions = *o.max_actions;
+  }
+  if (o.no_push) config.pipeline.allow_push = false;
+  const bool push = config.pipeline.allow_push;
 
   const fs::path dir =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-seed" + std::to_string(scenario.seed))
@@ -207,9 +219,7 @@ int RunTrial(const RunOptions& o) {
 
   const sim::BedParams& bed = spec.params.bed;
   robot::CollectionParams p;
-  p.pipeline.filter = config.filter;
-  p.pipeline.max_actions = o.max_actions;
-  p.pipeline.allow_push = !o.no_push;
+  p.pipeline = ToPipelineParams(config);
   p.pipeline.workspace_centre_W = {bed.center_x_m, bed.center_y_m, bed.surface_z_m};
   constexpr double kWallMargin = 0.02;  // keeps the inner faces of the walls out of the region
   WorkspaceRegion region;
@@ -235,8 +245,8 @@ int RunTrial(const RunOptions& o) {
   WriteTextFile(dir / "config.yaml",
                 "run:\n  scenario: " + scenario.name +
                     "\n  seed: " + std::to_string(scenario.seed) + "\n  camera: " + o.camera +
-                    "\n  backend: " + o.backend + "\n  push: " + (o.no_push ? "false" : "true") +
-                    "\n  max_actions: " + std::to_string(o.max_actions) + "\n" +
+                    "\n  backend: " + o.backend + "\n  push: " + (push ? "true" : "false") + "\n  max_actions: " +
+                    std::to_string(config.pipeline.max_actions) + "\n" +
                     ConfigToYaml(config) + "scenario:\n" + Indent(sim::ScenarioToYaml(scenario)));
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
@@ -256,7 +266,9 @@ int RunTrial(const RunOptions& o) {
       {"seed", scenario.seed},
       {"camera", o.camera},
       {"backend", o.backend},
-      {"push", !o.no_push},
+      {"push", push},
+      {"border_push", config.pipeline.border_push},
+      {"failure_memory", config.pipeline.failure_memory},
       {"stones_total", stones_total},
       {"stones_collected", collected},
       {"stones_collected_sensed", r.counts.samples},
@@ -264,6 +276,8 @@ int RunTrial(const RunOptions& o) {
       {"grasp_failures", r.counts.grasp_failures},
       {"pushes", r.counts.pushes},
       {"push_failures", r.counts.push_failures},
+      {"border_pushes", recorder.border_pushes()},
+      {"too_heavy", recorder.too_heavy()},
       {"scans", r.scans},
       {"actions", r.counts.actions},
       {"frames", r.frames},
@@ -309,13 +323,15 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--camera", o->camera, "head camera: A, S_H, S_M or S_L")
       ->check(CLI::IsMember({"A", "S_H", "S_M", "S_L"}))
       ->capture_default_str();
-  cmd->add_option("--config", o->config, "perception YAML config (see `pushgrasp config`)");
+  cmd->add_option("--config", o->config,
+                  "YAML config: perception and the pipeline section (see `pushgrasp config`)");
   cmd->add_option("--backend", o->backend, "S1 backend: organized or pcl")
       ->check(CLI::IsMember({"organized", "pcl"}))
       ->capture_default_str();
   cmd->add_flag("--no-push", o->no_push, "forbid pushing (the paper's ablation)");
-  cmd->add_option("--max-actions", o->max_actions, "action budget (grasps + pushes)")
-      ->capture_default_str();
+  cmd->add_option("--max-actions", o->max_actions,
+                  "action budget (grasps + pushes); default: the config's pipeline.max_actions (" +
+                      std::to_string(PipelineParams{}.max_actions) + ")");
   cmd->add_option("--out", o->out, "run folder (default: runs/<scenario>-seed<seed>)");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->callback([o] { RunCommand("run", [&] { return RunTrial(*o); }); });

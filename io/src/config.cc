@@ -58,6 +58,19 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(filter.eps_A_rad),
     PUSHGRASP_FIELD(filter.l_min),
     PUSHGRASP_FIELD(filter.half_turn_symmetric),
+    PUSHGRASP_FIELD(pipeline.fresh_frames),
+    PUSHGRASP_FIELD(pipeline.max_actions),
+    PUSHGRASP_FIELD(pipeline.target_samples),
+    PUSHGRASP_FIELD(pipeline.allow_push),
+    PUSHGRASP_FIELD(pipeline.border_push),
+    PUSHGRASP_FIELD(pipeline.failure_memory),
+    PUSHGRASP_FIELD(pipeline.heavy_match_m),
+    PUSHGRASP_FIELD(pipeline.selection.eps_discard_m),
+    PUSHGRASP_FIELD(pipeline.push.push_length_m),
+    PUSHGRASP_FIELD(pipeline.push.approach_m),
+    PUSHGRASP_FIELD(pipeline.push.tip_height_m),
+    PUSHGRASP_FIELD(pipeline.push.border_depth_m),
+    PUSHGRASP_FIELD(pipeline.push.centre_tolerance_m),
 };
 
 #undef PUSHGRASP_FIELD
@@ -71,6 +84,7 @@ constexpr Section kSections[] = {
     {"segmentation", [](const Config& c) { c.segmentation.Validate(); }},
     {"grasp", [](const Config& c) { c.grasp.Validate(); }},
     {"filter", [](const Config& c) { c.filter.Validate(); }},
+    {"pipeline", [](const Config& c) { c.pipeline.Validate(); }},
 };
 
 const Field* FindField(std::string_view key) {
@@ -201,6 +215,33 @@ NamedKey KeyNamedIn(std::string_view section, std::string_view message) {
 }
 
 }  // namespace
+
+void PipelineConfig::Validate() const {
+  PipelineParams p;
+  p.fresh_frames = fresh_frames;
+  p.max_actions = max_actions;
+  p.target_samples = target_samples;
+  p.heavy_match_m = heavy_match_m;
+  p.selection = selection;
+  p.push = push;
+  p.Validate();
+}
+
+PipelineParams ToPipelineParams(const Config& config) {
+  PipelineParams p;
+  const PipelineConfig& c = config.pipeline;
+  p.filter = config.filter;
+  p.selection = c.selection;
+  p.push = c.push;
+  p.fresh_frames = c.fresh_frames;
+  p.max_actions = c.max_actions;
+  p.target_samples = c.target_samples;
+  p.allow_push = c.allow_push;
+  p.border_push = c.border_push;
+  p.failure_memory = c.failure_memory;
+  p.heavy_match_m = c.heavy_match_m;
+  return p;
+}
 
 Config ParseConfig(const std::string& yaml_text, const std::string& source_name) {
   const YAML::Node root = io_detail::LoadYaml(yaml_text, source_name);

@@ -49,7 +49,20 @@ using ::testing::HasSubstr;
   X(filter.eps_T_m, 0.03)                           \
   X(filter.eps_A_rad, 0.2)                          \
   X(filter.l_min, 3)                                \
-  X(filter.half_turn_symmetric, false)
+  X(filter.half_turn_symmetric, false)              \
+  X(pipeline.fresh_frames, 4)                       \
+  X(pipeline.max_actions, 12)                       \
+  X(pipeline.target_samples, 3)                     \
+  X(pipeline.allow_push, false)                     \
+  X(pipeline.border_push, false)                    \
+  X(pipeline.failure_memory, false)                 \
+  X(pipeline.heavy_match_m, 0.06)                   \
+  X(pipeline.selection.eps_discard_m, 0.07)         \
+  X(pipeline.push.push_length_m, 0.12)              \
+  X(pipeline.push.approach_m, 0.05)                 \
+  X(pipeline.push.tip_height_m, 0.015)              \
+  X(pipeline.push.border_depth_m, 0.025)            \
+  X(pipeline.push.centre_tolerance_m, 0.035)
 
 constexpr const char* kFullYaml = R"(# every key, none at its default
 segmentation:
@@ -82,6 +95,21 @@ filter:
   eps_A_rad: 0.2
   l_min: 3
   half_turn_symmetric: false
+pipeline:
+  fresh_frames: 4
+  max_actions: 12
+  target_samples: 3
+  allow_push: false
+  border_push: false
+  failure_memory: false
+  heavy_match_m: 0.06
+  selection: {eps_discard_m: 0.07}
+  push:
+    push_length_m: 0.12
+    approach_m: 0.05
+    tip_height_m: 0.015
+    border_depth_m: 0.025
+    centre_tolerance_m: 0.035
 )";
 
 Config NonDefaultConfig() {
@@ -168,6 +196,9 @@ TEST(ConfigTest, ToYamlEmitsEveryMemberOfEveryParamsStruct) {
   EXPECT_EQ(root["grasp"].size(), Arity<GraspParams>());
   EXPECT_EQ(root["grasp"]["hand"].size(), Arity<HandParams>());
   EXPECT_EQ(root["filter"].size(), Arity<TemporalFilterParams>());
+  EXPECT_EQ(root["pipeline"].size(), Arity<PipelineConfig>());
+  EXPECT_EQ(root["pipeline"]["selection"].size(), Arity<SelectionParams>());
+  EXPECT_EQ(root["pipeline"]["push"].size(), Arity<PushPlannerParams>());
   EXPECT_EQ(Arity<OutlierParams>(), 5u);  // the counter itself works
 }
 
@@ -216,6 +247,32 @@ TEST(ConfigTest, OutOfRangeValuesNameTheKey) {
               HasSubstr("'segmentation.outlier.mean_k'"));
   EXPECT_THAT(ErrorOf<ConfigError>("filter:\n  eps_A_rad: .nan\n"),
               HasSubstr("'filter.eps_A_rad'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("pipeline:\n  max_actions: 0\n"),
+              HasSubstr("'pipeline.max_actions'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("pipeline:\n  push:\n    push_length_m: -0.1\n"),
+              HasSubstr("'pipeline.push.push_length_m'"));
+  EXPECT_THAT(ErrorOf<ConfigError>("pipeline:\n  selection:\n    eps_discard_m: -1\n"),
+              HasSubstr("'pipeline.selection.eps_discard_m'"));
+}
+
+TEST(ConfigTest, PipelineSectionMapsOntoPipelineParams) {
+  const Config c = ParseConfig(kFullYaml);
+  const PipelineParams p = ToPipelineParams(c);
+  EXPECT_EQ(p.filter.kappa, 7);
+  EXPECT_EQ(p.fresh_frames, 4);
+  EXPECT_EQ(p.max_actions, 12);
+  EXPECT_EQ(p.target_samples, 3);
+  EXPECT_FALSE(p.allow_push);
+  EXPECT_FALSE(p.border_push);
+  EXPECT_FALSE(p.failure_memory);
+  EXPECT_EQ(p.heavy_match_m, 0.06);
+  EXPECT_EQ(p.selection.eps_discard_m, 0.07);
+  EXPECT_EQ(p.push.push_length_m, 0.12);
+  EXPECT_EQ(p.push.centre_tolerance_m, 0.035);
+  const PipelineParams d = ToPipelineParams(Config{});
+  EXPECT_TRUE(d.border_push);
+  EXPECT_TRUE(d.failure_memory);
+  EXPECT_EQ(d.max_actions, PipelineParams{}.max_actions);
 }
 
 TEST(ConfigTest, YamlSyntaxErrorIsAnIoErrorWithTheLine) {

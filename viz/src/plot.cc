@@ -111,4 +111,71 @@ RgbImage RenderLinePlot(const std::vector<PlotSeries>& series, const PlotParams&
   return img;
 }
 
+RgbImage RenderBarChart(const std::vector<std::string>& categories,
+                        const std::vector<BarSeries>& series, const PlotParams& params) {
+  if (params.width < 200 || params.height < 150) {
+    throw std::invalid_argument("plot size must be at least 200 x 150");
+  }
+  double y1 = 0.0;
+  for (const BarSeries& s : series) {
+    if (s.values.size() != categories.size() ||
+        (!s.low.empty() && s.low.size() != categories.size()) || s.low.size() != s.high.size()) {
+      throw std::invalid_argument("bar series '" + s.name + "': one value (and error bar) per " +
+                                  "category needed");
+    }
+    for (std::size_t i = 0; i < s.values.size(); ++i) {
+      if (std::isfinite(s.values[i])) y1 = std::max(y1, s.values[i]);
+      if (!s.high.empty() && std::isfinite(s.high[i])) y1 = std::max(y1, s.high[i]);
+    }
+  }
+  y1 = y1 > 0 ? 1.08 * y1 : 1.0;
+  RgbImage img = MakeImage(params.width, params.height, kWhite);
+  const int left = 80, right = params.width - 20, top = 56, bottom = params.height - 50;
+  auto py = [&](double y) { return bottom - std::clamp(y / y1, 0.0, 1.0) * (bottom - top); };
+  const Rgb grey{210, 210, 210};
+  for (const double t : Ticks(0.0, y1)) {
+    const float y = static_cast<float>(py(t));
+    DrawLine(img, left, y, right, y, grey);
+    const std::string label = Number(t);
+    DrawText(img, left - 6 - TextWidth(label, 2), static_cast<int>(y) - 7, label, kBlack, 2);
+  }
+  const int groups = std::max<int>(1, static_cast<int>(categories.size()));
+  const double group_w = static_cast<double>(right - left) / groups;
+  const int bars = std::max<int>(1, static_cast<int>(series.size()));
+  const double bar_w = 0.8 * group_w / bars;
+  for (std::size_t c = 0; c < categories.size(); ++c) {
+    const double gx = left + c * group_w + 0.1 * group_w;
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const BarSeries& s = series[k];
+      const double v = s.values[c];
+      const int x0 = static_cast<int>(gx + k * bar_w), x1 = static_cast<int>(gx + (k + 1) * bar_w) - 2;
+      if (std::isfinite(v)) FillRect(img, x0, static_cast<int>(py(v)), x1, bottom, s.colour);
+      if (!s.low.empty() && std::isfinite(s.low[c]) && std::isfinite(s.high[c])) {
+        const float xm = 0.5f * (x0 + x1);
+        const float ylo = static_cast<float>(py(s.low[c])), yhi = static_cast<float>(py(s.high[c]));
+        DrawLine(img, xm, ylo, xm, yhi, kBlack, 2);
+        DrawLine(img, xm - 5, ylo, xm + 5, ylo, kBlack, 2);
+        DrawLine(img, xm - 5, yhi, xm + 5, yhi, kBlack, 2);
+      }
+    }
+    const int cx = static_cast<int>(left + (c + 0.5) * group_w);
+    const int scale = TextWidth(categories[c], 2) <= group_w - 4 ? 2 : 1;
+    DrawText(img, cx - TextWidth(categories[c], scale) / 2, bottom + 8, categories[c], kBlack,
+             scale);
+  }
+  DrawLine(img, left, bottom, right, bottom, kBlack, 2);
+  DrawLine(img, left, top, left, bottom, kBlack, 2);
+  DrawText(img, (params.width - TextWidth(params.title, 2)) / 2, 8, params.title, kBlack, 2);
+  DrawText(img, (left + right - TextWidth(params.x_label, 2)) / 2, params.height - 22,
+           params.x_label, kBlack, 2);
+  DrawText(img, 8, top - 22, params.y_label, kBlack, 2);
+  int legend_y = top + 8;
+  for (const BarSeries& s : series) {
+    FillRect(img, right - 220, legend_y, right - 200, legend_y + 12, s.colour);
+    DrawText(img, right - 192, legend_y, s.name, kBlack, 2);
+    legend_y += 22;
+  }
+  return img;
+}
+
 }  // namespace pushgrasp::viz

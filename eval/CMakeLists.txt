@@ -1,0 +1,4 @@
+# The experiments harness's pure parts: trial plans, results CSV, statistics, report text.
+pushgrasp_add_library(eval
+  SOURCES src/plan.cc src/results.cc src/aggregate.cc src/report.cc
+  PUBLIC_DEPS nlohmann_json::nlohmann_json)

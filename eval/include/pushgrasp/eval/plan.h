@@ -1,0 +1,81 @@
+#pragma once
+// The trial plan of `pushgrasp eval`: which `pushgrasp run` trials an experiment consists of, each
+// with its id, scenario, seed and flags (paper section IV; DESIGN.md, Experiments). Pure: no files,
+// no processes.
+//
+//   e1         the 5-stone pile, with and without pushing (variants push, no_push)
+//   e2         a stone beside a boulder: near, far, line (variants of the scenario boulder_<side>)
+//   e3         computation (Table I): `pushgrasp bench`, no trials
+//   ablations  on E1: no_trim, no_filter, no_failure_memory, no_border_push, each against the full
+//              system, whose trials are E1's `push` trials (same ids, run once)
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::eval {
+
+struct PlanParams {
+  /// Experiment names (e1, e2, e3, ablations, all), in any order; duplicates are ignored.
+  std::vector<std::string> experiments = {"e1"};
+  /// Seeds per variant, >= 1. Trial index i of every variant runs seed first_seed + i, so the
+  /// variants of an experiment are compared on the same scenes.
+  int trials = 5;
+  std::uint64_t first_seed = 1;  ///< seed of trial index 0
+  std::string camera = "S_M";    ///< head camera of every trial: A, S_H, S_M or S_L
+  std::string backend = "organized";  ///< S1 backend: organized or pcl
+  int max_actions = 0;  ///< action budget passed to every trial; 0 = the run's default
+  /// Throws std::invalid_argument naming the field (--experiment, --trials, ...).
+  void Validate() const;
+};
+
+/// One `pushgrasp run` process.
+struct Trial {
+  std::string id;          ///< "<experiment>-<variant>-s<seed>", the trial folder's name
+  std::string experiment;  ///< e1, e2 or ablations
+  std::string variant;     ///< push, no_push, near, far, line, no_trim, ...
+  std::string scenario;    ///< scenario preset
+  std::uint64_t seed = 1;
+  /// Arguments of `pushgrasp run` after `run`, without --config, --out and --quiet.
+  std::vector<std::string> run_args;
+  /// The variant's YAML config (written to configs/<variant>.yaml and passed as --config), or
+  /// empty when the variant runs the defaults.
+  std::string config_yaml;
+};
+
+struct Plan {
+  std::vector<Trial> trials;  ///< in report order: experiment, variant, seed
+  bool bench = false;         ///< E3 asked for
+};
+
+/// The experiments' names in their canonical order, "all" expanded; throws std::invalid_argument
+/// "--experiment: unknown experiment 'x' (known: e1, e2, e3, ablations, all)".
+std::vector<std::string> ResolveExperiments(const std::vector<std::string>& names);
+
+Plan MakePlan(const PlanParams& params);
+
+/// The id of a trial: experiment, variant and seed.
+std::string TrialId(const std::string& experiment, const std::string& variant,
+                    std::uint64_t seed);
+
+struct ParsedTrialId {
+  std::string experiment, variant;
+  std::uint64_t seed = 0;
+};
+/// Inverse of TrialId; throws std::invalid_argument naming the id when it is not one.
+ParsedTrialId ParseTrialId(const std::string& id);
+
+/// Sort rank of (experiment, variant) in reports: the plan's order, unknown ones last.
+int VariantRank(const std::string& experiment, const std::string& variant);
+
+/// The full argument vector of a trial's process: `run`, the trial's arguments, `--config
+/// config_path` when the trial has a config, `--quiet --out trial_dir`.
+std::vector<std::string> TrialArgv(const Trial& trial, const std::string& config_path,
+                                   const std::string& trial_dir);
+
+/// POSIX shell quoting ('...' with embedded quotes escaped) when a word needs it.
+std::string ShellQuote(const std::string& word);
+/// A command line: the words shell-quoted and joined by spaces.
+std::string JoinCommand(const std::vector<std::string>& words);
+
+}  // namespace pushgrasp::eval

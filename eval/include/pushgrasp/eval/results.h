@@ -1,0 +1,58 @@
+#pragma once
+// One row per trial: what a trial's summary.json says (or why it failed), and results.csv, the
+// table of every trial of an eval. Pure: text in, text out.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pushgrasp::eval {
+
+struct TrialResult {
+  std::string id;  ///< the trial id (plan.h)
+  std::string experiment;
+  std::string variant;
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::string camera;
+  bool ok = false;     ///< the trial ran to its end and wrote a complete summary.json
+  std::string reason;  ///< when !ok: why ("timeout after 600 s", "killed by signal 11", ...)
+  // From summary.json (zero when !ok).
+  int stones_total = 0;
+  int stones_collected = 0;  ///< stones in the container at the end (simulation truth)
+  int grasps = 0;            ///< grasp attempts
+  int grasp_failures = 0;
+  int pushes = 0;
+  int push_failures = 0;
+  int border_pushes = 0;  ///< pushes of kind border
+  int too_heavy = 0;      ///< pushes aborted on force: the segment marked too heavy
+  int actions = 0;        ///< grasps + pushes
+  int frames = 0;
+  std::string stop_reason;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;              ///< measured: differs between runs
+  double planning_ms_per_action = 0.0;   ///< measured: differs between runs
+};
+
+/// A result from a trial's summary.json text: the identity from `id` (ParseTrialId), the counts
+/// from the JSON. Throws std::invalid_argument naming `source` and the missing or mistyped field.
+TrialResult ResultFromSummary(const std::string& id, const std::string& summary_json,
+                              const std::string& source);
+
+/// A failed trial's row.
+TrialResult FailedResult(const std::string& id, const std::string& reason);
+
+/// results.csv: a header line and one line per result, in the given order (RFC 4180 quoting).
+std::string WriteResultsCsv(const std::vector<TrialResult>& results);
+/// Parses results.csv text; throws std::invalid_argument naming `source`, the line and the column
+/// for a missing header column, a wrong number of fields or a malformed number.
+std::vector<TrialResult> ReadResultsCsv(const std::string& text, const std::string& source);
+
+/// The columns whose values are measured times (wall clock, planning), which differ from run to
+/// run of the same trial; every other column is a function of the trial's seed and flags.
+const std::vector<std::string>& MeasuredColumns();
+
+/// Results in report order: experiment and variant as in the plan, then seed, then id.
+void SortResults(std::vector<TrialResult>* results);
+
+}  // namespace pushgrasp::eval

@@ -1,0 +1,305 @@
+#include "pushgrasp/eval/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace pushgrasp::eval {
+namespace {
+
+using nlohmann::json;
+
+const json& Field(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw std::invalid_argument(where + ": missing field '" + key + "'");
+  }
+  return j[key];
+}
+
+double Number(const json& j, const char* key, const std::string& where) {
+  const json& v = Field(j, key, where);
+  if (!v.is_number()) throw std::invalid_argument(where + ": field '" + key + "' is not a number");
+  return v.get<double>();
+}
+
+std::string Row(const std::vector<std::string>& cells) {
+  std::string out = "|";
+  for (const std::string& c : cells) out += " " + c + " |";
+  return out + "\n";
+}
+
+std::string Header(const std::vector<std::string>& cells) {
+  std::string out = Row(cells) + "|";
+  for (std::size_t i = 0; i < cells.size(); ++i) out += i == 0 ? "---|" : "---:|";
+  return out + "\n";
+}
+
+std::string MeanCvMinMax(const Stat& s) {
+  if (s.n == 0) return "–";
+  return Fixed(s.mean, 1) + " (CV " + Percent(s.cv) + ", " + Fixed(s.min, 0) + "–" +
+         Fixed(s.max, 0) + ")";
+}
+
+std::string StonesCell(const Stat& s) {
+  if (s.n == 0) return "–";
+  return MeanCi(s, 2) + " (" + Fixed(s.min, 0) + "–" + Fixed(s.max, 0) + ")";
+}
+
+std::string Count(const GroupSummary& g) {
+  return std::to_string(g.trials) + (g.failed ? " (" + std::to_string(g.failed) + " failed)" : "");
+}
+
+std::string Completed(const GroupSummary& g) {
+  const int n = static_cast<int>(std::lround(g.completion_rate * g.trials));
+  return std::to_string(n) + "/" + std::to_string(g.trials) + " (" + Percent(g.completion_rate) +
+         ")";
+}
+
+void E1(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
+  const GroupSummary* push = FindGroup(groups, "e1", "push");
+  const GroupSummary* no_push = FindGroup(groups, "e1", "no_push");
+  if (!push && !no_push) return;
+  out << "## E1 collection (paper IV-B, Fig. 5)\n\n"
+      << "Five stones poured into a pile; the robot collects until the workspace is empty, the\n"
+      << "action budget is spent or nothing more can be done. Stones collected: mean [95 % CI, "
+         "Student t] (min–max). Grasps and pushes per trial: mean (coefficient of variation, "
+         "min–max).\n\n";
+  const auto cell = [](const GroupSummary* g, auto f) { return g ? f(*g) : std::string("–"); };
+  out << Header({"metric", "paper, push", "measured, push", "paper, no push",
+                 "measured, no push"});
+  out << Row({"trials", "5", cell(push, Count), "–", cell(no_push, Count)});
+  out << Row({"all stones collected", "5/5 (100 %)", cell(push, Completed), "–",
+              cell(no_push, Completed)});
+  out << Row({"stones collected", "5 (5–5)",
+              cell(push, [](auto& g) { return StonesCell(g.stones_collected); }), "1.4",
+              cell(no_push, [](auto& g) { return StonesCell(g.stones_collected); })});
+  out << Row({"grasps per trial", "11 (CV 42 %, 6–18)",
+              cell(push, [](auto& g) { return MeanCvMinMax(g.grasps); }), "–",
+              cell(no_push, [](auto& g) { return MeanCvMinMax(g.grasps); })});
+  out << Row({"pushes per trial", "1.6 (CV 122 %, 1–4)",
+              cell(push, [](auto& g) { return MeanCvMinMax(g.pushes); }), "0",
+              cell(no_push, [](auto& g) { return MeanCvMinMax(g.pushes); })});
+  const auto rates = [&](const char* name, auto f) {
+    out << Row({name, "–", cell(push, f), "–", cell(no_push, f)});
+  };
+  rates("grasp success rate", [](auto& g) { return Percent(g.grasp_success_rate); });
+  rates("action efficiency (stones / actions)",
+        [](auto& g) { return Fixed(g.action_efficiency, 2); });
+  out << Row({"planning time per action, ms", "4200 (Atom E3845)",
+              cell(push, [](auto& g) { return MeanCi(g.planning_ms_per_action, 1); }), "–",
+              cell(no_push, [](auto& g) { return MeanCi(g.planning_ms_per_action, 1); })});
+  rates("simulated time per trial, s", [](auto& g) { return MeanCi(g.sim_time_s, 1); });
+  rates("wall time per trial, s", [](auto& g) { return MeanCi(g.wall_time_s, 1); });
+  out << "\n";
+}
+
+void E2(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
+  static const std::map<std::string, std::string> kPaper = {
+      {"near", "succeeds reliably"},
+      {"far", "fails (the boulder occludes the stone)"},
+      {"line", "fails (every push intersects the boulder)"}};
+  bool any = false;
+  for (const auto& [v, _] : kPaper) any |= FindGroup(groups, "e2", v) != nullptr;
+  if (!any) return;
+  out << "## E2 boulder (paper IV-B, Fig. 6)\n\n"
+      << "A stone beside a boulder too heavy to push. Success: the stone is in the container. "
+         "Border push used / marked too heavy: share of trials (mean count per trial).\n\n";
+  out << Header({"side", "paper", "trials", "success", "pushes per trial", "border push used",
+                 "marked too heavy", "grasps per trial"});
+  for (const char* v : {"near", "far", "line"}) {
+    const GroupSummary* g = FindGroup(groups, "e2", v);
+    if (!g) continue;
+    out << Row({v, kPaper.at(v), Count(*g), Completed(*g), MeanCvMinMax(g->pushes),
+                Percent(g->border_push_rate) + " (" + Fixed(g->border_pushes.mean, 1) + ")",
+                Percent(g->too_heavy_rate) + " (" + Fixed(g->too_heavy.mean, 1) + ")",
+                MeanCvMinMax(g->grasps)});
+  }
+  out << "\n";
+}
+
+void Ablations(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
+  static const std::map<std::string, std::string> kWhat = {
+      {"no_trim", "no point-cloud trimming (grasp.trim_fraction: 0)"},
+      {"no_filter", "no temporal filter (filter.kappa: 1, filter.l_min: 1)"},
+      {"no_failure_memory", "no failure memory (pipeline.failure_memory: false)"},
+      {"no_border_push", "no border push (pipeline.border_push: false)"}};
+  bool any = false;
+  for (const auto& [v, _] : kWhat) any |= FindGroup(groups, "ablations", v) != nullptr;
+  if (!any) return;
+  const GroupSummary* full = FindGroup(groups, "e1", "push");
+  out << "## Ablations on E1\n\n"
+      << "Each against the full system (E1 with pushing, the same seeds). Stones collected: "
+         "mean [95 % CI]; Δ: difference of the means to the full system.\n\n";
+  out << Header({"variant", "trials", "all collected", "stones collected", "Δ stones",
+                 "grasps per trial", "pushes per trial", "grasp success", "action efficiency"});
+  const auto row = [&](const std::string& name, const GroupSummary& g) {
+    const double delta = full ? g.stones_collected.mean - full->stones_collected.mean : kNaN;
+    out << Row({name, Count(g), Completed(g), StonesCell(g.stones_collected),
+                &g == full ? std::string("–") : Fixed(delta, 2), MeanCvMinMax(g.grasps),
+                MeanCvMinMax(g.pushes), Percent(g.grasp_success_rate),
+                Fixed(g.action_efficiency, 2)});
+  };
+  if (full) row("full system", *full);
+  for (const char* v : {"no_trim", "no_filter", "no_failure_memory", "no_border_push"}) {
+    if (const GroupSummary* g = FindGroup(groups, "ablations", v)) row(kWhat.at(v), *g);
+  }
+  out << "\n";
+}
+
+void E3(const ReportInput& in, const std::vector<GroupSummary>& groups, std::ostringstream& out) {
+  if (in.timing.empty()) return;
+  // Paper, Table I (PC: i7-7700; PITX: Atom E3845), ms per grasp hypothesis.
+  struct Paper {
+    const char* total;
+    const char* outlier;
+    const char* generate;
+  };
+  static const std::map<std::string, Paper> kPc = {{"A", {"3.00", "1.72", "1.28"}},
+                                                   {"S_H", {"3.49", "2.05", "1.45"}},
+                                                   {"S_M", {"2.25", "0.66", "1.59"}},
+                                                   {"S_L", {"2.50", "0.60", "1.90"}}};
+  out << "## E3 computation (paper IV-C, Table I)\n\n"
+      << "One simulated scene of ten graspable stones, " << in.bench_frames
+      << " noisy frames per camera (`pushgrasp bench`), S1 + S2 single-threaded. Per frame: median "
+         "milliseconds; per hypothesis: median over the frames of (S1 + S2) / hypotheses, split "
+         "into outlier removal and generate + filter (plane, clustering, boxes, hypotheses) in "
+         "the proportion of the per-frame stage times. Machine: "
+      << (in.machine.empty() ? "unknown" : in.machine) << ".\n\n";
+  out << Header({"camera", "backend", "resolution", "hypotheses", "frame: outlier",
+                 "frame: generate + filter", "frame: total", "per hyp.: outlier",
+                 "per hyp.: generate + filter", "per hyp.: total", "paper PC per hyp.: total "
+                 "(outlier / gen. + filter)"});
+  for (const TimingRow& t : in.timing) {
+    const auto it = kPc.find(t.camera);
+    std::string paper = "–";
+    if (it != kPc.end()) {
+      paper = std::string(it->second.total) + " (" + it->second.outlier + " / " +
+              it->second.generate + ")";
+      if (t.camera == "S_M") paper += "; PITX 8.81 (3.03 / 5.78)";
+    }
+    out << Row({t.camera, t.backend, std::to_string(t.width) + "x" + std::to_string(t.height),
+                std::to_string(t.hypotheses), Fixed(t.outlier_ms, 3),
+                Fixed(t.generate_filter_ms(), 3), Fixed(t.total_ms, 3),
+                Fixed(t.per_hypothesis_outlier_ms(), 4),
+                Fixed(t.per_hypothesis_generate_filter_ms(), 4), Fixed(t.per_hypothesis_ms, 4),
+                paper});
+  }
+  out << "\n";
+  out << "Decision time (S3–S5: action selection, grasp selection with IK for every hypothesis, "
+         "push generation), per decision of the E1 trials; the loop times the three together. "
+         "Paper, on the Atom: 1.6 s action selection, 3.5 s grasp selection, 1.6 s push "
+         "generation, \"an average of 4.2 s\" for the next action.\n\n";
+  out << Header({"trials", "decisions timed in", "planning ms per action: mean [95 % CI]", "min",
+                 "max", "paper"});
+  bool any = false;
+  for (const char* v : {"push", "no_push"}) {
+    const GroupSummary* g = FindGroup(groups, "e1", v);
+    if (!g || g->planning_ms_per_action.n == 0) continue;
+    any = true;
+    out << Row({std::string("E1 ") + v, std::to_string(g->planning_ms_per_action.n) + " trials",
+                MeanCi(g->planning_ms_per_action, 2), Fixed(g->planning_ms_per_action.min, 2),
+                Fixed(g->planning_ms_per_action.max, 2), "4200 (1600 + 3500 + 1600)"});
+  }
+  if (!any) out << Row({"(no E1 trials in this eval)", "–", "–", "–", "–", "4200"});
+  out << "\n";
+}
+
+}  // namespace
+
+std::string Fixed(double value, int digits) {
+  if (std::isnan(value)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, value);
+  return buf;
+}
+
+std::string MeanCi(const Stat& s, int digits) {
+  if (s.n == 0) return "–";
+  if (std::isnan(s.ci_low)) return Fixed(s.mean, digits);
+  return Fixed(s.mean, digits) + " [" + Fixed(s.ci_low, digits) + ", " + Fixed(s.ci_high, digits) +
+         "]";
+}
+
+std::string Percent(double rate) {
+  if (std::isnan(rate)) return "–";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f %%", 100.0 * rate);
+  return buf;
+}
+
+std::vector<TimingRow> TimingRowsFromBench(const json& bench, const std::string& source) {
+  const json& cameras = Field(bench, "cameras", source);
+  if (!cameras.is_array()) throw std::invalid_argument(source + ": 'cameras' is not a list");
+  std::vector<TimingRow> rows;
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    const json& c = cameras[i];
+    const std::string where = source + ": cameras[" + std::to_string(i) + "]";
+    const json& name = Field(c, "camera", where);
+    if (!name.is_string()) throw std::invalid_argument(where + ": 'camera' is not a string");
+    for (const char* backend : {"organized", "pcl"}) {
+      const std::string w = where + "." + backend;
+      const json& b = Field(c, backend, where);
+      TimingRow t;
+      t.camera = name.get<std::string>();
+      t.backend = backend;
+      t.width = static_cast<int>(Number(c, "width", where));
+      t.height = static_cast<int>(Number(c, "height", where));
+      t.frames = static_cast<int>(Number(c, "frames", where));
+      t.hypotheses = static_cast<int>(Number(b, "hypotheses", w));
+      t.outlier_ms = Number(b, "outlier_ms", w);
+      t.total_ms = Number(b, "s1s2_cpu_ms", w);
+      t.per_hypothesis_ms = Number(b, "per_hypothesis_ms", w);
+      rows.push_back(t);
+    }
+  }
+  return rows;
+}
+
+std::string RenderReport(const ReportInput& in) {
+  const std::vector<GroupSummary> groups = Aggregate(in.results);
+  std::ostringstream out;
+  out << "# pushgrasp eval report\n\n";
+  out << "- machine: " << (in.machine.empty() ? "unknown" : in.machine) << "\n";
+  if (!in.version.empty()) out << "- code version: " << in.version << "\n";
+  int failed = 0;
+  for (const TrialResult& r : in.results) failed += !r.ok;
+  out << "- trials: " << in.results.size() << " (" << failed << " failed)\n";
+  if (!in.commands.empty()) {
+    out << "\nCommands:\n\n```sh\n";
+    for (const std::string& c : in.commands) out << c << "\n";
+    out << "```\n";
+  }
+  out << "\n";
+  E1(groups, out);
+  E2(groups, out);
+  Ablations(groups, out);
+  E3(in, groups, out);
+  if (!in.plots.empty()) {
+    out << "## Plots\n\n";
+    for (const std::string& p : in.plots) out << "![" << p << "](" << p << ")\n\n";
+  }
+  if (!in.results.empty()) {
+    out << "## Every trial\n\n";
+    out << Header({"trial", "status", "stones", "grasps (failed)", "pushes (too heavy)",
+                   "border pushes", "actions", "stop", "sim s", "wall s", "planning ms/action"});
+    for (const TrialResult& r : in.results) {
+      if (!r.ok) {
+        out << Row({r.id, "failed: " + r.reason, "–", "–", "–", "–", "–", "–", "–", "–", "–"});
+        continue;
+      }
+      out << Row({r.id, "ok", std::to_string(r.stones_collected) + "/" +
+                                  std::to_string(r.stones_total),
+                  std::to_string(r.grasps) + " (" + std::to_string(r.grasp_failures) + ")",
+                  std::to_string(r.pushes) + " (" + std::to_string(r.too_heavy) + ")",
+                  std::to_string(r.border_pushes), std::to_string(r.actions), r.stop_reason,
+                  Fixed(r.sim_time_s, 1), Fixed(r.wall_time_s, 1),
+                  Fixed(r.planning_ms_per_action, 2)});
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace pushgrasp::eval

@@ -1,0 +1,86 @@
+#include "pushgrasp/eval/report.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace pushgrasp::eval {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+TrialResult Ok(const std::string& id, int stones, int grasps, int pushes) {
+  TrialResult r = FailedResult(id, "");
+  r.ok = true;
+  r.reason.clear();
+  r.stones_total = 5;
+  r.stones_collected = stones;
+  r.grasps = grasps;
+  r.pushes = pushes;
+  r.actions = grasps + pushes;
+  r.stop_reason = "workspace_empty";
+  r.planning_ms_per_action = 2.5;
+  return r;
+}
+
+TEST(ReportTest, E1TableBesideThePaper) {
+  ReportInput in;
+  in.results = {Ok("e1-push-s001", 5, 10, 2), Ok("e1-push-s002", 3, 6, 0),
+                Ok("e1-no_push-s001", 1, 4, 0), FailedResult("e1-no_push-s002", "timeout after 9 s")};
+  in.machine = "Test CPU";
+  in.version = "abc123";
+  in.commands = {"pushgrasp eval --experiment e1"};
+  const std::string md = RenderReport(in);
+  EXPECT_THAT(md, HasSubstr("machine: Test CPU"));
+  EXPECT_THAT(md, HasSubstr("abc123"));
+  EXPECT_THAT(md, HasSubstr("## E1 collection"));
+  EXPECT_THAT(md, HasSubstr("11 (CV 42 %, 6–18)"));     // the paper's column
+  EXPECT_THAT(md, HasSubstr("| all stones collected | 5/5 (100 %) | 1/2 (50 %) | – | 0/2 (0 %) |"));
+  EXPECT_THAT(md, HasSubstr("8.0 (CV 35 %, 6–10)"));    // grasps 10, 6: sd 2.83
+  EXPECT_THAT(md, HasSubstr("2 (1 failed)"));
+  EXPECT_THAT(md, HasSubstr("failed: timeout after 9 s"));
+  EXPECT_THAT(md, Not(HasSubstr("## E2")));
+  EXPECT_THAT(md, Not(HasSubstr("## E3")));
+  EXPECT_EQ(RenderReport(in), md);  // deterministic
+}
+
+TEST(ReportTest, TableOneFromBenchJson) {
+  const nlohmann::json bench = nlohmann::json::parse(R"({"cameras": [
+    {"camera": "S_M", "width": 320, "height": 240, "frames": 4,
+     "organized": {"outlier_ms": 0.5, "s1s2_cpu_ms": 2.0, "per_hypothesis_ms": 0.1, "hypotheses": 20},
+     "pcl": {"outlier_ms": 30.0, "s1s2_cpu_ms": 60.0, "per_hypothesis_ms": 3.0, "hypotheses": 20}}]})");
+  const std::vector<TimingRow> rows = TimingRowsFromBench(bench, "bench.json");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].backend, "organized");
+  EXPECT_DOUBLE_EQ(rows[0].generate_filter_ms(), 1.5);
+  EXPECT_DOUBLE_EQ(rows[0].per_hypothesis_outlier_ms(), 0.025);
+  EXPECT_DOUBLE_EQ(rows[1].per_hypothesis_generate_filter_ms(), 1.5);
+  ReportInput in;
+  in.timing = rows;
+  in.bench_frames = 4;
+  const std::string md = RenderReport(in);
+  EXPECT_THAT(md, HasSubstr("## E3 computation"));
+  EXPECT_THAT(md, HasSubstr("| S_M | pcl | 320x240 | 20 | 30.000 | 30.000 | 60.000 | 1.5000 | "
+                            "1.5000 | 3.0000 | 2.25 (0.66 / 1.59); PITX 8.81 (3.03 / 5.78) |"));
+  nlohmann::json broken = bench;
+  broken["cameras"][0]["pcl"].erase("outlier_ms");
+  try {
+    TimingRowsFromBench(broken, "bench.json");
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bench.json: cameras[0].pcl: missing field 'outlier_ms'"));
+  }
+}
+
+TEST(ReportTest, NumberFormats) {
+  EXPECT_EQ(Fixed(kNaN, 2), "–");
+  EXPECT_EQ(Fixed(1.256, 2), "1.26");
+  EXPECT_EQ(Percent(0.4166), "42 %");
+  const std::vector<double> v = {1.0, 3.0};
+  EXPECT_EQ(MeanCi(Describe(v), 1), "2.0 [-10.7, 14.7]");
+}
+
+}  // namespace
+}  // namespace pushgrasp::eval

@@ -1,0 +1,114 @@
+#include "pushgrasp/eval/results.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace pushgrasp::eval {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+constexpr const char* kSummary = R"({
+  "scenario": "pile", "seed": 3, "camera": "S_M", "backend": "organized", "push": true,
+  "stones_total": 5, "stones_collected": 4, "stones_collected_sensed": 4, "grasps": 7,
+  "grasp_failures": 3, "pushes": 2, "push_failures": 1, "border_pushes": 1, "too_heavy": 1,
+  "scans": 0, "actions": 9, "frames": 123, "stop_reason": "workspace_empty", "stop_detail": "",
+  "sim_time_s": 81.25, "wall_time_s": 33.5, "planning_ms_per_action": 1.75})";
+
+template <typename F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+TEST(ResultsTest, ReadsASummary) {
+  const TrialResult r = ResultFromSummary("e1-push-s003", kSummary, "summary.json");
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.experiment, "e1");
+  EXPECT_EQ(r.variant, "push");
+  EXPECT_EQ(r.seed, 3u);
+  EXPECT_EQ(r.stones_collected, 4);
+  EXPECT_EQ(r.grasp_failures, 3);
+  EXPECT_EQ(r.border_pushes, 1);
+  EXPECT_EQ(r.too_heavy, 1);
+  EXPECT_EQ(r.frames, 123);
+  EXPECT_EQ(r.stop_reason, "workspace_empty");
+  EXPECT_EQ(r.sim_time_s, 81.25);
+  EXPECT_EQ(r.planning_ms_per_action, 1.75);
+}
+
+TEST(ResultsTest, BadSummariesNameTheField) {
+  EXPECT_THAT(ErrorOf([] { ResultFromSummary("e1-push-s003", "{\"scenario\": ", "x.json"); }),
+              AllOf(HasSubstr("x.json"), HasSubstr("not valid JSON")));
+  std::string missing = kSummary;
+  missing.replace(missing.find("\"grasps\""), 8, "\"grosps\"");
+  EXPECT_THAT(ErrorOf([&] { ResultFromSummary("e1-push-s003", missing, "x.json"); }),
+              AllOf(HasSubstr("x.json"), HasSubstr("missing field 'grasps'")));
+  std::string typed = kSummary;
+  typed.replace(typed.find("\"actions\": 9"), 12, "\"actions\": \"9\"");
+  EXPECT_THAT(ErrorOf([&] { ResultFromSummary("e1-push-s003", typed, "x.json"); }),
+              HasSubstr("field 'actions' has the wrong type"));
+  EXPECT_THAT(ErrorOf([] { ResultFromSummary("e1-push-s004", kSummary, "x.json"); }),
+              HasSubstr("field 'seed' is 3"));
+  EXPECT_THAT(ErrorOf([] { ResultFromSummary("nonsense", kSummary, "x.json"); }),
+              HasSubstr("trial id 'nonsense'"));
+}
+
+TEST(ResultsTest, CsvRoundTripsEveryField) {
+  std::vector<TrialResult> rows = {ResultFromSummary("e1-push-s003", kSummary, "s.json"),
+                                   FailedResult("e2-near-s001", "exit code 1: \"bad\", really\nyes")};
+  rows[1].scenario = "boulder_near";
+  const std::string csv = WriteResultsCsv(rows);
+  const std::vector<TrialResult> back = ReadResultsCsv(csv, "r.csv");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(WriteResultsCsv(back), csv);
+  EXPECT_EQ(back[0].planning_ms_per_action, 1.75);
+  EXPECT_EQ(back[0].stones_total, 5);
+  EXPECT_FALSE(back[1].ok);
+  EXPECT_EQ(back[1].reason, "exit code 1: \"bad\", really\nyes");
+  EXPECT_EQ(back[1].scenario, "boulder_near");
+}
+
+TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
+  const std::string good = WriteResultsCsv({ResultFromSummary("e1-push-s003", kSummary, "s")});
+  EXPECT_THAT(ErrorOf([] { ReadResultsCsv("", "r.csv"); }), HasSubstr("r.csv: empty"));
+  std::string bad_number = good;
+  bad_number.replace(bad_number.find(",7,3,"), 5, ",x7,3,");
+  EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(bad_number, "r.csv"); }),
+              AllOf(HasSubstr("r.csv:2"), HasSubstr("column 'grasps'"), HasSubstr("'x7'")));
+  std::string short_row = good.substr(0, good.size() - 1);
+  short_row = short_row.substr(0, short_row.rfind(',')) + "\n";
+  EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(short_row, "r.csv"); }),
+              AllOf(HasSubstr("r.csv:2"), HasSubstr("21 fields, the header has 22")));
+  std::string no_column = good;
+  no_column.replace(no_column.find("too_heavy"), 9, "too_light");
+  EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(no_column, "r.csv"); }),
+              HasSubstr("unknown column 'too_light'"));
+  EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(good + "\"open", "r.csv"); }),
+              HasSubstr("unterminated"));
+  std::string bad_status = good;
+  bad_status.replace(bad_status.find(",ok,"), 4, ",fine,");
+  EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(bad_status, "r.csv"); }), HasSubstr("'status'"));
+}
+
+TEST(ResultsTest, SortsInReportOrder) {
+  std::vector<TrialResult> rows = {FailedResult("ablations-no_trim-s001", "x"),
+                                   FailedResult("e1-no_push-s001", "x"),
+                                   FailedResult("e1-push-s010", "x"),
+                                   FailedResult("e1-push-s002", "x")};
+  SortResults(&rows);
+  EXPECT_EQ(rows[0].id, "e1-push-s002");
+  EXPECT_EQ(rows[1].id, "e1-push-s010");
+  EXPECT_EQ(rows[2].id, "e1-no_push-s001");
+  EXPECT_EQ(rows[3].id, "ablations-no_trim-s001");
+}
+
+}  // namespace
+}  // namespace pushgrasp::eval
