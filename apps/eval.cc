@@ -212,8 +212,8 @@ void WriteConfigs(const fs::path& out, const eval::Plan& plan) {
     if (t.config_yaml.empty()) continue;
     const fs::path p = ConfigPath(out, t);
     fs::create_directories(p.parent_path());
-    WriteTextFile(p, "# pushgrasp eval: variant " + t.experiment + "/" + t.variant + "\n" +
-                         t.config_yaml);
+    WriteTextFile(
+        p, "# pushgrasp eval: variant " + t.experiment + "/" + t.variant + "\n" + t.config_yaml);
   }
 }
 
@@ -227,8 +227,8 @@ struct Progress {
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "eval: %d/%d done (%d failed, %d reused) | %d running | %s elapsed | ETA %s", done,
-                  total, failed, reused, running, Duration(elapsed).c_str(),
+                  "eval: %d/%d done (%d failed, %d reused) | %d running | %s elapsed | ETA %s",
+                  done, total, failed, reused, running, Duration(elapsed).c_str(),
                   Duration(eta_s).c_str());
     if (tty) {
       std::fprintf(stderr, "\r%s%s   ", buf, last.empty() ? "" : (" | " + last).c_str());
@@ -284,7 +284,8 @@ std::vector<eval::TrialResult> RunTrials(const EvalOptions& o, const eval::Plan&
   };
   progress.Show(done, total, 0, stats->reused, 0, eta(), todo.empty() ? "" : "starting");
 
-  struct sigaction sa {}, old_int{}, old_term{};
+  struct sigaction sa {
+  }, old_int{}, old_term{};
   sa.sa_handler = OnSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
@@ -311,8 +312,8 @@ std::vector<eval::TrialResult> RunTrials(const EvalOptions& o, const eval::Plan&
       fs::create_directories(dir);
       const std::vector<std::string> args =
           eval::TrialArgv(t, ConfigPath(out, t).string(), fs::absolute(dir).string());
-      running.push_back({i, Spawn(exe, args, dir / "stdout.txt", dir / "stderr.txt"),
-                         Clock::now()});
+      running.push_back(
+          {i, Spawn(exe, args, dir / "stdout.txt", dir / "stderr.txt"), Clock::now()});
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -450,7 +451,8 @@ std::vector<eval::TimingRow> ReadBench(const std::vector<fs::path>& dirs, int* f
 
 std::string Label(const std::string& experiment, const std::string& variant) {
   std::string s = (experiment == "ablations" ? "" : experiment + " ") + variant;
-  for (char& c : s) c = c == '_' ? ' ' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  for (char& c : s)
+    c = c == '_' ? ' ' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
 }
 
@@ -469,7 +471,8 @@ std::vector<std::string> WritePlots(const fs::path& out,
   std::vector<std::string> cats;
   viz::BarSeries stones{"MEASURED", viz::kBlue, {}, {}, {}};
   viz::BarSeries stones_paper{"PAPER", viz::kRed, {}, {}, {}};
-  viz::BarSeries grasps{"GRASPS", viz::kBlue, {}, {}, {}}, pushes{"PUSHES", viz::kGreen, {}, {}, {}};
+  viz::BarSeries grasps{"GRASPS", viz::kBlue, {}, {}, {}},
+      pushes{"PUSHES", viz::kGreen, {}, {}, {}};
   viz::BarSeries grasps_paper{"PAPER GRASPS", viz::kRed, {}, {}, {}};
   viz::BarSeries pushes_paper{"PAPER PUSHES", viz::kYellow, {}, {}, {}};
   for (const eval::GroupSummary& g : groups) {
@@ -499,9 +502,9 @@ std::vector<std::string> WritePlots(const fs::path& out,
   }
   // Stones collected by seed, one line per variant.
   std::map<std::string, viz::PlotSeries> by_seed;
-  const viz::Rgb colours[] = {viz::kBlue, viz::kRed, viz::kGreen, viz::kYellow,
-                              {140, 60, 200}, {0, 160, 160}, {120, 120, 120}, {200, 110, 0},
-                              {0, 0, 0}};
+  const viz::Rgb colours[] = {viz::kBlue,      viz::kRed,      viz::kGreen,
+                              viz::kYellow,    {140, 60, 200}, {0, 160, 160},
+                              {120, 120, 120}, {200, 110, 0},  {0, 0, 0}};
   for (const eval::TrialResult& r : results) {
     if (!r.ok) continue;
     const std::string name = Label(r.experiment, r.variant);
@@ -667,10 +670,11 @@ int WritePlan(const EvalOptions& o) {
     }
   }
   WriteTextFile(o.plan_file, text);
-  std::printf("wrote %zu command lines to %s; run them (e.g. `parallel -j %d < %s`), then\n"
-              "pushgrasp eval --collect %s\n",
-              plan.trials.size() + (plan.bench ? sim::CameraPresetNames().size() : 0),
-              o.plan_file.c_str(), o.jobs, o.plan_file.c_str(), out.string().c_str());
+  std::printf(
+      "wrote %zu command lines to %s; run them (e.g. `parallel -j %d < %s`), then\n"
+      "pushgrasp eval --collect %s\n",
+      plan.trials.size() + (plan.bench ? sim::CameraPresetNames().size() : 0), o.plan_file.c_str(),
+      o.jobs, o.plan_file.c_str(), out.string().c_str());
   return kExitOk;
 }
 
@@ -690,7 +694,24 @@ void PrintSummary(const std::vector<eval::TrialResult>& results, const RunStats&
               (out / "report.md").string().c_str());
 }
 
+// Option errors are usage errors (exit code 2), found before anything runs.
+void ValidateOptions(const EvalOptions& o) {
+  if (!o.collect.empty()) {
+    if (!o.plan_file.empty())
+      throw std::invalid_argument("--collect and --plan exclude each other");
+    return;
+  }
+  if (o.out.empty()) throw std::invalid_argument("--out is required (the eval's folder)");
+  MakeEvalPlan(o);
+}
+
 int RunEval(const EvalOptions& o) {
+  try {
+    ValidateOptions(o);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pushgrasp eval: %s\n", e.what());
+    return kExitUsage;
+  }
   if (!o.collect.empty()) {
     std::vector<eval::TrialResult> results;
     std::map<std::string, fs::path> seen;
@@ -733,8 +754,8 @@ int RunEval(const EvalOptions& o) {
       }
     }
     if (results.empty()) {
-      throw std::invalid_argument("--collect: no trial folders (<experiment>-<variant>-s<seed>) in " +
-                                  o.collect.front());
+      throw std::invalid_argument(
+          "--collect: no trial folders (<experiment>-<variant>-s<seed>) in " + o.collect.front());
     }
     int frames = 0;
     const std::vector<eval::TimingRow> timing = ReadBench(dirs, &frames);
@@ -749,7 +770,6 @@ int RunEval(const EvalOptions& o) {
     PrintSummary(results, stats, out);
     return stats.failed ? kExitFailure : kExitOk;
   }
-  if (o.out.empty()) throw std::invalid_argument("--out is required (the eval's folder)");
   if (!o.plan_file.empty()) return WritePlan(o);
 
   const eval::Plan plan = MakeEvalPlan(o);
@@ -802,8 +822,7 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--experiment", o->experiments, "e1, e2, e3, ablations or all (repeatable)")
       ->capture_default_str();
   cmd->add_option("--trials", o->trials, "seeds per variant, >= 1")->capture_default_str();
-  cmd->add_option("--jobs,-j", o->jobs, "trials run at the same time, >= 1")
-      ->capture_default_str();
+  cmd->add_option("--jobs,-j", o->jobs, "trials run at the same time, >= 1")->capture_default_str();
   cmd->add_option("--camera", o->camera, "head camera of every trial: A, S_H, S_M or S_L")
       ->capture_default_str();
   cmd->add_option("--backend", o->backend, "S1 backend of every trial: organized or pcl")

@@ -8,7 +8,8 @@
 namespace pushgrasp::eval {
 
 double StudentT975(int df) {
-  if (df < 1) throw std::invalid_argument("StudentT975: df must be >= 1, got " + std::to_string(df));
+  if (df < 1)
+    throw std::invalid_argument("StudentT975: df must be >= 1, got " + std::to_string(df));
   // t(0.975, df) for df = 1..30.
   static constexpr double kTable[] = {
       12.7062047, 4.3026527, 3.1824463, 2.7764451, 2.5705818, 2.4469119, 2.3646243, 2.3060041,

@@ -79,8 +79,7 @@ std::vector<std::string> ResolveExperiments(const std::vector<std::string>& name
   return out;
 }
 
-std::string TrialId(const std::string& experiment, const std::string& variant,
-                    std::uint64_t seed) {
+std::string TrialId(const std::string& experiment, const std::string& variant, std::uint64_t seed) {
   char s[32];
   std::snprintf(s, sizeof s, "s%03llu", static_cast<unsigned long long>(seed));
   return experiment + "-" + variant + "-" + s;
@@ -126,8 +125,8 @@ Plan MakePlan(const PlanParams& params) {
   plan.bench = has("e3");
   for (const VariantSpec& v : kVariants) {
     // The ablations' full system is E1's `push` variant.
-    const bool wanted = has(v.experiment) ||
-                        (v.experiment == "e1" && v.variant == "push" && has("ablations"));
+    const bool wanted =
+        has(v.experiment) || (v.experiment == "e1" && v.variant == "push" && has("ablations"));
     if (!wanted) continue;
     for (int i = 0; i < params.trials; ++i) {
       Trial t;
@@ -136,8 +135,8 @@ Plan MakePlan(const PlanParams& params) {
       t.scenario = v.scenario;
       t.seed = params.first_seed + static_cast<std::uint64_t>(i);
       t.id = TrialId(t.experiment, t.variant, t.seed);
-      t.run_args = {"--scenario", t.scenario,     "--seed",    std::to_string(t.seed),
-                    "--camera",   params.camera,  "--backend", params.backend};
+      t.run_args = {"--scenario", t.scenario,    "--seed",    std::to_string(t.seed),
+                    "--camera",   params.camera, "--backend", params.backend};
       if (v.no_push) t.run_args.push_back("--no-push");
       if (params.max_actions > 0) {
         t.run_args.push_back("--max-actions");

@@ -67,8 +67,7 @@ void E1(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
          "Student t] (min–max). Grasps and pushes per trial: mean (coefficient of variation, "
          "min–max).\n\n";
   const auto cell = [](const GroupSummary* g, auto f) { return g ? f(*g) : std::string("–"); };
-  out << Header({"metric", "paper, push", "measured, push", "paper, no push",
-                 "measured, no push"});
+  out << Header({"metric", "paper, push", "measured, push", "paper, no push", "measured, no push"});
   out << Row({"trials", "5", cell(push, Count), "–", cell(no_push, Count)});
   out << Row({"all stones collected", "5/5 (100 %)", cell(push, Completed), "–",
               cell(no_push, Completed)});
@@ -169,7 +168,8 @@ void E3(const ReportInput& in, const std::vector<GroupSummary>& groups, std::ost
       << (in.machine.empty() ? "unknown" : in.machine) << ".\n\n";
   out << Header({"camera", "backend", "resolution", "hypotheses", "frame: outlier",
                  "frame: generate + filter", "frame: total", "per hyp.: outlier",
-                 "per hyp.: generate + filter", "per hyp.: total", "paper PC per hyp.: total "
+                 "per hyp.: generate + filter", "per hyp.: total",
+                 "paper PC per hyp.: total "
                  "(outlier / gen. + filter)"});
   for (const TimingRow& t : in.timing) {
     const auto it = kPc.find(t.camera);
@@ -179,12 +179,11 @@ void E3(const ReportInput& in, const std::vector<GroupSummary>& groups, std::ost
               it->second.generate + ")";
       if (t.camera == "S_M") paper += "; PITX 8.81 (3.03 / 5.78)";
     }
-    out << Row({t.camera, t.backend, std::to_string(t.width) + "x" + std::to_string(t.height),
-                std::to_string(t.hypotheses), Fixed(t.outlier_ms, 3),
-                Fixed(t.generate_filter_ms(), 3), Fixed(t.total_ms, 3),
-                Fixed(t.per_hypothesis_outlier_ms(), 4),
-                Fixed(t.per_hypothesis_generate_filter_ms(), 4), Fixed(t.per_hypothesis_ms, 4),
-                paper});
+    out << Row(
+        {t.camera, t.backend, std::to_string(t.width) + "x" + std::to_string(t.height),
+         std::to_string(t.hypotheses), Fixed(t.outlier_ms, 3), Fixed(t.generate_filter_ms(), 3),
+         Fixed(t.total_ms, 3), Fixed(t.per_hypothesis_outlier_ms(), 4),
+         Fixed(t.per_hypothesis_generate_filter_ms(), 4), Fixed(t.per_hypothesis_ms, 4), paper});
   }
   out << "\n";
   out << "Decision time (S3–S5: action selection, grasp selection with IK for every hypothesis, "
@@ -289,13 +288,12 @@ std::string RenderReport(const ReportInput& in) {
         out << Row({r.id, "failed: " + r.reason, "–", "–", "–", "–", "–", "–", "–", "–", "–"});
         continue;
       }
-      out << Row({r.id, "ok", std::to_string(r.stones_collected) + "/" +
-                                  std::to_string(r.stones_total),
-                  std::to_string(r.grasps) + " (" + std::to_string(r.grasp_failures) + ")",
-                  std::to_string(r.pushes) + " (" + std::to_string(r.too_heavy) + ")",
-                  std::to_string(r.border_pushes), std::to_string(r.actions), r.stop_reason,
-                  Fixed(r.sim_time_s, 1), Fixed(r.wall_time_s, 1),
-                  Fixed(r.planning_ms_per_action, 2)});
+      out << Row(
+          {r.id, "ok", std::to_string(r.stones_collected) + "/" + std::to_string(r.stones_total),
+           std::to_string(r.grasps) + " (" + std::to_string(r.grasp_failures) + ")",
+           std::to_string(r.pushes) + " (" + std::to_string(r.too_heavy) + ")",
+           std::to_string(r.border_pushes), std::to_string(r.actions), r.stop_reason,
+           Fixed(r.sim_time_s, 1), Fixed(r.wall_time_s, 1), Fixed(r.planning_ms_per_action, 2)});
     }
     out << "\n";
   }

@@ -36,23 +36,32 @@ bool ParseNumber(const std::string& s, T* out) {
   return ec == std::errc() && end == s.data() + s.size();
 }
 
-#define PUSHGRASP_STRING(member)                                        \
-  Column {                                                              \
-    #member, [](const TrialResult& r) { return r.member; },             \
+#define PUSHGRASP_STRING(member)                                      \
+  Column {                                                            \
+#member, [](const TrialResult& r) { return r.member; },             \
         [](const std::string& s, TrialResult* r) {                      \
           r->member = s;                                                \
           return true;                                                  \
-        }                                                               \
+        } \
   }
-#define PUSHGRASP_INT(member)                                                          \
-  Column {                                                                             \
-    #member, [](const TrialResult& r) { return std::to_string(r.member); },            \
-        [](const std::string& s, TrialResult* r) { return ParseNumber(s, &r->member); } \
+#define PUSHGRASP_INT(member)                                                                         \
+  Column {                                                                                            \
+#member,                                                                                          \
+        [](const TrialResult&                                                                         \
+               r) { return std::to_string(r.member); },                                               \
+                                                     [](const std::string& s,                         \
+                                                        TrialResult*                                  \
+                                                            r) { return ParseNumber(s,                \
+                                                                                    &r->member); } \
   }
-#define PUSHGRASP_DOUBLE(member)                                                       \
-  Column {                                                                             \
-    #member, [](const TrialResult& r) { return FormatDouble(r.member); },              \
-        [](const std::string& s, TrialResult* r) { return ParseNumber(s, &r->member); } \
+#define PUSHGRASP_DOUBLE(member)                                                                    \
+  Column {                                                                                          \
+#member,                                                                                        \
+        [](const TrialResult&                                                                       \
+               r) { return FormatDouble(r.member); },                                               \
+                                                   [](const std::string& s,                         \
+                                                      TrialResult*                                  \
+                                                          r) { return ParseNumber(s, &r->member); } \
   }
 
 const std::vector<Column>& Columns() {
@@ -170,14 +179,14 @@ T Get(const json& j, const char* key, const std::string& source) {
   } else if constexpr (std::is_same_v<T, bool>) {
     ok = v.is_boolean();
   } else if constexpr (std::is_integral_v<T>) {
-    ok = v.is_number_integer() && (std::is_signed_v<T> || v.is_number_unsigned() ||
-                                   v.get<std::int64_t>() >= 0);
+    ok = v.is_number_integer() &&
+         (std::is_signed_v<T> || v.is_number_unsigned() || v.get<std::int64_t>() >= 0);
   } else {
     ok = v.is_number();
   }
   if (!ok) {
-    throw std::invalid_argument(source + ": field '" + key + "' has the wrong type (" +
-                                v.dump() + ")");
+    throw std::invalid_argument(source + ": field '" + key + "' has the wrong type (" + v.dump() +
+                                ")");
   }
   return v.get<T>();
 }
@@ -296,13 +305,13 @@ const std::vector<std::string>& MeasuredColumns() {
 }
 
 void SortResults(std::vector<TrialResult>* results) {
-  std::stable_sort(results->begin(), results->end(),
-                   [](const TrialResult& a, const TrialResult& b) {
-                     return std::make_tuple(VariantRank(a.experiment, a.variant), a.experiment,
-                                            a.variant, a.seed, a.id) <
-                            std::make_tuple(VariantRank(b.experiment, b.variant), b.experiment,
-                                            b.variant, b.seed, b.id);
-                   });
+  std::stable_sort(
+      results->begin(), results->end(), [](const TrialResult& a, const TrialResult& b) {
+        return std::make_tuple(VariantRank(a.experiment, a.variant), a.experiment, a.variant,
+                               a.seed, a.id) < std::make_tuple(VariantRank(b.experiment, b.variant),
+                                                               b.experiment, b.variant, b.seed,
+                                                               b.id);
+      });
 }
 
 }  // namespace pushgrasp::eval

@@ -9,3 +9,12 @@ if(PUSHGRASP_BUILD_SIM)
   target_compile_definitions(sim_skill_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
   add_dependencies(sim_skill_test pushgrasp)
 endif()
+if(PUSHGRASP_BUILD_SIM)
+  # pushgrasp eval: a fake trial command (crashes, hangs, fails on given seeds) and the tests.
+  add_executable(fake_trial fake_trial.cc)
+  pushgrasp_target_defaults(fake_trial)
+  pushgrasp_add_test(eval_test SOURCES eval_test.cc DEPS pushgrasp::testing pushgrasp::eval)
+  target_compile_definitions(eval_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>"
+    PUSHGRASP_FAKE_TRIAL="$<TARGET_FILE:fake_trial>")
+  add_dependencies(eval_test pushgrasp fake_trial)
+endif()

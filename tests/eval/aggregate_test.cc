@@ -80,7 +80,7 @@ TEST(AggregateTest, StudentTQuantiles) {
   EXPECT_NEAR(StudentT975(1), 12.7062, 1e-4);
   EXPECT_NEAR(StudentT975(4), 2.7764, 1e-4);
   EXPECT_NEAR(StudentT975(30), 2.0423, 1e-4);
-  EXPECT_NEAR(StudentT975(40), 2.0211, 1e-4);   // table values beyond 30
+  EXPECT_NEAR(StudentT975(40), 2.0211, 1e-4);  // table values beyond 30
   EXPECT_NEAR(StudentT975(120), 1.9799, 1e-4);
   EXPECT_GT(StudentT975(31), StudentT975(32));
   EXPECT_LT(StudentT975(31), StudentT975(30));

@@ -102,7 +102,8 @@ TEST(PlanTest, IdsRoundTrip) {
   EXPECT_EQ(id.experiment, "ablations");
   EXPECT_EQ(id.variant, "no_border_push");
   EXPECT_EQ(id.seed, 42u);
-  for (const char* bad : {"", "e1", "e1-push", "e1-push-001", "e1-push-s", "-push-s1", "e1-push-sx"}) {
+  for (const char* bad :
+       {"", "e1", "e1-push", "e1-push-001", "e1-push-s", "-push-s1", "e1-push-sx"}) {
     EXPECT_THROW(ParseTrialId(bad), std::invalid_argument) << bad;
   }
 }

@@ -28,7 +28,8 @@ TrialResult Ok(const std::string& id, int stones, int grasps, int pushes) {
 TEST(ReportTest, E1TableBesideThePaper) {
   ReportInput in;
   in.results = {Ok("e1-push-s001", 5, 10, 2), Ok("e1-push-s002", 3, 6, 0),
-                Ok("e1-no_push-s001", 1, 4, 0), FailedResult("e1-no_push-s002", "timeout after 9 s")};
+                Ok("e1-no_push-s001", 1, 4, 0),
+                FailedResult("e1-no_push-s002", "timeout after 9 s")};
   in.machine = "Test CPU";
   in.version = "abc123";
   in.commands = {"pushgrasp eval --experiment e1"};
@@ -36,9 +37,9 @@ TEST(ReportTest, E1TableBesideThePaper) {
   EXPECT_THAT(md, HasSubstr("machine: Test CPU"));
   EXPECT_THAT(md, HasSubstr("abc123"));
   EXPECT_THAT(md, HasSubstr("## E1 collection"));
-  EXPECT_THAT(md, HasSubstr("11 (CV 42 %, 6–18)"));     // the paper's column
+  EXPECT_THAT(md, HasSubstr("11 (CV 42 %, 6–18)"));  // the paper's column
   EXPECT_THAT(md, HasSubstr("| all stones collected | 5/5 (100 %) | 1/2 (50 %) | – | 0/2 (0 %) |"));
-  EXPECT_THAT(md, HasSubstr("8.0 (CV 35 %, 6–10)"));    // grasps 10, 6: sd 2.83
+  EXPECT_THAT(md, HasSubstr("8.0 (CV 35 %, 6–10)"));  // grasps 10, 6: sd 2.83
   EXPECT_THAT(md, HasSubstr("2 (1 failed)"));
   EXPECT_THAT(md, HasSubstr("failed: timeout after 9 s"));
   EXPECT_THAT(md, Not(HasSubstr("## E2")));

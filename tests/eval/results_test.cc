@@ -62,8 +62,9 @@ TEST(ResultsTest, BadSummariesNameTheField) {
 }
 
 TEST(ResultsTest, CsvRoundTripsEveryField) {
-  std::vector<TrialResult> rows = {ResultFromSummary("e1-push-s003", kSummary, "s.json"),
-                                   FailedResult("e2-near-s001", "exit code 1: \"bad\", really\nyes")};
+  std::vector<TrialResult> rows = {
+      ResultFromSummary("e1-push-s003", kSummary, "s.json"),
+      FailedResult("e2-near-s001", "exit code 1: \"bad\", really\nyes")};
   rows[1].scenario = "boulder_near";
   const std::string csv = WriteResultsCsv(rows);
   const std::vector<TrialResult> back = ReadResultsCsv(csv, "r.csv");
@@ -99,10 +100,9 @@ TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
 }
 
 TEST(ResultsTest, SortsInReportOrder) {
-  std::vector<TrialResult> rows = {FailedResult("ablations-no_trim-s001", "x"),
-                                   FailedResult("e1-no_push-s001", "x"),
-                                   FailedResult("e1-push-s010", "x"),
-                                   FailedResult("e1-push-s002", "x")};
+  std::vector<TrialResult> rows = {
+      FailedResult("ablations-no_trim-s001", "x"), FailedResult("e1-no_push-s001", "x"),
+      FailedResult("e1-push-s010", "x"), FailedResult("e1-push-s002", "x")};
   SortResults(&rows);
   EXPECT_EQ(rows[0].id, "e1-push-s002");
   EXPECT_EQ(rows[1].id, "e1-push-s010");

@@ -22,7 +22,7 @@ struct Stat {
   double sd = kNaN;  ///< sample standard deviation (n - 1)
   double min = kNaN;
   double max = kNaN;
-  double ci_low = kNaN;   ///< 95 % confidence interval of the mean: mean -+ t(0.975, n-1) sd/sqrt(n)
+  double ci_low = kNaN;  ///< 95 % confidence interval of the mean: mean -+ t(0.975, n-1) sd/sqrt(n)
   double ci_high = kNaN;
   double cv = kNaN;  ///< coefficient of variation sd / mean (the paper's "coefficient of variance")
 };
@@ -30,7 +30,8 @@ struct Stat {
 Stat Describe(std::span<const double> values);
 
 /// The 0.975 quantile of Student's t distribution with `df` >= 1 degrees of freedom (exact table
-/// to 30, a Cornish-Fisher expansion beyond, error < 1e-4). Throws std::invalid_argument for df < 1.
+/// to 30, a Cornish-Fisher expansion beyond, error < 1e-4). Throws std::invalid_argument for df
+/// < 1.
 double StudentT975(int df);
 
 struct GroupSummary {

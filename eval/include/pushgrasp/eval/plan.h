@@ -21,8 +21,8 @@ struct PlanParams {
   /// Seeds per variant, >= 1. Trial index i of every variant runs seed first_seed + i, so the
   /// variants of an experiment are compared on the same scenes.
   int trials = 5;
-  std::uint64_t first_seed = 1;  ///< seed of trial index 0
-  std::string camera = "S_M";    ///< head camera of every trial: A, S_H, S_M or S_L
+  std::uint64_t first_seed = 1;       ///< seed of trial index 0
+  std::string camera = "S_M";         ///< head camera of every trial: A, S_H, S_M or S_L
   std::string backend = "organized";  ///< S1 backend: organized or pcl
   int max_actions = 0;  ///< action budget passed to every trial; 0 = the run's default
   /// Throws std::invalid_argument naming the field (--experiment, --trials, ...).
@@ -55,8 +55,7 @@ std::vector<std::string> ResolveExperiments(const std::vector<std::string>& name
 Plan MakePlan(const PlanParams& params);
 
 /// The id of a trial: experiment, variant and seed.
-std::string TrialId(const std::string& experiment, const std::string& variant,
-                    std::uint64_t seed);
+std::string TrialId(const std::string& experiment, const std::string& variant, std::uint64_t seed);
 
 struct ParsedTrialId {
   std::string experiment, variant;

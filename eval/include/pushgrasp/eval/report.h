@@ -18,9 +18,9 @@ struct TimingRow {
   std::string camera;
   std::string backend;  ///< organized or pcl
   int width = 0, height = 0, frames = 0;
-  int hypotheses = 0;           ///< grasp hypotheses of a frame (the last one benchmarked)
-  double outlier_ms = 0.0;      ///< per frame, outlier removal
-  double total_ms = 0.0;        ///< per frame, S1 + S2 (thread CPU time)
+  int hypotheses = 0;              ///< grasp hypotheses of a frame (the last one benchmarked)
+  double outlier_ms = 0.0;         ///< per frame, outlier removal
+  double total_ms = 0.0;           ///< per frame, S1 + S2 (thread CPU time)
   double per_hypothesis_ms = 0.0;  ///< median over frames of (S1 + S2) / hypotheses
   double generate_filter_ms() const { return total_ms - outlier_ms; }  ///< per frame
   /// Per hypothesis, split in the proportion of the per-frame stage times.
@@ -37,13 +37,13 @@ struct TimingRow {
 std::vector<TimingRow> TimingRowsFromBench(const nlohmann::json& bench, const std::string& source);
 
 struct ReportInput {
-  std::vector<TrialResult> results;     ///< every trial, in report order
-  std::vector<TimingRow> timing;        ///< E3, empty when not run
-  int bench_frames = 0;                 ///< frames per camera of the bench
-  std::string machine;                  ///< CPU model and cores
-  std::string version;                  ///< the code's version (git commit), or empty
-  std::vector<std::string> commands;    ///< the commands that produced the results
-  std::vector<std::string> plots;       ///< PNG paths relative to the report
+  std::vector<TrialResult> results;   ///< every trial, in report order
+  std::vector<TimingRow> timing;      ///< E3, empty when not run
+  int bench_frames = 0;               ///< frames per camera of the bench
+  std::string machine;                ///< CPU model and cores
+  std::string version;                ///< the code's version (git commit), or empty
+  std::vector<std::string> commands;  ///< the commands that produced the results
+  std::vector<std::string> plots;     ///< PNG paths relative to the report
 };
 
 /// The report's Markdown text. Deterministic in its input.

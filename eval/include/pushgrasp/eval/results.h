@@ -30,8 +30,8 @@ struct TrialResult {
   int frames = 0;
   std::string stop_reason;
   double sim_time_s = 0.0;
-  double wall_time_s = 0.0;              ///< measured: differs between runs
-  double planning_ms_per_action = 0.0;   ///< measured: differs between runs
+  double wall_time_s = 0.0;             ///< measured: differs between runs
+  double planning_ms_per_action = 0.0;  ///< measured: differs between runs
 };
 
 /// A result from a trial's summary.json text: the identity from `id` (ParseTrialId), the counts

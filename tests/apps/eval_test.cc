@@ -1,0 +1,272 @@
+// End-to-end tests of `pushgrasp eval`: trials as processes, resuming, determinism, failed trials,
+// --plan and --collect. Real trials use the fast `single` scenario with one action; the failure
+// cases use a fake trial command (fake_trial.cc).
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pushgrasp/eval/results.h"
+#include "testing/cli.h"
+
+namespace pushgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kCli = PUSHGRASP_CLI;
+const std::string kFake = PUSHGRASP_FAKE_TRIAL;
+// Two seeds of E1 (with and without pushing) on the one-stone scene, one action each.
+const std::string kQuick = " eval --experiment e1 --scenario single --max-actions 1 --trials 2 ";
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path Fresh(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("pushgrasp_eval_test_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+// results.csv without the measured-time columns (wall clock, planning time), which differ
+// between two runs of the same trial; every other column must match.
+std::string Deterministic(const fs::path& csv) {
+  std::vector<eval::TrialResult> rows = eval::ReadResultsCsv(Read(csv), csv.string());
+  for (eval::TrialResult& r : rows) r.wall_time_s = r.planning_ms_per_action = 0.0;
+  return eval::WriteResultsCsv(rows);
+}
+
+// Whether process `pid` still runs (not gone, not a zombie) after up to a second: SIGKILL and the
+// reaping of an orphan take a moment.
+bool AliveAfterASecond(int pid) {
+  for (int i = 0; i < 50; ++i) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string pid_s, comm, state;
+    if (!(stat >> pid_s >> comm >> state) || state == "Z") return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+// With stderr on stdout.
+testing::CliRun RunAll(const std::string& args) {
+  return testing::RunCli("(" + kCli + args + " 2>&1)");
+}
+
+class EvalTest : public ::testing::Test {
+ protected:
+  // One uninterrupted eval of real trials, shared by the tests that compare against it.
+  static void SetUpTestSuite() {
+    reference_ = new fs::path(Fresh("reference"));
+    reference_run_ = new testing::CliRun(
+        testing::RunCli(kCli + kQuick + "--jobs 2 --quiet --out " + reference_->string()));
+  }
+  static void TearDownTestSuite() {
+    delete reference_;
+    delete reference_run_;
+  }
+  static fs::path* reference_;
+  static testing::CliRun* reference_run_;
+};
+fs::path* EvalTest::reference_ = nullptr;
+testing::CliRun* EvalTest::reference_run_ = nullptr;
+
+TEST_F(EvalTest, RunsEveryTrialAsAProcessAndWritesTheResults) {
+  ASSERT_EQ(reference_run_->code, 0) << reference_run_->out;
+  EXPECT_THAT(reference_run_->out, HasSubstr("trials: 4 (0 reused, 4 run, 0 failed)"));
+  const std::vector<eval::TrialResult> rows =
+      eval::ReadResultsCsv(Read(*reference_ / "results.csv"), "results.csv");
+  ASSERT_EQ(rows.size(), 4u);
+  for (const eval::TrialResult& r : rows) {
+    EXPECT_TRUE(r.ok) << r.id << ": " << r.reason;
+    EXPECT_EQ(r.scenario, "single");
+    EXPECT_EQ(r.stones_total, 1);
+    EXPECT_LE(r.actions, 1);
+    EXPECT_TRUE(fs::exists(*reference_ / "trials" / r.id / "log.jsonl")) << r.id;
+  }
+  EXPECT_EQ(rows[0].id, "e1-push-s001");
+  EXPECT_EQ(rows[3].id, "e1-no_push-s002");
+  // The no-push variant ran with pushing off.
+  EXPECT_THAT(Read(*reference_ / "trials/e1-no_push-s001/config.yaml"), HasSubstr("push: false"));
+  const std::string report = Read(*reference_ / "report.md");
+  EXPECT_THAT(report, HasSubstr("## E1 collection"));
+  EXPECT_THAT(report, HasSubstr("e1-no_push-s002"));
+  EXPECT_TRUE(fs::exists(*reference_ / "plots/e1_stones.png"));
+}
+
+TEST_F(EvalTest, TwoEvalsWithTheSameSeedsGiveIdenticalPerTrialResults) {
+  ASSERT_EQ(reference_run_->code, 0) << reference_run_->out;
+  const fs::path again = Fresh("again");
+  ASSERT_EQ(testing::RunCli(kCli + kQuick + "--jobs 1 --quiet --out " + again.string()).code, 0);
+  EXPECT_EQ(Deterministic(again / "results.csv"), Deterministic(*reference_ / "results.csv"));
+}
+
+TEST_F(EvalTest, ResumingAnInterruptedEvalRunsOnlyTheMissingTrials) {
+  ASSERT_EQ(reference_run_->code, 0) << reference_run_->out;
+  const fs::path dir = Fresh("resume");
+  // Interrupt it (SIGINT, as ^C) while trials are running.
+  const testing::CliRun interrupted = testing::RunCli("timeout -s INT 6 " + kCli + kQuick +
+                                                      "--jobs 1 --quiet --out " + dir.string());
+  EXPECT_NE(interrupted.code, 0);
+  EXPECT_FALSE(fs::exists(dir / "results.csv"));
+  // And one trial cut off half way: a folder without a summary.
+  fs::create_directories(dir / "trials/e1-no_push-s002");
+  std::ofstream(dir / "trials/e1-no_push-s002/log.jsonl") << "{\"type\": \"perception\"}\n";
+  std::vector<fs::path> finished;
+  for (const auto& e : fs::directory_iterator(dir / "trials")) {
+    if (fs::exists(e.path() / "summary.json")) finished.push_back(e.path() / "summary.json");
+  }
+  ASSERT_LT(finished.size(), 4u);
+  std::vector<fs::file_time_type> times;
+  for (const fs::path& f : finished) times.push_back(fs::last_write_time(f));
+
+  const testing::CliRun resumed =
+      testing::RunCli(kCli + kQuick + "--jobs 2 --quiet --out " + dir.string());
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  const int n = static_cast<int>(finished.size());
+  EXPECT_THAT(resumed.out, HasSubstr("trials: 4 (" + std::to_string(n) + " reused, " +
+                                     std::to_string(4 - n) + " run, 0 failed)"));
+  for (std::size_t i = 0; i < finished.size(); ++i) {
+    EXPECT_EQ(fs::last_write_time(finished[i]), times[i]) << finished[i] << " was run again";
+  }
+  EXPECT_EQ(Deterministic(dir / "results.csv"), Deterministic(*reference_ / "results.csv"));
+  // Nothing left to do: a third run reuses everything.
+  EXPECT_THAT(testing::RunCli(kCli + kQuick + "--quiet --out " + dir.string()).out,
+              HasSubstr("trials: 4 (4 reused, 0 run, 0 failed)"));
+}
+
+TEST(EvalFailureTest, CrashedHungAndFailingTrialsAreRecordedAndTheEvalGoesOn) {
+  const fs::path dir = Fresh("failures");
+  const testing::CliRun r = testing::RunCli(
+      "PUSHGRASP_FAKE_CRASH_SEED=2 PUSHGRASP_FAKE_HANG_SEED=3 PUSHGRASP_FAKE_FAIL_SEED=4 " + kCli +
+      " eval --experiment e1 --trials 5 --jobs 2 --timeout 2 --quiet --run-command " + kFake +
+      " --out " + dir.string());
+  EXPECT_EQ(r.code, 1) << r.out;  // the eval finished, with failed trials
+  EXPECT_THAT(r.out, HasSubstr("trials: 10 (0 reused, 10 run, 6 failed)"));
+  const std::vector<eval::TrialResult> rows =
+      eval::ReadResultsCsv(Read(dir / "results.csv"), "results.csv");
+  ASSERT_EQ(rows.size(), 10u);
+  for (const eval::TrialResult& row : rows) {
+    SCOPED_TRACE(row.id);
+    switch (row.seed) {
+      case 2:
+        EXPECT_FALSE(row.ok);
+        EXPECT_THAT(row.reason, HasSubstr("killed by signal 6"));
+        break;
+      case 3:
+        EXPECT_FALSE(row.ok);
+        EXPECT_THAT(row.reason, HasSubstr("timeout after 2 s"));
+        break;
+      case 4:
+        EXPECT_FALSE(row.ok);
+        EXPECT_THAT(row.reason, HasSubstr("exit code 1: fake trial: seed 4 fails on purpose"));
+        break;
+      default:
+        EXPECT_TRUE(row.ok) << row.reason;
+        EXPECT_EQ(row.stones_collected, static_cast<int>(row.seed % 6));
+    }
+  }
+  // The hung trial's whole process group was killed, its child too.
+  for (const char* id : {"e1-push-s003", "e1-no_push-s003"}) {
+    std::ifstream pid_file(dir / "trials" / id / "child.pid");
+    int pid = 0;
+    ASSERT_TRUE(pid_file >> pid) << id;
+    EXPECT_FALSE(AliveAfterASecond(pid)) << "child " << pid << " of " << id << " still alive";
+  }
+  EXPECT_THAT(Read(dir / "report.md"), HasSubstr("failed: timeout after 2 s"));
+  EXPECT_THAT(Read(dir / "trials/e1-push-s002/eval_failure.txt"), HasSubstr("signal 6"));
+}
+
+TEST(EvalPlanTest, PlanLinesRunInTheShellAndCollectGivesTheSameResults) {
+  const fs::path direct = Fresh("plan_direct"), planned = Fresh("plan_planned");
+  const std::string args =
+      " eval --experiment e1 --experiment ablations --trials 2 --quiet "
+      "--run-command " +
+      kFake;
+  ASSERT_EQ(testing::RunCli(kCli + args + " --out " + direct.string()).code, 0);
+  const fs::path plan = planned.string() + ".txt";
+  const testing::CliRun p =
+      testing::RunCli(kCli + args + " --plan " + plan.string() + " --out " + planned.string());
+  ASSERT_EQ(p.code, 0);
+  EXPECT_THAT(p.out, HasSubstr("wrote 12 command lines"));
+  const std::string lines = Read(plan);
+  EXPECT_THAT(lines, HasSubstr("no_trim.yaml"));
+  EXPECT_FALSE(fs::exists(planned / "trials/e1-push-s001/summary.json"));  // not run yet
+  // Every line on its own, as GNU parallel or a Slurm array task would.
+  std::istringstream in(lines);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    EXPECT_EQ(testing::RunCli("sh -c " + std::string("'") + line + "'").code, 0) << line;
+    ++n;
+  }
+  EXPECT_EQ(n, 12);
+  const testing::CliRun c = testing::RunCli(kCli + " eval --collect " + planned.string());
+  ASSERT_EQ(c.code, 0) << c.out;
+  EXPECT_EQ(Read(planned / "results.csv"), Read(direct / "results.csv"));
+  EXPECT_THAT(Read(planned / "report.md"), HasSubstr("## Ablations on E1"));
+  // Collecting the trial folders themselves, into another folder, gives the same table.
+  const fs::path again = Fresh("plan_again");
+  ASSERT_EQ(testing::RunCli(kCli + " eval --collect " + (planned / "trials").string() + " --out " +
+                            again.string())
+                .code,
+            0);
+  EXPECT_EQ(Read(again / "results.csv"), Read(direct / "results.csv"));
+}
+
+TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
+  const fs::path dir = Fresh("errors");
+  struct Case {
+    std::string args;
+    int code;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {" eval --experiment e5 --out " + dir.string(), 2, "unknown experiment 'e5'"},
+      {" eval --trials 0 --out " + dir.string(), 2, "--trials must be >= 1"},
+      {" eval --jobs 0 --out " + dir.string(), 2, "--jobs must be >= 1"},
+      {" eval --camera X --out " + dir.string(), 2, "--camera"},
+      {" eval --trials 1", 2, "--out is required"},
+      {" eval --collect " + dir.string() + "/missing", 3, "no such directory"},
+      {" eval --trials 1 --run-command /nonexistent --out " + dir.string(), 3, "/nonexistent"},
+      {" eval --trials abc --out " + dir.string(), 2, "--trials"},
+  };
+  for (const Case& c : cases) {
+    const testing::CliRun r = RunAll(c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.out;
+    EXPECT_THAT(r.out, HasSubstr(c.message)) << c.args;
+  }
+  // A corrupt summary.json in a collected folder names the file and the field.
+  fs::create_directories(dir / "trials/e1-push-s001");
+  std::ofstream(dir / "trials/e1-push-s001/summary.json") << "{\"scenario\": \"pile\"}";
+  testing::CliRun r = RunAll(" eval --collect " + dir.string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("summary.json: missing field 'seed'"));
+  std::ofstream(dir / "trials/e1-push-s001/summary.json") << "{\"scenario\": ";
+  r = RunAll(" eval --collect " + dir.string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("not valid JSON"));
+  // A folder of no trials.
+  const fs::path empty = Fresh("errors_empty");
+  fs::create_directories(empty);
+  r = RunAll(" eval --collect " + empty.string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("no trial folders"));
+  // Help answers.
+  EXPECT_THAT(testing::RunCli(kCli + " eval --help").out, HasSubstr("--collect"));
+}
+
+}  // namespace
+}  // namespace pushgrasp
