@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -245,8 +245,8 @@ int RunTrial(const RunOptions& o) {
   WriteTextFile(dir / "config.yaml",
                 "run:\n  scenario: " + scenario.name +
                     "\n  seed: " + std::to_string(scenario.seed) + "\n  camera: " + o.camera +
-                    "\n  backend: " + o.backend + "\n  push: " + (push ? "true" : "false") + "\n  max_actions: " +
-                    std::to_string(config.pipeline.max_actions) + "\n" +
+                    "\n  backend: " + o.backend + "\n  push: " + (push ? "true" : "false") +
+                    "\n  max_actions: " + std::to_string(config.pipeline.max_actions) + "\n" +
                     ConfigToYaml(config) + "scenario:\n" + Indent(sim::ScenarioToYaml(scenario)));
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);

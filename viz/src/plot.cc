@@ -148,7 +148,8 @@ RgbImage RenderBarChart(const std::vector<std::string>& categories,
     for (std::size_t k = 0; k < series.size(); ++k) {
       const BarSeries& s = series[k];
       const double v = s.values[c];
-      const int x0 = static_cast<int>(gx + k * bar_w), x1 = static_cast<int>(gx + (k + 1) * bar_w) - 2;
+      const int x0 = static_cast<int>(gx + k * bar_w),
+                x1 = static_cast<int>(gx + (k + 1) * bar_w) - 2;
       if (std::isfinite(v)) FillRect(img, x0, static_cast<int>(py(v)), x1, bottom, s.colour);
       if (!s.low.empty() && std::isfinite(s.low[c]) && std::isfinite(s.high[c])) {
         const float xm = 0.5f * (x0 + x1);

@@ -24,15 +24,15 @@ namespace pushgrasp {
 /// from the scenario; the number of views from the scanning strategy). Defaults are
 /// PipelineParams' defaults; see there for units and ranges.
 struct PipelineConfig {
-  int fresh_frames = PipelineParams{}.fresh_frames;      ///< frames a decision waits for, >= 1
-  int max_actions = PipelineParams{}.max_actions;        ///< grasp + push budget, >= 1
-  int target_samples = PipelineParams{}.target_samples;  ///< 0 = until the workspace is empty
-  bool allow_push = PipelineParams{}.allow_push;         ///< false: ablation "no pushing"
-  bool border_push = PipelineParams{}.border_push;       ///< false: ablation "no border push"
-  bool failure_memory = PipelineParams{}.failure_memory; ///< false: ablation "no failure memory"
-  double heavy_match_m = PipelineParams{}.heavy_match_m; ///< too-heavy segment match, metres, > 0
-  SelectionParams selection;                             ///< S3 (eps_discard)
-  PushPlannerParams push;                                ///< S5
+  int fresh_frames = PipelineParams{}.fresh_frames;       ///< frames a decision waits for, >= 1
+  int max_actions = PipelineParams{}.max_actions;         ///< grasp + push budget, >= 1
+  int target_samples = PipelineParams{}.target_samples;   ///< 0 = until the workspace is empty
+  bool allow_push = PipelineParams{}.allow_push;          ///< false: ablation "no pushing"
+  bool border_push = PipelineParams{}.border_push;        ///< false: ablation "no border push"
+  bool failure_memory = PipelineParams{}.failure_memory;  ///< false: ablation "no failure memory"
+  double heavy_match_m = PipelineParams{}.heavy_match_m;  ///< too-heavy segment match, metres, > 0
+  SelectionParams selection;                              ///< S3 (eps_discard)
+  PushPlannerParams push;                                 ///< S5
   /// Throws std::invalid_argument naming the field (as PipelineParams::Validate).
   void Validate() const;
 };
