@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -67,13 +68,15 @@ testing::CliRun RunAll(const std::string& args) {
 
 class EvalTest : public ::testing::Test {
  protected:
-  // One uninterrupted eval of real trials, shared by the tests that compare against it.
+  // One uninterrupted eval of real trials, shared by the tests of this process that compare
+  // against it (CTest runs each test in its own process, maybe at the same time: one folder each).
   static void SetUpTestSuite() {
-    reference_ = new fs::path(Fresh("reference"));
+    reference_ = new fs::path(Fresh("reference_" + std::to_string(getpid())));
     reference_run_ = new testing::CliRun(
         testing::RunCli(kCli + kQuick + "--jobs 2 --quiet --out " + reference_->string()));
   }
   static void TearDownTestSuite() {
+    fs::remove_all(*reference_);
     delete reference_;
     delete reference_run_;
   }

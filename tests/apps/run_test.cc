@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -36,7 +37,8 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   const json summary = json::parse(summary_file);
   for (const char* key :
        {"stones_total", "stones_collected", "grasps", "grasp_failures", "pushes", "push_failures",
-        "actions", "stop_reason", "sim_time_s", "wall_time_s", "planning_ms_per_action"}) {
+        "actions", "stop_reason", "sim_time_s", "wall_time_s", "planning_ms_per_action",
+        "border_pushes", "too_heavy", "border_push", "failure_memory"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["stones_total"], 1);
@@ -59,6 +61,31 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   for (const auto& e : fs::directory_iterator(dir / "steps"))
     pictures += e.path().extension() == ".png";
   EXPECT_EQ(pictures, decisions);
+}
+
+TEST(RunTest, ThePipelineSectionOfTheConfigSetsTheLoop) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_test_pipeline";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "c.yaml") << "pipeline:\n  max_actions: 1\n  border_push: false\n"
+                                   "  allow_push: false\n";
+  ASSERT_EQ(RunTrial("--scenario single --seed 3 --quiet --config " + (dir / "c.yaml").string() +
+                     " --out " + (dir / "run").string()),
+            0);
+  std::ifstream summary_file(dir / "run" / "summary.json");
+  const json summary = json::parse(summary_file);
+  EXPECT_LE(summary["actions"].get<int>(), 1);
+  EXPECT_EQ(summary["push"], false);
+  EXPECT_EQ(summary["border_push"], false);
+  EXPECT_EQ(summary["failure_memory"], true);
+  std::ifstream config(dir / "run" / "config.yaml");
+  const std::string text((std::istreambuf_iterator<char>(config)), {});
+  EXPECT_NE(text.find("max_actions: 1"), std::string::npos) << text;
+  // An out-of-range value in the pipeline section is a usage error naming it.
+  std::ofstream(dir / "bad.yaml") << "pipeline:\n  max_actions: 0\n";
+  EXPECT_EQ(RunTrial("--scenario single --quiet --config " + (dir / "bad.yaml").string() +
+                     " --out " + (dir / "bad").string()),
+            2);
 }
 
 TEST(RunTest, BadOptionsAreUsageErrors) {
