@@ -679,7 +679,7 @@ int WritePlan(const EvalOptions& o) {
 }
 
 void PrintSummary(const std::vector<eval::TrialResult>& results, const RunStats& stats,
-                  const fs::path& out) {
+                  bool collected, const fs::path& out) {
   for (const eval::GroupSummary& g : eval::Aggregate(results)) {
     std::printf("%-28s %2d trials%s: all collected %s, stones %s, grasps %s, pushes %s\n",
                 (g.experiment + "/" + g.variant).c_str(), g.trials,
@@ -688,8 +688,12 @@ void PrintSummary(const std::vector<eval::TrialResult>& results, const RunStats&
                 eval::MeanCi(g.stones_collected, 2).c_str(), eval::Fixed(g.grasps.mean, 1).c_str(),
                 eval::Fixed(g.pushes.mean, 1).c_str());
   }
-  std::printf("trials: %zu (%d reused, %d run, %d failed)\n", results.size(), stats.reused,
-              stats.ran, stats.failed);
+  if (collected) {
+    std::printf("trials: %zu collected (%d failed)\n", results.size(), stats.failed);
+  } else {
+    std::printf("trials: %zu (%d reused, %d run, %d failed)\n", results.size(), stats.reused,
+                stats.ran, stats.failed);
+  }
   std::printf("results: %s\nreport: %s\n", (out / "results.csv").string().c_str(),
               (out / "report.md").string().c_str());
 }
@@ -767,7 +771,7 @@ int RunEval(const EvalOptions& o) {
     RunStats stats;
     stats.reused = static_cast<int>(results.size());
     for (const eval::TrialResult& r : results) stats.failed += !r.ok;
-    PrintSummary(results, stats, out);
+    PrintSummary(results, stats, true, out);
     return stats.failed ? kExitFailure : kExitOk;
   }
   if (!o.plan_file.empty()) return WritePlan(o);
@@ -788,7 +792,7 @@ int RunEval(const EvalOptions& o) {
     timing = ReadBench({out}, &frames);
   }
   WriteOutputs(out, results, timing, frames, {EvalCommandLine(o)}, notes);
-  PrintSummary(results, stats, out);
+  PrintSummary(results, stats, false, out);
   if (stats.failed || !notes.empty()) {
     std::fprintf(stderr, "pushgrasp eval: %d trial(s) failed%s; see %s\n", stats.failed,
                  notes.empty() ? "" : ", the bench failed", (out / "report.md").c_str());
