@@ -80,6 +80,7 @@ const std::vector<Column>& Columns() {
       PUSHGRASP_STRING(reason),
       PUSHGRASP_INT(stones_total),
       PUSHGRASP_INT(stones_collected),
+      PUSHGRASP_INT(stones_sensed),
       PUSHGRASP_INT(grasps),
       PUSHGRASP_INT(grasp_failures),
       PUSHGRASP_INT(pushes),
@@ -218,6 +219,7 @@ TrialResult ResultFromSummary(const std::string& id, const std::string& summary_
   r.ok = true;
   r.stones_total = Get<int>(j, "stones_total", source);
   r.stones_collected = Get<int>(j, "stones_collected", source);
+  r.stones_sensed = Get<int>(j, "stones_collected_sensed", source);
   r.grasps = Get<int>(j, "grasps", source);
   r.grasp_failures = Get<int>(j, "grasp_failures", source);
   r.pushes = Get<int>(j, "pushes", source);

@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
   const int pushes = push ? static_cast<int>(seed % 3) : 0;
   std::ofstream f(out + "/summary.json.tmp");
   f << "{\"scenario\": \"" << scenario << "\", \"seed\": " << seed << ", \"camera\": \"" << camera
-    << "\", \"stones_total\": 5, \"stones_collected\": " << collected << ", \"grasps\": " << grasps
+    << "\", \"stones_total\": 5, \"stones_collected\": " << collected
+    << ", \"stones_collected_sensed\": " << collected << ", \"grasps\": " << grasps
     << ", \"grasp_failures\": " << grasps - collected << ", \"pushes\": " << pushes
     << ", \"push_failures\": 0, \"border_pushes\": " << (pushes > 1) << ", \"too_heavy\": 0"
     << ", \"actions\": " << grasps + pushes << ", \"frames\": " << 10 * seed

@@ -35,6 +35,7 @@ TEST(ResultsTest, ReadsASummary) {
   EXPECT_EQ(r.variant, "push");
   EXPECT_EQ(r.seed, 3u);
   EXPECT_EQ(r.stones_collected, 4);
+  EXPECT_EQ(r.stones_sensed, 4);
   EXPECT_EQ(r.grasp_failures, 3);
   EXPECT_EQ(r.border_pushes, 1);
   EXPECT_EQ(r.too_heavy, 1);
@@ -87,7 +88,7 @@ TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
   std::string short_row = good.substr(0, good.size() - 1);
   short_row = short_row.substr(0, short_row.rfind(',')) + "\n";
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(short_row, "r.csv"); }),
-              AllOf(HasSubstr("r.csv:2"), HasSubstr("21 fields, the header has 22")));
+              AllOf(HasSubstr("r.csv:2"), HasSubstr("22 fields, the header has 23")));
   std::string no_column = good;
   no_column.replace(no_column.find("too_heavy"), 9, "too_light");
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(no_column, "r.csv"); }),

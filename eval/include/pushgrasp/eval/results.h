@@ -20,6 +20,7 @@ struct TrialResult {
   // From summary.json (zero when !ok).
   int stones_total = 0;
   int stones_collected = 0;  ///< stones in the container at the end (simulation truth)
+  int stones_sensed = 0;     ///< grasps the robot judged successful (its own count, by force)
   int grasps = 0;            ///< grasp attempts
   int grasp_failures = 0;
   int pushes = 0;
