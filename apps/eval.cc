@@ -565,7 +565,7 @@ std::vector<std::string> WritePlots(const fs::path& out,
     }
     for (std::string& c : cams) std::replace(c.begin(), c.end(), '_', '-');
     viz::PlotParams p;
-    p.title = "E3: S1 + S2 TIME PER GRASP HYPOTHESIS";
+    p.title = "E3: S1 AND S2 TIME PER GRASP HYPOTHESIS";
     p.y_label = "MS PER HYPOTHESIS";
     write("e3_per_hypothesis.png", viz::RenderBarChart(cams, {org, pcl, paper}, p));
   }
@@ -588,6 +588,13 @@ std::string EvalCommandLine(const EvalOptions& o) {
   return eval::JoinCommand(w);
 }
 
+// The source tree's version when the eval started (read once: the tree may change during a long
+// eval).
+const std::string& StartVersion() {
+  static const std::string version = SourceVersion();
+  return version;
+}
+
 void WriteOutputs(const fs::path& out, std::vector<eval::TrialResult> results,
                   const std::vector<eval::TimingRow>& timing, int bench_frames,
                   const std::vector<std::string>& commands, const std::vector<std::string>& notes) {
@@ -599,7 +606,7 @@ void WriteOutputs(const fs::path& out, std::vector<eval::TrialResult> results,
   in.timing = timing;
   in.bench_frames = bench_frames;
   in.machine = Machine();
-  in.version = SourceVersion();
+  in.version = StartVersion();
   in.commands = commands;
   in.plots = WritePlots(out, results, timing);
   std::string md = eval::RenderReport(in);
@@ -710,6 +717,7 @@ void ValidateOptions(const EvalOptions& o) {
 }
 
 int RunEval(const EvalOptions& o) {
+  StartVersion();
   try {
     ValidateOptions(o);
   } catch (const std::invalid_argument& e) {

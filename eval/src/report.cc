@@ -289,12 +289,14 @@ std::string RenderReport(const ReportInput& in) {
         out << Row({r.id, "failed: " + r.reason, "–", "–", "–", "–", "–", "–", "–", "–", "–"});
         continue;
       }
-      out << Row(
-          {r.id, "ok", std::to_string(r.stones_collected) + "/" + std::to_string(r.stones_total),
-           std::to_string(r.grasps) + " (" + std::to_string(r.grasp_failures) + ")",
-           std::to_string(r.pushes) + " (" + std::to_string(r.too_heavy) + ")",
-           std::to_string(r.border_pushes), std::to_string(r.actions), r.stop_reason,
-           Fixed(r.sim_time_s, 1), Fixed(r.wall_time_s, 1), Fixed(r.planning_ms_per_action, 2)});
+      out << Row({r.id, "ok",
+                  std::to_string(r.stones_collected) + "/" + std::to_string(r.stones_total) + " (" +
+                      std::to_string(r.stones_sensed) + ")",
+                  std::to_string(r.grasps) + " (" + std::to_string(r.grasp_failures) + ")",
+                  std::to_string(r.pushes) + " (" + std::to_string(r.too_heavy) + ")",
+                  std::to_string(r.border_pushes), std::to_string(r.actions), r.stop_reason,
+                  Fixed(r.sim_time_s, 1), Fixed(r.wall_time_s, 1),
+                  Fixed(r.planning_ms_per_action, 2)});
     }
     out << "\n";
   }

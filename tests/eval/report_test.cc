@@ -17,6 +17,7 @@ TrialResult Ok(const std::string& id, int stones, int grasps, int pushes) {
   r.reason.clear();
   r.stones_total = 5;
   r.stones_collected = stones;
+  r.stones_sensed = stones - 1;
   r.grasps = grasps;
   r.pushes = pushes;
   r.actions = grasps + pushes;
@@ -42,6 +43,7 @@ TEST(ReportTest, E1TableBesideThePaper) {
   EXPECT_THAT(md, HasSubstr("8.0 (CV 35 %, 6–10)"));  // grasps 10, 6: sd 2.83
   EXPECT_THAT(md, HasSubstr("2 (1 failed)"));
   EXPECT_THAT(md, HasSubstr("failed: timeout after 9 s"));
+  EXPECT_THAT(md, HasSubstr("| e1-push-s002 | ok | 3/5 (2) |"));  // truth (robot's count)
   EXPECT_THAT(md, Not(HasSubstr("## E2")));
   EXPECT_THAT(md, Not(HasSubstr("## E3")));
   EXPECT_EQ(RenderReport(in), md);  // deterministic
