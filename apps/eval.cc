@@ -730,7 +730,20 @@ int RunEval(const EvalOptions& o) {
     std::vector<fs::path> dirs;
     for (const std::string& d : o.collect) {
       const fs::path dir(d);
-      if (!fs::is_directory(dir)) throw IoError(d + ": no such directory (--collect)");
+      if (fs::is_regular_file(dir) && dir.extension() == ".csv") {  // an eval's results.csv
+        for (eval::TrialResult& r : eval::ReadResultsCsv(ReadFile(dir), dir.string())) {
+          eval::ParseTrialId(r.id);
+          if (const auto [it, fresh] = seen.emplace(r.id, dir); !fresh) {
+            throw std::invalid_argument("trial " + r.id + " is in both " + it->second.string() +
+                                        " and " + dir.string());
+          }
+          results.push_back(std::move(r));
+        }
+        continue;
+      }
+      if (!fs::is_directory(dir)) {
+        throw IoError(d + ": no such directory or results.csv file (--collect)");
+      }
       dirs.push_back(dir);
       std::vector<fs::path> trial_dirs;
       if (fs::exists(dir / "summary.json")) {
@@ -771,6 +784,9 @@ int RunEval(const EvalOptions& o) {
     }
     int frames = 0;
     const std::vector<eval::TimingRow> timing = ReadBench(dirs, &frames);
+    if (o.out.empty() && !fs::is_directory(o.collect.front())) {
+      throw std::invalid_argument("--out is required when the first --collect is a file");
+    }
     const fs::path out = o.out.empty() ? fs::path(o.collect.front()) : fs::path(o.out);
     std::vector<std::string> cmd = {"pushgrasp", "eval", "--collect"};
     cmd.insert(cmd.end(), o.collect.begin(), o.collect.end());
@@ -853,7 +869,8 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--plan", o->plan_file,
                   "write the trials as command lines to FILE (one per line) instead of running");
   cmd->add_option("--collect", o->collect,
-                  "aggregate these folders (eval folders, their trials/, or trial folders)")
+                  "aggregate these folders (eval folders, their trials/, or trial folders) and "
+                  "results.csv files")
       ->expected(1, -1);
   cmd->add_option("--run-command", o->run_command,
                   "executable started for each trial instead of this pushgrasp (for tests)");

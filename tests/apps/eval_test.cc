@@ -227,6 +227,17 @@ TEST(EvalPlanTest, PlanLinesRunInTheShellAndCollectGivesTheSameResults) {
                 .code,
             0);
   EXPECT_EQ(Read(again / "results.csv"), Read(direct / "results.csv"));
+  // So does a results.csv merged with nothing else; and twice is a duplicate.
+  const fs::path merged = Fresh("plan_merged");
+  ASSERT_EQ(testing::RunCli(kCli + " eval --collect " + (direct / "results.csv").string() +
+                            " --out " + merged.string())
+                .code,
+            0);
+  EXPECT_EQ(Read(merged / "results.csv"), Read(direct / "results.csv"));
+  const testing::CliRun twice = RunAll(" eval --collect " + (direct / "results.csv").string() +
+                                       " " + planned.string() + " --out " + merged.string());
+  EXPECT_EQ(twice.code, 3);
+  EXPECT_THAT(twice.out, HasSubstr("is in both"));
 }
 
 TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
@@ -261,6 +272,13 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
   r = RunAll(" eval --collect " + dir.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("not valid JSON"));
+  // A corrupt results.csv names the line and the column.
+  std::ofstream(dir / "bad.csv") << eval::WriteResultsCsv({eval::FailedResult("e1-push-s001", "x")})
+                                 << "e1-push-s002,e1,push,pile,2,S_M,maybe,,0,0,0,0,0,0,0,0,0,0,0,"
+                                    ",0,0,0\n";
+  r = RunAll(" eval --collect " + (dir / "bad.csv").string() + " --out " + dir.string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("bad.csv:3: column 'status': malformed value 'maybe'"));
   // A folder of no trials.
   const fs::path empty = Fresh("errors_empty");
   fs::create_directories(empty);
