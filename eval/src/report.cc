@@ -57,15 +57,28 @@ std::string Completed(const GroupSummary& g) {
          ")";
 }
 
-void E1(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
+// The scenarios the trials of `experiment` ran, comma-separated.
+std::string Scenarios(const std::vector<TrialResult>& results, const std::string& experiment) {
+  std::string out;
+  for (const TrialResult& r : results) {
+    if (r.experiment != experiment || r.scenario.empty()) continue;
+    if (("," + out + ",").find("," + r.scenario + ",") == std::string::npos) {
+      out += (out.empty() ? "" : ",") + r.scenario;
+    }
+  }
+  return out.empty() ? "–" : out;
+}
+
+void E1(const std::vector<GroupSummary>& groups, const std::vector<TrialResult>& results,
+        std::ostringstream& out) {
   const GroupSummary* push = FindGroup(groups, "e1", "push");
   const GroupSummary* no_push = FindGroup(groups, "e1", "no_push");
   if (!push && !no_push) return;
   out << "## E1 collection (paper IV-B, Fig. 5)\n\n"
-      << "Five stones poured into a pile; the robot collects until the workspace is empty, the\n"
-      << "action budget is spent or nothing more can be done. Stones collected: mean [95 % CI, "
-         "Student t] (min–max). Grasps and pushes per trial: mean (coefficient of variation, "
-         "min–max).\n\n";
+      << "Five stones poured into a pile (scenario of these trials: " << Scenarios(results, "e1")
+      << "); the robot collects until the workspace is empty, the action budget is spent or "
+         "nothing more can be done. Stones collected: mean [95 % CI, Student t] (min–max). Grasps "
+         "and pushes per trial: mean (coefficient of variation, min–max).\n\n";
   const auto cell = [](const GroupSummary* g, auto f) { return g ? f(*g) : std::string("–"); };
   out << Header({"metric", "paper, push", "measured, push", "paper, no push", "measured, no push"});
   out << Row({"trials", "5", cell(push, Count), "–", cell(no_push, Count)});
@@ -271,7 +284,7 @@ std::string RenderReport(const ReportInput& in) {
     out << "```\n";
   }
   out << "\n";
-  E1(groups, out);
+  E1(groups, in.results, out);
   E2(groups, out);
   Ablations(groups, out);
   E3(in, groups, out);

@@ -279,6 +279,16 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
   r = RunAll(" eval --collect " + (dir / "bad.csv").string() + " --out " + dir.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("bad.csv:3: column 'status': malformed value 'maybe'"));
+  // Resuming into a folder whose trials ran another camera is an error, not a silent mix.
+  const fs::path mixed = Fresh("errors_mixed");
+  ASSERT_EQ(testing::RunCli(kCli + " eval --trials 1 --quiet --run-command " + kFake + " --out " +
+                            mixed.string())
+                .code,
+            0);
+  r = RunAll(" eval --trials 1 --camera S_L --quiet --run-command " + kFake + " --out " +
+             mixed.string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("with camera 'S_M', this eval asks for 'pile' with 'S_L'"));
   // A folder of no trials.
   const fs::path empty = Fresh("errors_empty");
   fs::create_directories(empty);

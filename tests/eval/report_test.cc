@@ -22,6 +22,7 @@ TrialResult Ok(const std::string& id, int stones, int grasps, int pushes) {
   r.pushes = pushes;
   r.actions = grasps + pushes;
   r.stop_reason = "workspace_empty";
+  r.scenario = "pile";
   r.planning_ms_per_action = 2.5;
   return r;
 }
@@ -38,6 +39,7 @@ TEST(ReportTest, E1TableBesideThePaper) {
   EXPECT_THAT(md, HasSubstr("machine: Test CPU"));
   EXPECT_THAT(md, HasSubstr("abc123"));
   EXPECT_THAT(md, HasSubstr("## E1 collection"));
+  EXPECT_THAT(md, HasSubstr("scenario of these trials: pile"));
   EXPECT_THAT(md, HasSubstr("11 (CV 42 %, 6–18)"));  // the paper's column
   EXPECT_THAT(md, HasSubstr("| all stones collected | 5/5 (100 %) | 1/2 (50 %) | – | 0/2 (0 %) |"));
   EXPECT_THAT(md, HasSubstr("8.0 (CV 35 %, 6–10)"));  // grasps 10, 6: sd 2.83
