@@ -185,6 +185,7 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
 
   std::vector<int> pushable;  // indices into targets, not too heavy
   std::vector<int> too_large;
+  std::vector<int> graspable_sized;
   bool any_segment = false;
   for (std::size_t i = 0; i < state->targets.size(); ++i) {
     if (state->verdicts[i] == BoxVerdict::kTooSmall) continue;
@@ -194,6 +195,8 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     if (state->verdicts[i] == BoxVerdict::kTooWide || state->verdicts[i] == BoxVerdict::kTooTall) {
       too_large.push_back(static_cast<int>(i));
     }
+    if (state->verdicts[i] == BoxVerdict::kGraspable)
+      graspable_sized.push_back(static_cast<int>(i));
   }
 
   if (params.allow_push && !theta_prime.empty()) {
@@ -222,6 +225,17 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], PushKind::kSplit,
                       params.workspace_centre_W, params.push, &state->rng);
     d.reason = "segments too large to grasp: push through a random part of one to split it";
+    return d;
+  }
+  if (params.allow_push && theta_prime.empty() && !graspable_sized.empty()) {
+    // Not in the paper: a graspable-sized segment whose hypotheses the temporal filter never
+    // confirmed (seen in fewer than l_min of the last kappa frames) is pushed through its centre,
+    // which turns it and moves it into a better view, instead of ending the run beside it.
+    const int s = graspable_sized[state->rng.Index(graspable_sized.size())];
+    d.type = ActionType::kPush;
+    d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], PushKind::kMoveObject,
+                      params.workspace_centre_W, params.push, &state->rng);
+    d.reason = "a graspable-sized segment has no hypothesis the filter confirmed: push it";
     return d;
   }
   if (!any_segment) {

@@ -201,6 +201,28 @@ TEST(PipelineTest, StopsAtTheTargetAndAtTheActionBudget) {
   EXPECT_EQ(Decide(q, reach, &t).stop, StopReason::kActionBudget);
 }
 
+TEST(PipelineTest, AStoneTheFilterNeverConfirmedIsPushedNotLeftBehind) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).Times(0);  // theta' is empty: nothing to check
+  // Seen in the newest frame only: fewer than l_min of the last kappa frames hold it.
+  ObserveN(MakeFrame({}), p.fresh_frames - 1, p, &s);
+  Observe(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}).obs(), p, &s);
+  const Decision d = Decide(p, reach, &s);
+  ASSERT_EQ(d.type, ActionType::kPush) << d.reason;
+  EXPECT_EQ(d.push.kind, PushKind::kMoveObject);
+  EXPECT_NEAR(d.push.through_W.x(), 0.2, 1e-3);
+  EXPECT_NEAR(d.push.through_W.y(), 0.1, 1e-3);
+  // Without pushing, the run ends beside it.
+  PipelineParams no_push = p;
+  no_push.allow_push = false;
+  PipelineState s2 = MakePipelineState(no_push);
+  ObserveN(MakeFrame({}), p.fresh_frames - 1, no_push, &s2);
+  Observe(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}).obs(), no_push, &s2);
+  EXPECT_EQ(Decide(no_push, reach, &s2).stop, StopReason::kNothingToDo);
+}
+
 TEST(PipelineTest, NoPushingLeavesAPileAlone) {
   PipelineParams p = Params();
   p.allow_push = false;

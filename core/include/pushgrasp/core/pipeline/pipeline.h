@@ -11,6 +11,8 @@
 //   is how a segment marked too heavy is recognised and avoided later.
 // - "Too large to grasp" (case 2) means a box verdict of too_wide or too_tall; too_small boxes are
 //   noise and count as no segment.
+// - A graspable-sized segment with no hypothesis in theta' (the filter never confirmed it) is
+//   pushed through its centre when neither case applies, rather than ending the run beside it.
 
 #include <optional>
 #include <string>
