@@ -72,7 +72,8 @@ PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d
   } else if (kind == PushKind::kBorder) {
     const double side = rng->Uniform() < 0.5 ? -1.0 : 1.0;
     const double half = Support(r, box_centre, side * n);
-    through = box_centre + side * n * std::max(0.0, half - params.border_depth_m);
+    // Overlap the footprint by border_depth_m, or by half of a half width narrower than that.
+    through = box_centre + side * n * (half - std::min(params.border_depth_m, 0.5 * half));
   }
   const double behind = std::max(0.0, Support(r, through, -d));
   const Eigen::Vector2d start = through - d * (behind + params.approach_m);

@@ -54,11 +54,23 @@ TEST(PlanPushTest, BorderPushOnlyCrossesTheEdgeOfTheFootprint) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
     Rng rng(seed);
     const PushPlan plan = PlanPush(Target(), PushKind::kBorder, kCentre, p, &rng);
-    // The stroke runs along -y at x = 0.5 +- (3 cm half length - 2 cm border depth).
-    EXPECT_NEAR(std::abs(plan.start_W.x() - 0.5), 0.03 - p.border_depth_m, 1e-6);
+    // The stroke runs along -y at x = 0.5 +- (3 cm half length - overlap), the overlap being the
+    // smaller of the border depth and half the half length.
+    EXPECT_NEAR(std::abs(plan.start_W.x() - 0.5), 0.03 - std::min(p.border_depth_m, 0.015), 1e-6);
     EXPECT_NEAR(plan.start_W.x(), plan.end_W.x(), 1e-9);
     EXPECT_GT(plan.start_W.y(), 0.2 + 0.02);
   }
+}
+
+TEST(PlanPushTest, TheBorderPushOfASmallStoneStillMissesItsCentre) {
+  PushTarget t = Target();
+  t.box.footprint.length = 0.03;  // half widths of 1.5 cm, below the 2 cm border depth
+  t.box.footprint.width = 0.03;
+  Rng rng(2);
+  const PushPlan centre = PlanPush(t, PushKind::kMoveObject, kCentre, PushPlannerParams{}, &rng);
+  const PushPlan border = PlanPush(t, PushKind::kBorder, kCentre, PushPlannerParams{}, &rng);
+  // The stroke is parallel to the centre push, offset by half the half width.
+  EXPECT_NEAR(std::abs(border.start_W.x() - centre.start_W.x()), 0.0075, 1e-6);
 }
 
 TEST(PlanPushTest, AtTheCentreTheDirectionIsRandomButDeterministic) {

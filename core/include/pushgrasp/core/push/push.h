@@ -36,7 +36,8 @@ struct PushPlannerParams {
   /// Rod-tip height above the support plane, metres, >= 0: below the 1.2 cm of the smallest
   /// stones' half height, above most pebbles.
   double tip_height_m = 0.01;
-  /// The border push overlaps the footprint by this much, metres, > 0 (a stone's half width).
+  /// The border push overlaps the footprint by this much, metres, > 0 (a stone's half width); a
+  /// footprint whose half width is less than twice this is overlapped by half its half width.
   double border_depth_m = 0.02;
   /// A segment closer than this to the workspace centre is pushed in a random direction, metres.
   double centre_tolerance_m = 0.03;
