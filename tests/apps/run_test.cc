@@ -88,6 +88,46 @@ TEST(RunTest, ThePipelineSectionOfTheConfigSetsTheLoop) {
             2);
 }
 
+json ReadSummary(const fs::path& dir) {
+  std::ifstream f(dir / "summary.json");
+  return json::parse(f);
+}
+
+TEST(RunTest, SingleCollectsItsStoneWithOneGrasp) {
+  for (const char* seed : {"1", "2"}) {
+    const fs::path dir = fs::temp_directory_path() / (std::string("pushgrasp_run_single") + seed);
+    fs::remove_all(dir);
+    ASSERT_EQ(RunTrial(std::string("--scenario single --seed ") + seed + " --quiet --out " +
+                       dir.string()),
+              0);
+    const json summary = ReadSummary(dir);
+    EXPECT_EQ(summary["stones_collected"], 1) << "seed " << seed;
+    EXPECT_EQ(summary["grasps"], 1) << "seed " << seed;
+    EXPECT_EQ(summary["grasp_failures"], 0) << "seed " << seed;
+    EXPECT_EQ(summary["stop_reason"], "workspace_empty") << "seed " << seed;
+  }
+}
+
+TEST(RunTest, AKilledRunLeavesALogWhoseLinesAllParse) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_killed";
+  fs::remove_all(dir);
+  // SIGKILL as soon as the log holds a dozen lines: in the middle of the pile's first frames.
+  const std::string log_path = (dir / "log.jsonl").string();
+  pushgrasp::testing::RunCli(
+      "sh -c '" + std::string(PUSHGRASP_CLI) + " run --scenario pile --seed 1 --quiet --out " +
+      dir.string() + " & p=$!; for i in $(seq 600); do [ -f " + log_path + " ] && [ $(wc -l < " +
+      log_path + ") -ge 12 ] && break; sleep 0.1; done; kill -9 $p; wait $p'");
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  std::ifstream log(dir / "log.jsonl");
+  std::string line;
+  int lines = 0;
+  while (std::getline(log, line)) {
+    ++lines;
+    EXPECT_NO_THROW(json::parse(line)) << "line " << lines << ": " << line;
+  }
+  EXPECT_GE(lines, 10);  // the first decision's frames at least
+}
+
 TEST(RunTest, BadOptionsAreUsageErrors) {
   EXPECT_EQ(RunTrial("--scenario no_such_scenario --quiet --out /tmp/pushgrasp_run_test_bad"), 2);
   EXPECT_EQ(RunTrial("--camera X --quiet"), 2);
