@@ -23,6 +23,8 @@ add_subdirectory(eval)
 if(PUSHGRASP_BUILD_SIM)
   add_subdirectory(sim)
 endif()
+# Fixtures and measuring helpers for the tests, the benchmarks and `pushgrasp bench`.
+add_subdirectory(tests/testing)
 add_subdirectory(apps)
 
 if(PUSHGRASP_BUILD_TESTS)

@@ -12,6 +12,7 @@ if(PUSHGRASP_BUILD_SIM)
   target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_WITH_SIM)
   # bench replaces the global operator new/delete (malloc/free) to count allocations.
   target_sources(pushgrasp PRIVATE bench.cc)
+  target_link_libraries(pushgrasp PRIVATE pushgrasp::testing)
   set_source_files_properties(bench.cc PROPERTIES COMPILE_OPTIONS
     "$<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>")
 endif()

@@ -37,6 +37,7 @@
 #include "pushgrasp/sim/sim_robot.h"
 #include "pushgrasp/sim/simulation.h"
 #include "pushgrasp/viz/plot.h"
+#include "testing/measure.h"
 
 // Every heap allocation of the process is counted (one relaxed atomic increment), so `bench` can
 // report allocations per frame.
@@ -57,6 +58,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::Median;
+using testing::ReadPass;
+using testing::ThreadCpuMs;
 
 struct BenchOptions {
   std::string camera = "S_M";
@@ -75,19 +79,6 @@ struct BenchFrame {
   PointCloud cloud_C;
   std::vector<std::uint16_t> labels;  // sim truth per pixel, empty for files
 };
-
-double ThreadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double PeakRssMb() {
   rusage u{};
@@ -216,19 +207,6 @@ void RunOnce(Segmenter& segmenter, const BenchFrame& frame, const GraspParams& g
   if (!grasps->hypotheses.empty()) {
     run->per_hypothesis_ms.push_back((t2 - t0) / static_cast<double>(grasps->hypotheses.size()));
   }
-}
-
-// One pass reading every coordinate of the cloud: the memory floor of any per-frame stage.
-float ReadPass(const PointCloud& cloud) {
-  const float* p = cloud.points.data()->data();
-  const std::size_t n = 3 * cloud.points.size();
-  float acc[8] = {};
-  for (std::size_t i = 0; i + 8 <= n; i += 8) {
-    for (int k = 0; k < 8; ++k) acc[k] += p[i + static_cast<std::size_t>(k)];
-  }
-  float sum = 0.0f;
-  for (const float a : acc) sum += a;
-  return sum;
 }
 
 // Both backends over the same frames, interleaved frame by frame: PCL once per frame, the

@@ -1,8 +1,4 @@
-# Google Benchmark suites. They use the synthetic scenes of tests/testing, built here when the tests
-# are off.
-if(NOT TARGET pushgrasp_testing)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/testing ${CMAKE_CURRENT_BINARY_DIR}/testing)
-endif()
+# Google Benchmark suites, over the synthetic scenes and measuring helpers of tests/testing.
 
 add_executable(perception_benchmark perception_benchmark.cc)
 target_link_libraries(perception_benchmark PRIVATE pushgrasp::core pushgrasp::reference

@@ -51,6 +51,7 @@
 #include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
+#include "testing/measure.h"
 #include "testing/segmentation_score.h"
 #include "testing/synthetic_scene.h"
 
@@ -58,6 +59,9 @@ namespace pushgrasp {
 namespace {
 
 constexpr int kNumFrames = 10;
+using testing::Median;
+using testing::ReadPass;
+using testing::ThreadCpuMs;
 
 int HeightFor(int width) { return width == 640 ? 480 : width == 320 ? 240 : 160; }
 
@@ -114,32 +118,6 @@ const Frames& FramesFor(int width) {
     }
   }
   return cache.emplace(width, std::move(f)).first->second;
-}
-
-double ThreadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// One pass reading every coordinate of the cloud: the least any per-frame stage must do.
-float ReadPass(const PointCloud& cloud) {
-  const float* p = cloud.points.data()->data();
-  const std::size_t n = 3 * cloud.points.size();
-  float acc[8] = {};
-  for (std::size_t i = 0; i + 8 <= n; i += 8) {
-    for (int k = 0; k < 8; ++k) acc[k] += p[i + static_cast<std::size_t>(k)];
-  }
-  float sum = 0.0f;
-  for (const float a : acc) sum += a;
-  return sum;
 }
 
 void Resolutions(benchmark::internal::Benchmark* b) {

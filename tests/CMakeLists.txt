@@ -1,4 +1,3 @@
-add_subdirectory(testing)
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(reference)

@@ -38,6 +38,30 @@ std::vector<double> Ticks(double lo, double hi) {
   return t;
 }
 
+// The plot area inside the image, pixels.
+struct Area {
+  int left, right, top, bottom;
+};
+Area PlotArea(const PlotParams& params) { return {80, params.width - 20, 56, params.height - 50}; }
+
+const Rgb kGrid{210, 210, 210};
+
+// A horizontal grid line at pixel row y, labelled left of the axis.
+void DrawYTick(RgbImage& img, const Area& a, float y, const std::string& label) {
+  DrawLine(img, a.left, y, a.right, y, kGrid);
+  DrawText(img, a.left - 6 - TextWidth(label, 2), static_cast<int>(y) - 7, label, kBlack, 2);
+}
+
+// The two axes, the title and the axis labels.
+void DrawFrame(RgbImage& img, const Area& a, const PlotParams& params) {
+  DrawLine(img, a.left, a.bottom, a.right, a.bottom, kBlack, 2);
+  DrawLine(img, a.left, a.top, a.left, a.bottom, kBlack, 2);
+  DrawText(img, (params.width - TextWidth(params.title, 2)) / 2, 8, params.title, kBlack, 2);
+  DrawText(img, (a.left + a.right - TextWidth(params.x_label, 2)) / 2, params.height - 22,
+           params.x_label, kBlack, 2);
+  DrawText(img, 8, a.top - 22, params.y_label, kBlack, 2);
+}
+
 }  // namespace
 
 RgbImage RenderLinePlot(const std::vector<PlotSeries>& series, const PlotParams& params) {
@@ -64,10 +88,10 @@ RgbImage RenderLinePlot(const std::vector<PlotSeries>& series, const PlotParams&
     y1 = y1 > y0 ? y1 + 0.05 * (y1 - y0) : y0 + 1;
   }
   RgbImage img = MakeImage(params.width, params.height, kWhite);
-  const int left = 80, right = params.width - 20, top = 56, bottom = params.height - 50;
+  const Area area = PlotArea(params);
+  const int left = area.left, right = area.right, top = area.top, bottom = area.bottom;
   auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (right - left); };
   auto py = [&](double y) { return bottom - (y - y0) / (y1 - y0) * (bottom - top); };
-  const Rgb grey{210, 210, 210};
   std::vector<double> yt;
   if (params.log_y) {
     for (double e = y0; e <= y1; e += 1) yt.push_back(e);
@@ -75,23 +99,15 @@ RgbImage RenderLinePlot(const std::vector<PlotSeries>& series, const PlotParams&
     yt = Ticks(y0, y1);
   }
   for (const double t : yt) {
-    const float y = static_cast<float>(py(t));
-    DrawLine(img, left, y, right, y, grey);
-    const std::string label = Number(params.log_y ? std::pow(10.0, t) : t);
-    DrawText(img, left - 6 - TextWidth(label, 2), static_cast<int>(y) - 7, label, kBlack, 2);
+    DrawYTick(img, area, static_cast<float>(py(t)), Number(params.log_y ? std::pow(10.0, t) : t));
   }
   for (const double t : Ticks(x0, x1)) {
     const float x = static_cast<float>(px(t));
-    DrawLine(img, x, top, x, bottom, grey);
+    DrawLine(img, x, top, x, bottom, kGrid);
     const std::string label = Number(t);
     DrawText(img, static_cast<int>(x) - TextWidth(label, 2) / 2, bottom + 8, label, kBlack, 2);
   }
-  DrawLine(img, left, bottom, right, bottom, kBlack, 2);
-  DrawLine(img, left, top, left, bottom, kBlack, 2);
-  DrawText(img, (params.width - TextWidth(params.title, 2)) / 2, 8, params.title, kBlack, 2);
-  DrawText(img, (left + right - TextWidth(params.x_label, 2)) / 2, params.height - 22,
-           params.x_label, kBlack, 2);
-  DrawText(img, 8, top - 22, params.y_label, kBlack, 2);
+  DrawFrame(img, area, params);
   int legend_y = top + 8;
   for (const PlotSeries& s : series) {
     bool have = false;
@@ -130,15 +146,10 @@ RgbImage RenderBarChart(const std::vector<std::string>& categories,
   }
   y1 = y1 > 0 ? 1.08 * y1 : 1.0;
   RgbImage img = MakeImage(params.width, params.height, kWhite);
-  const int left = 80, right = params.width - 20, top = 56, bottom = params.height - 50;
+  const Area area = PlotArea(params);
+  const int left = area.left, right = area.right, top = area.top, bottom = area.bottom;
   auto py = [&](double y) { return bottom - std::clamp(y / y1, 0.0, 1.0) * (bottom - top); };
-  const Rgb grey{210, 210, 210};
-  for (const double t : Ticks(0.0, y1)) {
-    const float y = static_cast<float>(py(t));
-    DrawLine(img, left, y, right, y, grey);
-    const std::string label = Number(t);
-    DrawText(img, left - 6 - TextWidth(label, 2), static_cast<int>(y) - 7, label, kBlack, 2);
-  }
+  for (const double t : Ticks(0.0, y1)) DrawYTick(img, area, static_cast<float>(py(t)), Number(t));
   const int groups = std::max<int>(1, static_cast<int>(categories.size()));
   const double group_w = static_cast<double>(right - left) / groups;
   const int bars = std::max<int>(1, static_cast<int>(series.size()));
@@ -164,12 +175,7 @@ RgbImage RenderBarChart(const std::vector<std::string>& categories,
     DrawText(img, cx - TextWidth(categories[c], scale) / 2, bottom + 8, categories[c], kBlack,
              scale);
   }
-  DrawLine(img, left, bottom, right, bottom, kBlack, 2);
-  DrawLine(img, left, top, left, bottom, kBlack, 2);
-  DrawText(img, (params.width - TextWidth(params.title, 2)) / 2, 8, params.title, kBlack, 2);
-  DrawText(img, (left + right - TextWidth(params.x_label, 2)) / 2, params.height - 22,
-           params.x_label, kBlack, 2);
-  DrawText(img, 8, top - 22, params.y_label, kBlack, 2);
+  DrawFrame(img, area, params);
   int legend_y = top + 8;
   for (const BarSeries& s : series) {
     FillRect(img, right - 220, legend_y, right - 200, legend_y + 12, s.colour);

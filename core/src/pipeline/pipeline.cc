@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "../check.h"
 
@@ -199,6 +201,15 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
       graspable_sized.push_back(static_cast<int>(i));
   }
 
+  // Pushes a random one of `segments` (indices into targets).
+  auto push_one_of = [&](const std::vector<int>& segments, PushKind kind, std::string reason) {
+    const int s = segments[state->rng.Index(segments.size())];
+    d.type = ActionType::kPush;
+    d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], kind, params.workspace_centre_W,
+                      params.push, &state->rng);
+    d.reason = std::move(reason);
+    return d;
+  };
   if (params.allow_push && !theta_prime.empty()) {
     // Case 1: a random element of theta' whose segment is not too heavy.
     std::vector<int> choices;
@@ -209,34 +220,24 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
       }
     }
     if (!choices.empty()) {
-      const int s = choices[state->rng.Index(choices.size())];
-      d.type = ActionType::kPush;
-      d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], PushKind::kMoveObject,
-                        params.workspace_centre_W, params.push, &state->rng);
-      d.reason = "theta' holds " + std::to_string(theta_prime.size()) +
-                 " hypotheses but none is executable: push one's segment toward the centre";
-      return d;
+      return push_one_of(
+          choices, PushKind::kMoveObject,
+          "theta' holds " + std::to_string(theta_prime.size()) +
+              " hypotheses but none is executable: push one's segment toward the centre");
     }
   }
   if (params.allow_push && !too_large.empty()) {
     // Case 2: a random segment too large to grasp, through a random part of it.
-    const int s = too_large[state->rng.Index(too_large.size())];
-    d.type = ActionType::kPush;
-    d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], PushKind::kSplit,
-                      params.workspace_centre_W, params.push, &state->rng);
-    d.reason = "segments too large to grasp: push through a random part of one to split it";
-    return d;
+    return push_one_of(
+        too_large, PushKind::kSplit,
+        "segments too large to grasp: push through a random part of one to split it");
   }
   if (params.allow_push && theta_prime.empty() && !graspable_sized.empty()) {
     // Not in the paper: a graspable-sized segment whose hypotheses the temporal filter never
     // confirmed (seen in fewer than l_min of the last kappa frames) is pushed through its centre,
     // which turns it and moves it into a better view, instead of ending the run beside it.
-    const int s = graspable_sized[state->rng.Index(graspable_sized.size())];
-    d.type = ActionType::kPush;
-    d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], PushKind::kMoveObject,
-                      params.workspace_centre_W, params.push, &state->rng);
-    d.reason = "a graspable-sized segment has no hypothesis the filter confirmed: push it";
-    return d;
+    return push_one_of(graspable_sized, PushKind::kMoveObject,
+                       "a graspable-sized segment has no hypothesis the filter confirmed: push it");
   }
   if (!any_segment) {
     ++state->views_seen_empty;
