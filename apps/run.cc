@@ -1,6 +1,7 @@
 // pushgrasp run: one simulated stone-collection trial, closed loop (paper Fig. 2), with a run
 // folder: config.yaml, log.jsonl, steps/NNN.png, summary.json.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "commands.h"
 #include "pushgrasp/core/random.h"
 #include "pushgrasp/io/atomic_file.h"
+#include "pushgrasp/io/camera_info.h"
 #include "pushgrasp/io/config.h"
 #include "pushgrasp/io/error.h"
 #include "pushgrasp/io/image.h"
@@ -46,9 +48,10 @@ json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 // Writes the log and the pictures as the loop goes, and the progress line.
 class RunRecorder final : public robot::CollectionObserver {
  public:
-  RunRecorder(const fs::path& dir, sim::Simulation& sim, bool quiet)
+  RunRecorder(const fs::path& dir, sim::Simulation& sim, const sim::SimRobot& robot, bool quiet)
       : dir_(dir),
         sim_(sim),
+        robot_(robot),
         quiet_(quiet),
         log_(dir / "log.jsonl"),
         t0_(std::chrono::steady_clock::now()) {
@@ -86,6 +89,12 @@ class RunRecorder final : public robot::CollectionObserver {
               {"theta_exec", d.selection.num_executable},
               {"planning_ms", planning_ms},
               {"sim_time_s", sim_.time()}};
+    json verdicts = json::object();  // the newest frame's segments by box verdict
+    for (const BoxVerdict v : state.verdicts) {
+      const std::string key(ToString(v));
+      verdicts[key] = verdicts.value(key, 0) + 1;
+    }
+    j["segments"] = verdicts;
     if (d.type == ActionType::kGrasp) {
       j["grasp"] = {{"position", Vec(d.grasp.X_FG.translation().cast<double>())},
                     {"segment", d.grasp.segment_id}};
@@ -107,8 +116,16 @@ class RunRecorder final : public robot::CollectionObserver {
       in.decision = &d;
       in.X_WC = frame_->X_WC;
       char name[32];
-      std::snprintf(name, sizeof name, "%03d.png", index);
-      WritePngRgb(dir_ / "steps" / name, viz::RenderOverview(in));
+      std::snprintf(name, sizeof name, "%03d", index);
+      const fs::path stem = dir_ / "steps" / name;
+      WritePngRgb(stem.string() + ".png", viz::RenderOverview(in));
+      // The frame the decision saw, for `pushgrasp detect NNN.depth.png --intrinsics
+      // NNN.camera.yaml`.
+      WriteDepthPng(stem.string() + ".depth.png", frame_->depth);
+      CameraInfo info;
+      info.intrinsics = frame_->intrinsics;
+      info.X_WC = frame_->X_WC;
+      WriteCameraInfoYaml(stem.string() + ".camera.yaml", info);
     }
     collected_ = state.counts.samples;
     Progress(index);
@@ -123,7 +140,8 @@ class RunRecorder final : public robot::CollectionObserver {
            {"transport", t ? std::string(robot::ToString(t->outcome)) : std::string("none")},
            {"load_N", g.load_N},
            {"collected", report == GraspReport::kCollected},
-           {"sim_time_s", sim_.time()}});
+           {"sim_time_s", sim_.time()},
+           {"truth", Truth()}});
     collected_ += report == GraspReport::kCollected;
     Progress(index + 1);
   }
@@ -136,7 +154,8 @@ class RunRecorder final : public robot::CollectionObserver {
            {"pushed_m", p.pushed_m},
            {"max_force_N", p.max_force_N},
            {"too_heavy", report == PushReport::kTooHeavy},
-           {"sim_time_s", sim_.time()}});
+           {"sim_time_s", sim_.time()},
+           {"truth", Truth()}});
     too_heavy_ += report == PushReport::kTooHeavy;
     Progress(index + 1);
   }
@@ -148,6 +167,16 @@ class RunRecorder final : public robot::CollectionObserver {
   int too_heavy() const { return too_heavy_; }          ///< pushes reported too heavy
 
  private:
+  // Scoring only, never seen by the pipeline: where the stones are after an action.
+  json Truth() const {
+    int on_bed = 0;
+    for (const sim::StoneTruth& s : sim_.Truth().stones) on_bed += s.in_workspace;
+    const int in_container = static_cast<int>(robot_.StonesInContainer().size());
+    const int total = static_cast<int>(sim_.spec().stones.size());
+    return {{"stones_on_bed", on_bed},
+            {"stones_in_container", in_container},
+            {"stones_elsewhere", total - on_bed - in_container}};
+  }
   void Write(const json& j) {
     log_ << j.dump() << "\n";
     log_.flush();
@@ -163,6 +192,7 @@ class RunRecorder final : public robot::CollectionObserver {
 
   fs::path dir_;
   sim::Simulation& sim_;
+  const sim::SimRobot& robot_;
   bool quiet_;
   std::ofstream log_;
   std::chrono::steady_clock::time_point t0_;
@@ -250,13 +280,26 @@ int RunTrial(const RunOptions& o) {
                     ConfigToYaml(config) + "scenario:\n" + Indent(sim::ScenarioToYaml(scenario)));
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
-  RunRecorder recorder(dir, simulation, o.quiet);
+  RunRecorder recorder(dir, simulation, sim_robot, o.quiet);
   const robot::CollectionResult r =
       robot::RunCollection(sim_robot.robot(), *segmenter, p, &recorder);
   recorder.Finish();
   sim_robot.robot().hand->Wait(0.5);  // let the last stone settle in the container
 
-  const int collected = static_cast<int>(sim_robot.StonesInContainer().size());
+  const std::vector<int> in_container = sim_robot.StonesInContainer();
+  const int collected = static_cast<int>(in_container.size());
+  json stones_left = json::array();  // scoring only: where the stones not collected ended up
+  for (const sim::StoneTruth& s : simulation.Truth().stones) {
+    if (std::find(in_container.begin(), in_container.end(), s.index) != in_container.end()) {
+      continue;
+    }
+    const Eigen::Vector3d p_W = s.X_WS.translation();
+    stones_left.push_back({{"index", s.index},
+                           {"size_m", s.size_m},
+                           {"top_above_bed_m", s.top_above_bed_m},
+                           {"position_W", {p_W.x(), p_W.y(), p_W.z()}},
+                           {"in_workspace", s.in_workspace}});
+  }
   double planning = 0.0;
   for (double ms : r.planning_ms) planning += ms;
   const double wall =
@@ -285,7 +328,8 @@ int RunTrial(const RunOptions& o) {
       {"stop_detail", r.stop_detail},
       {"sim_time_s", simulation.time()},
       {"wall_time_s", wall},
-      {"planning_ms_per_action", r.planning_ms.empty() ? 0.0 : planning / r.planning_ms.size()}};
+      {"planning_ms_per_action", r.planning_ms.empty() ? 0.0 : planning / r.planning_ms.size()},
+      {"stones_left", stones_left}};
   WriteTextFile(dir / "summary.json", summary.dump(2) + "\n");
 
   std::printf(

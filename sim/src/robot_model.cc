@@ -183,7 +183,7 @@ RobotMjcf MakeRobotMjcf(const RobotModelParams& p) {
     << "    <default class=\"finger\"><joint damping=\"0.02\" armature=\"0.001\" "
        "stiffness=\"0.1\" limited=\"true\"/>"
     << "<geom condim=\"4\" friction=\"" << F(p.finger_friction)
-    << " 0.01 0.001\" solref=\"-100000 -600\" density=\"1000\" rgba=\"0.8 0.6 0.3 1\"/>"
+    << " 0.01 0.001\" solref=\"0.004 1\" density=\"1000\" rgba=\"0.8 0.6 0.3 1\"/>"
        "</default>\n"
     << "  </default>\n";
   s << "  <tendon>\n    <fixed name=\"grip\">\n";

@@ -132,12 +132,15 @@ GroundTruth Simulation::Truth() const {
     s.speed_mps = Eigen::Vector3d(d->qvel + dof).norm();
     s.angular_speed_rps = Eigen::Vector3d(d->qvel + dof + 3).norm();
     s.size_m = MaxExtent(spec_.stones[i].vertices);
-    double clearance = 1e9;
+    double clearance = 1e9, top = -1e9;
     for (const auto& v : spec_.stones[i].vertices) {
       const Eigen::Vector3d p = s.X_WS * v;
-      clearance = std::min(clearance, p.z() - spec_.bed.HeightAt(bed, p.x(), p.y()));
+      const double above = p.z() - spec_.bed.HeightAt(bed, p.x(), p.y());
+      clearance = std::min(clearance, above);
+      top = std::max(top, above);
     }
     s.clearance_above_bed_m = clearance;
+    s.top_above_bed_m = top;
     const Eigen::Vector3d& t = s.X_WS.translation();
     s.in_container = std::abs(t.x() - c.center_x_m) <= 0.5 * c.inner_x_m &&
                      std::abs(t.y() - c.center_y_m) <= 0.5 * c.inner_y_m && t.z() >= c.floor_z_m &&

@@ -56,11 +56,26 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   }
   EXPECT_GE(perception, 10);  // a decision waits for kappa fresh frames
   EXPECT_GE(decisions, 1);
-  // One picture per decision.
-  int pictures = 0;
-  for (const auto& e : fs::directory_iterator(dir / "steps"))
-    pictures += e.path().extension() == ".png";
+  // Per decision: a picture, the depth frame it saw and that frame's camera file.
+  int pictures = 0, depths = 0, cameras = 0;
+  for (const auto& e : fs::directory_iterator(dir / "steps")) {
+    const std::string name = e.path().filename().string();
+    depths += name.ends_with(".depth.png");
+    cameras += name.ends_with(".camera.yaml");
+    pictures += name.ends_with(".png") && !name.ends_with(".depth.png");
+  }
   EXPECT_EQ(pictures, decisions);
+  EXPECT_EQ(depths, decisions);
+  EXPECT_EQ(cameras, decisions);
+  // The recorded frame reads back as a detect input.
+  const pushgrasp::testing::CliRun detect = pushgrasp::testing::RunCli(
+      std::string(PUSHGRASP_CLI) + " detect " + (dir / "steps" / "000.depth.png").string() +
+      " --intrinsics " + (dir / "steps" / "000.camera.yaml").string());
+  EXPECT_EQ(detect.code, 0) << detect.out;
+  // Every stone not collected is listed with where it ended up (scoring only).
+  ASSERT_TRUE(summary.contains("stones_left"));
+  EXPECT_EQ(summary["stones_left"].size(),
+            summary["stones_total"].get<std::size_t>() - summary["stones_collected"].get<int>());
 }
 
 TEST(RunTest, ThePipelineSectionOfTheConfigSetsTheLoop) {

@@ -79,11 +79,13 @@ bool IsTooHeavy(const PushTarget& t, const PipelineParams& params, const Pipelin
   return false;
 }
 
-// The newest frame's segment a hypothesis (in W) belongs to: the one whose box centre is nearest.
+// The newest frame's segment a hypothesis (in W) belongs to: the one whose box centre is nearest,
+// among those not too small (a too-small fragment beside a stone is noise, not its segment).
 int SegmentOf(const GraspHypothesis& g_W, const PipelineState& state) {
   int best = -1;
   double best_d = 1e30;
   for (std::size_t i = 0; i < state.targets.size(); ++i) {
+    if (state.verdicts[i] == BoxVerdict::kTooSmall) continue;
     const double d = (BoxCentreW(state.targets[i]) - g_W.X_FG.translation().cast<double>()).norm();
     if (d < best_d) best_d = d, best = static_cast<int>(i);
   }
@@ -97,8 +99,7 @@ void AfterAction(PipelineState* state) {
   ++state->counts.actions;
 }
 
-Decision Stop(StopReason reason, std::string why) {
-  Decision d;
+Decision Stop(StopReason reason, std::string why, Decision d = {}) {
   d.type = ActionType::kStop;
   d.stop = reason;
   d.reason = std::move(why);
@@ -232,17 +233,19 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
         too_large, PushKind::kSplit,
         "segments too large to grasp: push through a random part of one to split it");
   }
-  if (params.allow_push && theta_prime.empty() && !graspable_sized.empty()) {
-    // Not in the paper: a graspable-sized segment whose hypotheses the temporal filter never
-    // confirmed (seen in fewer than l_min of the last kappa frames) is pushed through its centre,
-    // which turns it and moves it into a better view, instead of ending the run beside it.
+  if (params.allow_push && !graspable_sized.empty()) {
+    // Not in the paper: a graspable-sized segment none of theta' belongs to (the temporal filter
+    // never confirmed its hypotheses: seen in fewer than l_min of the last kappa frames) is pushed
+    // through its centre, which turns it and moves it into a better view, instead of ending the
+    // run beside it.
     return push_one_of(graspable_sized, PushKind::kMoveObject,
                        "a graspable-sized segment has no hypothesis the filter confirmed: push it");
   }
   if (!any_segment) {
     ++state->views_seen_empty;
     if (state->views_seen_empty >= params.num_views) {
-      return Stop(StopReason::kWorkspaceEmpty, "every view of the workspace is empty");
+      return Stop(StopReason::kWorkspaceEmpty, "every view of the workspace is empty",
+                  std::move(d));
     }
     d.type = ActionType::kScan;
     d.next_view = (state->current_view + 1) % params.num_views;
@@ -251,7 +254,8 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
   }
   return Stop(StopReason::kNothingToDo,
               params.allow_push ? "segments remain but none can be grasped or pushed"
-                                : "segments remain but none can be grasped, and pushing is off");
+                                : "segments remain but none can be grasped, and pushing is off",
+              std::move(d));
 }
 
 void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const PipelineParams&,

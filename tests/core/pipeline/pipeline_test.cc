@@ -223,6 +223,39 @@ TEST(PipelineTest, AStoneTheFilterNeverConfirmedIsPushedNotLeftBehind) {
   EXPECT_EQ(Decide(no_push, reach, &s2).stop, StopReason::kNothingToDo);
 }
 
+TEST(PipelineTest, ATooSmallFragmentDoesNotHideTheStoneTheHypothesesBelongTo) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reachability{}));  // unreachable: case 1
+  ObserveN(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}), p.fresh_frames - 1, p, &s);
+  // The newest frame sees the stone 3 cm on, and a noise fragment where it was.
+  const Frame moved = MakeFrame({{0.23, 0.1, 0.05, 0.04, 0.03}, {0.2, 0.1, 0.01, 0.01, 0.005}});
+  ASSERT_EQ(moved.grasps.boxes.size(), 2u);
+  ASSERT_EQ(moved.grasps.boxes[1].verdict, BoxVerdict::kTooSmall);
+  Observe(moved.obs(), p, &s);
+  const Decision d = Decide(p, reach, &s);
+  ASSERT_EQ(d.type, ActionType::kPush) << d.reason;
+  EXPECT_EQ(d.push.kind, PushKind::kMoveObject);
+  EXPECT_NEAR(d.push.through_W.x(), 0.23, 1e-3);
+  EXPECT_FALSE(d.selection.candidates.empty());
+}
+
+TEST(PipelineTest, AStopKeepsTheSelectionItCameFrom) {
+  PipelineParams p = Params();
+  p.allow_push = false;
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reachability{}));
+  ObserveN(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}), p.fresh_frames, p, &s);
+  const Decision d = Decide(p, reach, &s);
+  ASSERT_EQ(d.stop, StopReason::kNothingToDo) << d.reason;
+  ASSERT_FALSE(d.selection.candidates.empty());  // logged as theta'
+  for (const Candidate& c : d.selection.candidates) {
+    EXPECT_EQ(c.status, CandidateStatus::kUnreachable);
+  }
+}
+
 TEST(PipelineTest, NoPushingLeavesAPileAlone) {
   PipelineParams p = Params();
   p.allow_push = false;

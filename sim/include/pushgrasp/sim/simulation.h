@@ -33,6 +33,8 @@ struct StoneTruth {
   double size_m = 0.0;  ///< longest bounding-box extent of its vertices
   /// Height of the lowest vertex above the gravel directly below it (negative: sunk in).
   double clearance_above_bed_m = 0.0;
+  /// Height of the highest vertex above the gravel directly below it: how far it sticks out.
+  double top_above_bed_m = 0.0;
   /// Centre over the bed's inner area, at most 0.3 m above the gravel, not in the container (a
   /// stone carried by the hand is in neither).
   bool in_workspace = false;

@@ -10,9 +10,10 @@
 // - Segments are matched across frames by their box centres in W (within `heavy_match_m`): that
 //   is how a segment marked too heavy is recognised and avoided later.
 // - "Too large to grasp" (case 2) means a box verdict of too_wide or too_tall; too_small boxes are
-//   noise and count as no segment.
-// - A graspable-sized segment with no hypothesis in theta' (the filter never confirmed it) is
-//   pushed through its centre when neither case applies, rather than ending the run beside it.
+//   noise: they count as no segment, and a hypothesis of theta' belongs to the nearest segment
+//   that is not too small.
+// - A graspable-sized segment none of theta' belongs to (the filter never confirmed it) is pushed
+//   through its centre when neither case applies, rather than ending the run beside it.
 
 #include <optional>
 #include <string>
