@@ -212,6 +212,13 @@ std::string WorldToMjcf(const WorldSpec& spec) {
   // Priority 1: the gravel's contacts take its friction and the stones' contact time constant.
   x << "    <geom name=\"bed\" type=\"hfield\" hfield=\"bed\" priority=\"1\" solref=\""
     << Num(ph.stone_solref_s) << " 1\" pos=\"" << Vec({cx, cy, z0}) << "\"/>\n";
+  // The floor catches stones that leave the bed (dropped on the way to the container, knocked
+  // over a wall): a free-falling stone spins up without bound under the explicit integrator and
+  // makes the physics diverge. Stones only (contype 2), and hidden from the cameras, which see
+  // the bed, not the floor.
+  x << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" contype=\"2\" conaffinity=\"2\" "
+       "group=\""
+    << kHiddenGeomGroup << "\"/>\n";
   x << Box("table", {cx, cy, 0.5 * table_top}, {hl + t + 0.05, hw + t + 0.05, 0.5 * table_top},
            "rgba=\"0.5 0.4 0.3 1\"");
   const double wall_top = bed.surface_z_m + bed.wall_height_m;

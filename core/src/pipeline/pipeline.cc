@@ -92,6 +92,15 @@ int SegmentOf(const GraspHypothesis& g_W, const PipelineState& state) {
   return best;
 }
 
+// Distance in the plane from p to the segment [a, b].
+double DistanceToStroke(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b) {
+  const Eigen::Vector2d ab = (b - a).head<2>(), ap = (p - a).head<2>();
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (ap - t * ab).norm();
+}
+
 void AfterAction(PipelineState* state) {
   ClearFrames(&state->filter);
   state->fresh_frames = 0;
@@ -275,6 +284,11 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
   ++state->counts.pushes;
   if (outcome == PushReport::kDone) {
     state->border_pending.reset();
+    // The stroke moved whatever lay along it: failures recorded there describe a scene that is
+    // gone (a stone pushed toward the centre would otherwise land among the old failures).
+    std::erase_if(state->failed_W, [&](const Eigen::Vector3d& f) {
+      return DistanceToStroke(f, plan.start_W, plan.end_W) < params.selection.eps_discard_m;
+    });
   } else if (plan.kind == PushKind::kBorder && state->border_pending) {
     ++state->counts.push_failures;
     state->too_heavy_W.push_back(BoxCentreW(*state->border_pending));

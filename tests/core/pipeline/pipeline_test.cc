@@ -119,6 +119,31 @@ TEST(PipelineTest, AFailedGraspIsNotRepeatedAndTheStoneIsPushedInstead) {
   EXPECT_EQ(Decide(forgetful, reach, &s2).type, ActionType::kGrasp);
 }
 
+TEST(PipelineTest, ADonePushForgetsTheFailuresAlongItsStrokeOnly) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  const Frame two = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}, {-0.2, -0.1, 0.05, 0.04, 0.03}});
+  for (int k = 0; k < 2; ++k) {  // both grasps fail
+    ObserveN(two, p.fresh_frames, p, &s);
+    const Decision g = Decide(p, reach, &s);
+    ASSERT_EQ(g.type, ActionType::kGrasp) << g.reason;
+    ReportGrasp(g.grasp, GraspReport::kFailed, p, &s);
+  }
+  ASSERT_EQ(s.failed_W.size(), 2u);
+  ObserveN(two, p.fresh_frames, p, &s);
+  const Decision push = Decide(p, reach, &s);
+  ASSERT_EQ(push.type, ActionType::kPush) << push.reason;
+  const bool first = push.push.through_W.x() > 0;
+  ReportPush(push.push, PushReport::kTooHeavy, p, &s);  // a failed push forgets nothing
+  EXPECT_EQ(s.failed_W.size(), 2u);
+  s.border_pending.reset();
+  ReportPush(push.push, PushReport::kDone, p, &s);
+  ASSERT_EQ(s.failed_W.size(), 1u);  // the other stone's failure is kept
+  EXPECT_EQ(s.failed_W[0].x() > 0, !first);
+}
+
 TEST(PipelineTest, TooLargeSegmentsArePushedThenBorderPushedThenAvoided) {
   const PipelineParams p = Params();
   PipelineState s = MakePipelineState(p);

@@ -12,6 +12,8 @@
 // - "Too large to grasp" (case 2) means a box verdict of too_wide or too_tall; too_small boxes are
 //   noise: they count as no segment, and a hypothesis of theta' belongs to the nearest segment
 //   that is not too small.
+// - theta_failed forgets the failures within eps_discard of a push's stroke once the push is done:
+//   the stroke moved what lay there (pushes go toward the centre, where the old failures gather).
 // - A graspable-sized segment none of theta' belongs to (the filter never confirmed it) is pushed
 //   through its centre when neither case applies, rather than ending the run beside it.
 
