@@ -202,6 +202,7 @@ void SweepGraspParams::Validate() const {
   Require(settle_s >= 0, "SweepGraspParams.settle_s", "must be >= 0");
   Require(finger_margin_rad > 0, "SweepGraspParams.finger_margin_rad", "must be > 0");
   Require(min_load_N >= 0, "SweepGraspParams.min_load_N", "must be >= 0");
+  Require(release_s > 0, "SweepGraspParams.release_s", "must be > 0");
   Require(tick_s > 0, "SweepGraspParams.tick_s", "must be > 0");
 }
 
@@ -266,6 +267,9 @@ GraspSkillResult SweepGrasp(const Robot& r, const Eigen::Isometry3d& X_WG,
   res.outcome = HoldsObject(r, tare, p, &res.load_N, &res.finger_angle_sum_rad)
                     ? GraspOutcome::kGrasped
                     : GraspOutcome::kNotLifted;
+  if (res.outcome == GraspOutcome::kNotLifted) {
+    r.hand->FollowClosureTrajectory({0.0, p.release_s}, {1.0, 0.0}, p.tick_s);
+  }
   return res;
 }
 

@@ -61,6 +61,7 @@ TEST(SweepGraspTest, SensorVerdictGraspedWhenFingersBlockedAndLoaded) {
   // The load appears once the hand closes (a stone in it).
   EXPECT_CALL(f.hand, CommandClosure(_)).Times(AnyNumber()).WillRepeatedly([&](double c) {
     if (c >= 1.0) f.world.load_N = 1.0;
+    if (f.world.load_N > 0) EXPECT_GE(c, 1.0) << "opened while holding the stone";
   });
   Eigen::Isometry3d X_WG = RodPose({0.5, 0.0, 0.02}, Eigen::Vector3d::UnitY());
   const GraspSkillResult r = SweepGrasp(f.robot, X_WG);
@@ -74,9 +75,15 @@ TEST(SweepGraspTest, SensorVerdictNotLiftedWhenTheFingersCloseOnNothing) {
   f.world.surface_z_m = 0.0;
   f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.3});
   ON_CALL(f.hand, FingerAngles()).WillByDefault(Return(Fingers(9.6)));
+  // It ends with the hand opened above the spot: nothing held is carried off by the retreat.
+  double last_closure = -1.0;
+  EXPECT_CALL(f.hand, CommandClosure(_)).Times(AnyNumber()).WillRepeatedly([&](double c) {
+    last_closure = c;
+  });
   const GraspSkillResult r =
       SweepGrasp(f.robot, RodPose({0.5, 0.0, 0.02}, Eigen::Vector3d::UnitY()));
   EXPECT_EQ(r.outcome, GraspOutcome::kNotLifted);
+  EXPECT_EQ(last_closure, 0.0);
 }
 
 TEST(SweepGraspTest, UnreachableHypothesisIsAnOutcome) {

@@ -93,6 +93,8 @@ struct SweepGraspParams {
   /// ... and the load (tare minus force along z_W) is at least this, N, >= 0. A 3 cm stone
   /// weighs ~0.35 N.
   double min_load_N = 0.12;
+  /// A grasp judged not lifted opens the hand over this time where it is, s, > 0.
+  double release_s = 0.6;
   double tick_s = 0.01;
   void Validate() const;
 };
@@ -105,7 +107,9 @@ struct GraspSkillResult {
 };
 /// The sweeping grasp of hypothesis X_WG (z approach, x closing, at the box centre): open hand,
 /// pre-grasp above it, guarded move down to contact, teach-in sweep, lift, sensor verdict. If
-/// X_WG is unreachable, the same grasp rotated by pi about z_G is tried.
+/// X_WG is unreachable, the same grasp rotated by pi about z_G is tried. A grasp judged not lifted
+/// opens the hand above the spot it grasped, so that whatever the fingers may still hold falls
+/// back onto the bed instead of being carried off (and flung) by the retreat.
 GraspSkillResult SweepGrasp(const Robot& robot, const Eigen::Isometry3d& X_WG,
                             const SweepGraspParams& params = {});
 
