@@ -22,3 +22,9 @@ set_source_files_properties(src/perception/pixel_outliers.cc src/perception/orga
 set_property(SOURCE src/perception/pixel_outliers.cc src/perception/organized_segmenter.cc
   src/grasp/box_fit.cc APPEND PROPERTY COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")
+# The PCL modules that are loaded on demand (io's PCD module, reference's pipeline) link core into
+# a shared object: position-independent code, optimised as in an executable (none of core's symbols
+# is ever interposed, so calls still inline).
+set_target_properties(pushgrasp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(pushgrasp_core PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)

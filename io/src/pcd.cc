@@ -1,12 +1,9 @@
-#include "pushgrasp/io/pcd.h"
-
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/exceptions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
-#include <cctype>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -14,10 +11,11 @@
 #include <sstream>
 #include <string>
 
+#include "pcd_module.h"
 #include "pushgrasp/io/atomic_file.h"
 #include "pushgrasp/io/error.h"
 
-namespace pushgrasp {
+namespace pushgrasp::pcd_module {
 namespace fs = std::filesystem;
 
 namespace {
@@ -324,14 +322,6 @@ PointCloud ReadPly(const fs::path& path) {
   return FromCloud2(path, cloud);
 }
 
-PointCloud ReadPointCloud(const fs::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".pcd") return ReadPcd(path);
-  if (ext == ".ply") return ReadPly(path);
-  Fail(path, "unknown point cloud type '" + ext + "' (expected .pcd or .ply)");
-}
-
 void WritePcd(const fs::path& path, const PointCloud& cloud) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float));
   if (cloud.width < 0 || cloud.height < 0 ||
@@ -353,4 +343,10 @@ void WritePcd(const fs::path& path, const PointCloud& cloud) {
   });
 }
 
-}  // namespace pushgrasp
+}  // namespace pushgrasp::pcd_module
+
+extern "C" const pushgrasp::pcd_module::Table* pushgrasp_io_pcl_module() {
+  namespace m = pushgrasp::pcd_module;
+  static const m::Table table{m::kAbiVersion, &m::ReadPcd, &m::ReadPly, &m::WritePcd};
+  return &table;
+}

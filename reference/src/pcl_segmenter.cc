@@ -1,5 +1,3 @@
-#include "pushgrasp/reference/pcl_segmenter.h"
-
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/console/print.h>
@@ -18,9 +16,9 @@
 #include <string>
 #include <type_traits>
 
-#include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pcl_segmenter_module.h"
 
-namespace pushgrasp {
+namespace pushgrasp::pcl_module {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -34,33 +32,38 @@ static_assert(std::is_same_v<pcl::index_t, std::int32_t>,
 
 bool IsFinite(const Eigen::Vector3f& p) { return p.allFinite(); }
 
-}  // namespace
+// PclSegmenter's work (pushgrasp/reference/pcl_segmenter.h documents it).
+class PclPipeline final : public Segmenter {
+ public:
+  explicit PclPipeline(const SegmentationParams& params) : params_(params) {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  }
+  std::string_view name() const override { return "pcl"; }
+  void Segment(const PointCloud& cloud_C, const std::optional<Plane>& known_plane_C,
+               SegmentationResult* result) override;
 
-struct PclSegmenter::Impl {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
-  pcl::IndicesPtr valid{new pcl::Indices};
-  pcl::IndicesPtr kept{new pcl::Indices};
-  pcl::IndicesPtr above{new pcl::Indices};
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coefficients;
-  std::vector<pcl::PointIndices> clusters;
-  std::vector<Eigen::Vector3f> inlier_points;
+ private:
+  // Work buffers, reused across frames.
+  struct Buffers {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
+    pcl::IndicesPtr valid{new pcl::Indices};
+    pcl::IndicesPtr kept{new pcl::Indices};
+    pcl::IndicesPtr above{new pcl::Indices};
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coefficients;
+    std::vector<pcl::PointIndices> clusters;
+    std::vector<Eigen::Vector3f> inlier_points;
+  };
+  SegmentationParams params_;
+  Buffers buffers_;
 };
 
-PclSegmenter::PclSegmenter(const SegmentationParams& params)
-    : params_(params), impl_(std::make_unique<Impl>()) {
-  params_.Validate();
-  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
-}
-
-PclSegmenter::~PclSegmenter() = default;
-
-void PclSegmenter::Segment(const PointCloud& cloud_C, const std::optional<Plane>& known_plane_C,
-                           SegmentationResult* result) {
+void PclPipeline::Segment(const PointCloud& cloud_C, const std::optional<Plane>& known_plane_C,
+                          SegmentationResult* result) {
   cloud_C.Validate();
   const Clock::time_point start = Clock::now();
   result->Clear();
-  Impl& m = *impl_;
+  Buffers& m = buffers_;
 
   // Organized clouds keep their pixel layout, so PCL's indices are pixel indices throughout.
   pcl::PointCloud<pcl::PointXYZ>& cloud = *m.cloud;
@@ -181,16 +184,16 @@ void PclSegmenter::Segment(const PointCloud& cloud_C, const std::optional<Plane>
   result->timing.total_ms = MsSince(start);
 }
 
-std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend,
-                                         const SegmentationParams& params) {
-  if (backend == "organized") return std::make_unique<OrganizedSegmenter>(params);
-  if (backend == "pcl") return std::make_unique<PclSegmenter>(params);
-  throw std::invalid_argument("unknown segmentation backend '" + std::string(backend) +
-                              "' (expected 'organized' or 'pcl')");
+}  // namespace
+
+std::unique_ptr<Segmenter> MakePclPipeline(const SegmentationParams& params) {
+  return std::make_unique<PclPipeline>(params);
 }
 
-std::string_view ChooseBackend(std::string_view requested, const PointCloud& cloud) {
-  return cloud.organized() ? requested : std::string_view("pcl");
-}
+}  // namespace pushgrasp::pcl_module
 
-}  // namespace pushgrasp
+extern "C" const pushgrasp::pcl_module::Table* pushgrasp_reference_pcl_module() {
+  namespace m = pushgrasp::pcl_module;
+  static const m::Table table{m::kAbiVersion, &m::MakePclPipeline};
+  return &table;
+}

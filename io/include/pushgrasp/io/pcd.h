@@ -2,6 +2,10 @@
 // Point clouds through PCL, PCD and PLY. PCD: organized and unorganized, NaN holes, ascii / binary /
 // binary_compressed, old headers (VERSION .7, integer rgb, no VIEWPOINT). Only x y z are read;
 // the VIEWPOINT is not applied (points stay in the frame they were stored in).
+//
+// PCL is not linked into the programs: the first call of any function here loads the shared module
+// pushgrasp_io_pcl (built beside this library) with dlopen, so programs that never touch a point
+// cloud file do not map PCL and VTK. A missing module is a std::runtime_error naming it.
 
 #include <filesystem>
 

@@ -16,6 +16,10 @@
 // Constructing one silences PCL's console output for the whole process. Clouds with no more than
 // outlier.mean_k valid points skip the outlier test (PCL's filter reads past its neighbour arrays
 // on them).
+//
+// PCL is not linked into the programs: the first PclSegmenter loads the shared module
+// pushgrasp_reference_pcl (built beside this library) with dlopen, so programs that only use the
+// organized backend do not map PCL and VTK. A missing module is a std::runtime_error naming it.
 
 #include <memory>
 #include <string_view>
@@ -26,6 +30,8 @@ namespace pushgrasp {
 
 class PclSegmenter final : public Segmenter {
  public:
+  /// Validates params (throws std::invalid_argument naming the field), then loads the PCL module
+  /// if it is not loaded yet.
   explicit PclSegmenter(const SegmentationParams& params = {});
   ~PclSegmenter() override;
   std::string_view name() const override { return "pcl"; }
@@ -33,9 +39,7 @@ class PclSegmenter final : public Segmenter {
                SegmentationResult* result) override;
 
  private:
-  struct Impl;
-  SegmentationParams params_;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Segmenter> impl_;  // the pipeline, made by the module
 };
 
 /// "organized" (default) or "pcl". Throws std::invalid_argument naming an unknown backend.

@@ -1,0 +1,67 @@
+// PclSegmenter: the PCL work is done by the shared module pushgrasp_reference_pcl
+// (pcl_segmenter.cc), loaded when the first one is made; see pcl_segmenter_module.h.
+
+#include <dlfcn.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "pcl_segmenter_module.h"
+#include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pushgrasp/reference/pcl_segmenter.h"
+
+namespace pushgrasp {
+namespace {
+
+// Loaded once per process (by its path in the build tree) and never unloaded.
+const pcl_module::Table& Module() {
+  static const pcl_module::Table& table = []() -> const pcl_module::Table& {
+    void* lib = dlopen(PUSHGRASP_REFERENCE_PCL_MODULE, RTLD_NOW | RTLD_LOCAL);
+    if (!lib) {
+      const char* e = dlerror();
+      throw std::runtime_error(
+          std::string("cannot load the PCL module " PUSHGRASP_REFERENCE_PCL_MODULE ": ") +
+          (e ? e : "unknown error"));
+    }
+    const auto entry = reinterpret_cast<decltype(&pushgrasp_reference_pcl_module)>(
+        dlsym(lib, "pushgrasp_reference_pcl_module"));
+    const pcl_module::Table* t = entry ? entry() : nullptr;
+    if (!t || t->abi_version != pcl_module::kAbiVersion) {
+      throw std::runtime_error("the PCL module " PUSHGRASP_REFERENCE_PCL_MODULE
+                               " is not this build's (rebuild it)");
+    }
+    return *t;
+  }();
+  return table;
+}
+
+SegmentationParams Validated(const SegmentationParams& params) {
+  params.Validate();
+  return params;
+}
+
+}  // namespace
+
+PclSegmenter::PclSegmenter(const SegmentationParams& params)
+    : impl_(Module().make_pipeline(Validated(params))) {}
+
+PclSegmenter::~PclSegmenter() = default;
+
+void PclSegmenter::Segment(const PointCloud& cloud_C, const std::optional<Plane>& known_plane_C,
+                           SegmentationResult* result) {
+  impl_->Segment(cloud_C, known_plane_C, result);
+}
+
+std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend,
+                                         const SegmentationParams& params) {
+  if (backend == "organized") return std::make_unique<OrganizedSegmenter>(params);
+  if (backend == "pcl") return std::make_unique<PclSegmenter>(params);
+  throw std::invalid_argument("unknown segmentation backend '" + std::string(backend) +
+                              "' (expected 'organized' or 'pcl')");
+}
+
+std::string_view ChooseBackend(std::string_view requested, const PointCloud& cloud) {
+  return cloud.organized() ? requested : std::string_view("pcl");
+}
+
+}  // namespace pushgrasp

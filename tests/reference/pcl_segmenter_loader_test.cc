@@ -1,0 +1,64 @@
+// The PCL pipeline (the pushgrasp_reference_pcl module) is loaded when the first PclSegmenter is
+// made, not at start. Each test runs in its own process (gtest_discover_tests).
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "pushgrasp/reference/pcl_segmenter.h"
+#include "testing/synthetic_scene.h"
+
+namespace pushgrasp {
+namespace {
+
+// Whether a shared object whose path contains `name` is mapped into this process.
+bool Mapped(const std::string& name) {
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  while (std::getline(maps, line)) {
+    if (line.find(name) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(PclSegmenterLoaderTest, PclIsMappedOnlyWhenAPclSegmenterIsMade) {
+  EXPECT_FALSE(Mapped("libpcl_")) << "the program itself must not link PCL";
+  testing::SyntheticSceneParams p;
+  p.width = 160;
+  p.height = 120;
+  p.num_objects = 3;
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(p);
+  SegmentationResult organized, pcl;
+  MakeSegmenter("organized", {})->Segment(scene.cloud_C, std::nullopt, &organized);
+  EXPECT_FALSE(Mapped("libpushgrasp_reference_pcl"));
+  EXPECT_FALSE(Mapped("libpcl_"));
+
+  const auto segmenter = MakeSegmenter("pcl", {});
+  EXPECT_EQ(segmenter->name(), "pcl");
+  EXPECT_TRUE(Mapped("libpushgrasp_reference_pcl"));
+  EXPECT_TRUE(Mapped("libpcl_segmentation"));
+  segmenter->Segment(scene.cloud_C, std::nullopt, &pcl);
+  EXPECT_EQ(pcl.status, SegmentationStatus::kOk);
+  EXPECT_EQ(pcl.segments.size(), organized.segments.size());
+}
+
+TEST(PclSegmenterLoaderTest, BadParamsThrowBeforeTheModuleIsLoaded) {
+  SegmentationParams params;
+  params.cluster.min_points = 0;
+  EXPECT_THROW(PclSegmenter{params}, std::invalid_argument);
+  EXPECT_FALSE(Mapped("libpushgrasp_reference_pcl"));
+}
+
+TEST(PclSegmenterLoaderTest, ErrorsInsideTheModuleReachTheCaller) {
+  PclSegmenter segmenter;
+  PointCloud bad;
+  bad.width = 3;
+  bad.height = 2;  // but no points
+  SegmentationResult result;
+  EXPECT_THROW(segmenter.Segment(bad, std::nullopt, &result), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pushgrasp
