@@ -35,15 +35,15 @@ const pcl_module::Table& Module() {
   return table;
 }
 
-SegmentationParams Validated(const SegmentationParams& params) {
+// Bad parameters throw before the module is loaded.
+std::unique_ptr<Segmenter> MakePipeline(const SegmentationParams& params) {
   params.Validate();
-  return params;
+  return Module().make_pipeline(params);
 }
 
 }  // namespace
 
-PclSegmenter::PclSegmenter(const SegmentationParams& params)
-    : impl_(Module().make_pipeline(Validated(params))) {}
+PclSegmenter::PclSegmenter(const SegmentationParams& params) : impl_(MakePipeline(params)) {}
 
 PclSegmenter::~PclSegmenter() = default;
 
