@@ -35,6 +35,8 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(segmentation.outlier.stddev_mul),
     PUSHGRASP_FIELD(segmentation.outlier.pixel_neighbours_k),
     PUSHGRASP_FIELD(segmentation.outlier.depth_normalized),
+    PUSHGRASP_FIELD(segmentation.outlier.wide_window_below_pixels),
+    PUSHGRASP_FIELD(segmentation.outlier.wide_window_k),
     PUSHGRASP_FIELD(segmentation.plane.distance_threshold_m),
     PUSHGRASP_FIELD(segmentation.plane.max_iterations),
     PUSHGRASP_FIELD(segmentation.plane.subsample_stride),

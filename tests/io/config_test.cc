@@ -21,52 +21,55 @@ using ::testing::HasSubstr;
 
 // Every configurable field with a value different from its default, listed independently of the
 // io implementation: X(member path, value).
-#define PUSHGRASP_NON_DEFAULT_FIELDS(X)             \
-  X(segmentation.outlier.enabled, false)            \
-  X(segmentation.outlier.mean_k, 8)                 \
-  X(segmentation.outlier.stddev_mul, 2.5)           \
-  X(segmentation.outlier.pixel_neighbours_k, 6)     \
-  X(segmentation.outlier.depth_normalized, false)   \
-  X(segmentation.plane.distance_threshold_m, 0.004) \
-  X(segmentation.plane.max_iterations, 250)         \
-  X(segmentation.plane.subsample_stride, 2)         \
-  X(segmentation.plane.ground_margin_m, 0.0125)     \
-  X(segmentation.plane.seed, 18446744073709551615u) \
-  X(segmentation.cluster.tolerance_m, 0.0075)       \
-  X(segmentation.cluster.min_points, 30)            \
-  X(segmentation.cluster.max_points, 50000)         \
-  X(segmentation.cluster.neighbour_radius_px, 2)    \
-  X(grasp.trim_fraction, 0.1)                       \
-  X(grasp.min_points, 12)                           \
-  X(grasp.both_orientations, false)                 \
-  X(grasp.canonical_yaw_when_free, false)           \
-  X(grasp.hand.max_opening_m, 0.09)                 \
-  X(grasp.hand.min_width_m, 0.02)                   \
-  X(grasp.hand.min_height_m, 0.01)                  \
-  X(grasp.hand.max_height_m, 0.1)                   \
-  X(grasp.hand.max_length_m, 0.15)                  \
-  X(filter.kappa, 7)                                \
-  X(filter.eps_T_m, 0.03)                           \
-  X(filter.eps_A_rad, 0.2)                          \
-  X(filter.l_min, 3)                                \
-  X(filter.half_turn_symmetric, false)              \
-  X(pipeline.fresh_frames, 4)                       \
-  X(pipeline.max_actions, 12)                       \
-  X(pipeline.target_samples, 3)                     \
-  X(pipeline.allow_push, false)                     \
-  X(pipeline.border_push, false)                    \
-  X(pipeline.failure_memory, false)                 \
-  X(pipeline.heavy_match_m, 0.06)                   \
-  X(pipeline.selection.eps_discard_m, 0.07)         \
-  X(pipeline.push.push_length_m, 0.12)              \
-  X(pipeline.push.approach_m, 0.05)                 \
-  X(pipeline.push.tip_height_m, 0.015)              \
-  X(pipeline.push.border_depth_m, 0.025)            \
+#define PUSHGRASP_NON_DEFAULT_FIELDS(X)               \
+  X(segmentation.outlier.enabled, false)              \
+  X(segmentation.outlier.mean_k, 8)                   \
+  X(segmentation.outlier.stddev_mul, 2.5)             \
+  X(segmentation.outlier.pixel_neighbours_k, 6)       \
+  X(segmentation.outlier.depth_normalized, false)     \
+  X(segmentation.outlier.wide_window_below_pixels, 0) \
+  X(segmentation.outlier.wide_window_k, 12)           \
+  X(segmentation.plane.distance_threshold_m, 0.004)   \
+  X(segmentation.plane.max_iterations, 250)           \
+  X(segmentation.plane.subsample_stride, 2)           \
+  X(segmentation.plane.ground_margin_m, 0.0125)       \
+  X(segmentation.plane.seed, 18446744073709551615u)   \
+  X(segmentation.cluster.tolerance_m, 0.0075)         \
+  X(segmentation.cluster.min_points, 30)              \
+  X(segmentation.cluster.max_points, 50000)           \
+  X(segmentation.cluster.neighbour_radius_px, 2)      \
+  X(grasp.trim_fraction, 0.1)                         \
+  X(grasp.min_points, 12)                             \
+  X(grasp.both_orientations, false)                   \
+  X(grasp.canonical_yaw_when_free, false)             \
+  X(grasp.hand.max_opening_m, 0.09)                   \
+  X(grasp.hand.min_width_m, 0.02)                     \
+  X(grasp.hand.min_height_m, 0.01)                    \
+  X(grasp.hand.max_height_m, 0.1)                     \
+  X(grasp.hand.max_length_m, 0.15)                    \
+  X(filter.kappa, 7)                                  \
+  X(filter.eps_T_m, 0.03)                             \
+  X(filter.eps_A_rad, 0.2)                            \
+  X(filter.l_min, 3)                                  \
+  X(filter.half_turn_symmetric, false)                \
+  X(pipeline.fresh_frames, 4)                         \
+  X(pipeline.max_actions, 12)                         \
+  X(pipeline.target_samples, 3)                       \
+  X(pipeline.allow_push, false)                       \
+  X(pipeline.border_push, false)                      \
+  X(pipeline.failure_memory, false)                   \
+  X(pipeline.heavy_match_m, 0.06)                     \
+  X(pipeline.selection.eps_discard_m, 0.07)           \
+  X(pipeline.push.push_length_m, 0.12)                \
+  X(pipeline.push.approach_m, 0.05)                   \
+  X(pipeline.push.tip_height_m, 0.015)                \
+  X(pipeline.push.border_depth_m, 0.025)              \
   X(pipeline.push.centre_tolerance_m, 0.035)
 
 constexpr const char* kFullYaml = R"(# every key, none at its default
 segmentation:
-  outlier: {enabled: false, mean_k: 8, stddev_mul: 2.5, pixel_neighbours_k: 6, depth_normalized: false}
+  outlier: {enabled: false, mean_k: 8, stddev_mul: 2.5, pixel_neighbours_k: 6, depth_normalized: false,
+            wide_window_below_pixels: 0, wide_window_k: 12}
   plane:
     distance_threshold_m: 0.004
     max_iterations: 250
@@ -199,7 +202,7 @@ TEST(ConfigTest, ToYamlEmitsEveryMemberOfEveryParamsStruct) {
   EXPECT_EQ(root["pipeline"].size(), Arity<PipelineConfig>());
   EXPECT_EQ(root["pipeline"]["selection"].size(), Arity<SelectionParams>());
   EXPECT_EQ(root["pipeline"]["push"].size(), Arity<PushPlannerParams>());
-  EXPECT_EQ(Arity<OutlierParams>(), 5u);  // the counter itself works
+  EXPECT_EQ(Arity<OutlierParams>(), 7u);  // the counter itself works
 }
 
 TEST(ConfigTest, UnknownKeysAreErrorsWithSuggestions) {

@@ -28,16 +28,16 @@ struct Run {
 
 struct OrganizedSegmenter::Workspace {
   detail::PixelOutlierWorkspace outliers;
-  std::vector<float> sx, sy, sz;        // RANSAC subsample, SoA
+  std::vector<float> sx, sy, sz;         // RANSAC subsample, SoA
   std::vector<Eigen::Vector3f> inliers;  // of the best RANSAC plane, for the refit
-  std::vector<std::uint8_t> object;     // one row: kept and above the ground margin
-  std::vector<Run> runs;                // all rows, in raster order
-  std::vector<std::int32_t> row_runs;   // row v's runs are [row_runs[v], row_runs[v + 1])
-  std::vector<std::int32_t> parent;     // union-find over runs
-  std::vector<std::int32_t> count;      // pixels per root run
-  std::vector<std::int32_t> cluster;    // cluster index per root run, -1 = dropped
-  std::vector<std::int32_t> offset;     // counting-sort offsets per cluster
-  std::vector<std::int32_t> grouped;    // pixel indices grouped by cluster
+  std::vector<std::uint8_t> object;      // one row: kept and above the ground margin
+  std::vector<Run> runs;                 // all rows, in raster order
+  std::vector<std::int32_t> row_runs;    // row v's runs are [row_runs[v], row_runs[v + 1])
+  std::vector<std::int32_t> parent;      // union-find over runs
+  std::vector<std::int32_t> count;       // pixels per root run
+  std::vector<std::int32_t> cluster;     // cluster index per root run, -1 = dropped
+  std::vector<std::int32_t> offset;      // counting-sort offsets per cluster
+  std::vector<std::int32_t> grouped;     // pixel indices grouped by cluster
   std::mt19937_64 rng;
 };
 
@@ -111,8 +111,8 @@ std::optional<Plane> RansacPlane(const std::vector<float>& sx, const std::vector
     const Eigen::Vector3f& nv = plane->normal;
     int count = 0;
     for (int lo = 0; lo < n && count + (n - lo) > best_count; lo += kBlock) {
-      count += CountWithin(x, y, z, lo, std::min(n, lo + kBlock), nv.x(), nv.y(), nv.z(),
-                           plane->d, threshold);
+      count += CountWithin(x, y, z, lo, std::min(n, lo + kBlock), nv.x(), nv.y(), nv.z(), plane->d,
+                           threshold);
     }
     if (count > best_count) {
       best_count = count;
@@ -225,9 +225,13 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
   float threshold = 0.0f;
   int valid = 0;
   if (params_.outlier.enabled) {
-    const detail::OutlierStatistics stats = detail::ComputePixelOutlierMeans(
-        cloud_C, params_.outlier.pixel_neighbours_k, params_.outlier.stddev_mul,
-        params_.outlier.depth_normalized, nullptr, &ws.outliers);
+    const OutlierParams& o = params_.outlier;
+    const detail::OutlierStatistics stats =
+        n < static_cast<std::size_t>(o.wide_window_below_pixels)
+            ? detail::ComputeWidePixelOutlierMeans(cloud_C, o.wide_window_k, o.stddev_mul, nullptr,
+                                                   &ws.outliers)
+            : detail::ComputePixelOutlierMeans(cloud_C, o.pixel_neighbours_k, o.stddev_mul,
+                                               o.depth_normalized, nullptr, &ws.outliers);
     valid = stats.num_valid;
     threshold = stats.threshold;
   } else {

@@ -1,10 +1,10 @@
 #include "pixel_outliers.h"
 
-#include "simd.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "simd.h"
 
 namespace pushgrasp::detail {
 namespace {
@@ -147,7 +147,7 @@ void RowMeansScalar(const DirectionRows& c, const DirectionRows& p, const float*
                     bool normalized, float* out) {
   for (int u = 0; u < w; ++u) {
     const int i = u + 1;
-    float d[8] = {c.right[i],      c.right[i - 1],     c.down[i],      p.down[i],
+    float d[8] = {c.right[i],      c.right[i - 1],      c.down[i],      p.down[i],
                   c.down_right[i], p.down_right[i - 1], c.down_left[i], p.down_left[i + 1]};
     Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
     Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
@@ -185,6 +185,78 @@ void RowStatistics(const float* m, int w, double* sum, double* sq_sum, int* n) {
     *sum += s[j];
     *sq_sum += q[j];
     *n += c[j];
+  }
+}
+
+inline V8 Sqrt(V8 x) {
+  V8 r;
+  for (int j = 0; j < kLanes; ++j) r[j] = std::sqrt(x[j]);
+  return r;
+}
+
+// The 24 squared distances of 8 pixels (padded index i of row `c`; x[0..4] are rows v-2..v+2,
+// each padded by 2 far pixels on both sides) to their 5x5 window.
+inline void WindowDistances(const float* const (&x)[5], const float* const (&y)[5],
+                            const float* const (&z)[5], int i, V8 d[24]) {
+  const V8 px = Load(x[2] + i), py = Load(y[2] + i), pz = Load(z[2] + i);
+  int j = 0;
+  for (int dv = 0; dv < 5; ++dv) {
+    for (int du = -2; du <= 2; ++du) {
+      if (dv == 2 && du == 0) continue;
+      const V8 dx = Load(x[dv] + i + du) - px;
+      const V8 dy = Load(y[dv] + i + du) - py;
+      const V8 dz = Load(z[dv] + i + du) - pz;
+      d[j++] = dx * dx + dy * dy + dz * dz;
+    }
+  }
+}
+
+// Sorts 8 lanes-wise (the optimal 19-comparator network).
+inline void Sort8(V8* d) {
+  Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
+  Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
+  Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
+  Sort2(d[2], d[4]), Sort2(d[3], d[5]);
+  Sort2(d[1], d[4]), Sort2(d[3], d[6]);
+  Sort2(d[1], d[2]), Sort2(d[3], d[4]), Sort2(d[5], d[6]);
+}
+
+// a (sorted) <- the 8 smallest of sorted a and sorted b, sorted: their bitonic merge.
+inline void Merge8(V8* a, const V8* b) {
+  for (int j = 0; j < 8; ++j) a[j] = b[7 - j] < a[j] ? b[7 - j] : a[j];
+  for (int gap = 4; gap >= 1; gap /= 2) {
+    for (int j = 0; j < 8; ++j) {
+      if ((j & gap) == 0) Sort2(a[j], a[j + gap]);
+    }
+  }
+}
+
+// The 5x5 window's statistic: the mean of the square roots of the k smallest squared distances,
+// summed in ascending order, not depth-normalized. k = 8: three sorted groups of 8 merged; other
+// k: insertion into a sorted list. Writes whole blocks of 8 pixels: out must have room for w
+// rounded up to a multiple of 8.
+PUSHGRASP_CLONES
+void RowMeansWide(const float* const (&x)[5], const float* const (&y)[5],
+                  const float* const (&z)[5], int w, int k, float* out) {
+  for (int u = 0; u < w; u += kLanes) {
+    const int i = u + 2;
+    V8 d[24];
+    WindowDistances(x, y, z, i, d);
+    V8 s = Splat(0.0f);
+    if (k == 8) {
+      Sort8(d), Sort8(d + 8), Sort8(d + 16);
+      Merge8(d, d + 8);
+      Merge8(d, d + 16);
+      for (int j = 0; j < 8; ++j) s += Sqrt(d[j]);
+    } else {
+      V8 m[24];
+      for (int j = 0; j < k; ++j) m[j] = Splat(kInf);
+      for (V8 c : d) {
+        for (int j = 0; j < k; ++j) Sort2(m[j], c);
+      }
+      for (int j = 0; j < k; ++j) s += Sqrt(m[j]);
+    }
+    Store(out + u, Finish(s, k, false, Load(z[2] + i)));
   }
 }
 
@@ -244,6 +316,58 @@ OutlierStatistics ComputePixelOutlierMeans(const PointCloud& cloud, int k, doubl
     } else {
       RowMeansK(c, p, cz, w, k, depth_normalized, out);
     }
+    RowStatistics(out, w, &sum, &sq_sum, &n);
+  }
+  const double mu = n > 0 ? sum / n : 0.0;
+  const double var = n > 1 ? (sq_sum - sum * sum / n) / (n - 1) : 0.0;
+  stats.threshold = static_cast<float>(mu + stddev_mul * std::sqrt(std::max(var, 0.0)));
+  return stats;
+}
+
+OutlierStatistics ComputeWidePixelOutlierMeans(const PointCloud& cloud, int k, double stddev_mul,
+                                               const std::uint8_t* keep,
+                                               PixelOutlierWorkspace* ws) {
+  const int w = cloud.width;
+  const int h = cloud.height;
+  // Rows padded by 2 far pixels on the left and at least 2 + a block of 8 on the right.
+  const std::size_t stride = (static_cast<std::size_t>(w) + 4 + 2 * kLanes) / kLanes * kLanes;
+  k = std::clamp(k, 1, 24);
+  ws->rows.assign(16 * stride, kFar);  // 5 rows of x, y, z and one far row
+  const float* far_row = ws->rows.data() + 15 * stride;
+  ws->mean.resize(static_cast<std::size_t>(w) * h + kLanes);
+  // Ring of 5 rows: row v at slot v mod 5; coordinate c of a slot.
+  auto row = [&](int v, int c) { return ws->rows.data() + ((v % 5) * 3 + c) * stride; };
+  OutlierStatistics stats;
+  auto load = [&](int v) {  // row v into its slot (all far outside the image)
+    float* x = row(v, 0);
+    float* y = row(v, 1);
+    float* z = row(v, 2);
+    if (v >= h) {
+      std::fill(x, x + 3 * stride, kFar);
+      return;
+    }
+    const std::size_t off = static_cast<std::size_t>(v) * w;
+    // LoadRow pads by one pixel on each side: pixel u lands at index u + 2.
+    stats.num_valid +=
+        LoadRow(cloud.points.data() + off, keep ? keep + off : nullptr, w, x + 1, y + 1, z + 1);
+  };
+  for (int v = 0; v < std::min(h, 2); ++v) load(v);
+  double sum = 0.0, sq_sum = 0.0;
+  int n = 0;
+  for (int v = 0; v < h; ++v) {
+    load(v + 2);
+    const float* x[5];
+    const float* y[5];
+    const float* z[5];
+    for (int dv = 0; dv < 5; ++dv) {
+      const int r = v + dv - 2;
+      // Rows above the image read the far row; those below were loaded far.
+      x[dv] = r < 0 ? far_row : row(r, 0);
+      y[dv] = r < 0 ? far_row : row(r, 1);
+      z[dv] = r < 0 ? far_row : row(r, 2);
+    }
+    float* out = ws->mean.data() + static_cast<std::size_t>(v) * w;
+    RowMeansWide(x, y, z, w, k, out);
     RowStatistics(out, w, &sum, &sq_sum, &n);
   }
   const double mu = n > 0 ? sum / n : 0.0;

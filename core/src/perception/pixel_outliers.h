@@ -14,7 +14,7 @@
 namespace pushgrasp::detail {
 
 struct PixelOutlierWorkspace {
-  std::vector<float> rows;  // 3 padded rows of x, y, z (ring)
+  std::vector<float> rows;  // 3 (5x5 window: 5) padded rows of x, y, z (ring)
   std::vector<float> dist;  // 2 padded rows of the 4 direction distances (ring)
   std::vector<float> mean;  // one per pixel (w * h, then 8 of slack): +inf for a pixel not used
 };
@@ -33,6 +33,12 @@ struct OutlierStatistics {
 OutlierStatistics ComputePixelOutlierMeans(const PointCloud& cloud, int k, double stddev_mul,
                                            bool depth_normalized, const std::uint8_t* keep,
                                            PixelOutlierWorkspace* ws);
+
+/// The same statistic over a 5x5 window: the mean distance to the k nearest of the 24 pixel
+/// neighbours (k in [1, 24]), not divided by the depth; +inf for a pixel not considered or
+/// without k valid neighbours. Same threshold rule.
+OutlierStatistics ComputeWidePixelOutlierMeans(const PointCloud& cloud, int k, double stddev_mul,
+                                               const std::uint8_t* keep, PixelOutlierWorkspace* ws);
 
 /// Clears `kept[i]` of the outliers among the pixels with kept[i] set; returns how many it cleared.
 /// k in [1, 8]. With `depth_normalized`, distances are divided by the pixel's depth.

@@ -14,6 +14,10 @@ void OutlierParams::Validate() const {
   Check(Finite(stddev_mul) && stddev_mul > 0, "stddev_mul", "must be finite and > 0", stddev_mul);
   Check(pixel_neighbours_k >= 1 && pixel_neighbours_k <= 8, "pixel_neighbours_k",
         "must be in [1, 8]", pixel_neighbours_k);
+  Check(wide_window_below_pixels >= 0, "wide_window_below_pixels", "must be >= 0",
+        wide_window_below_pixels);
+  Check(wide_window_k >= 1 && wide_window_k <= 24, "wide_window_k", "must be in [1, 24]",
+        wide_window_k);
 }
 
 void PlaneParams::Validate() const {

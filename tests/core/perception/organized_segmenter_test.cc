@@ -83,8 +83,8 @@ INSTANTIATE_TEST_SUITE_P(Resolutions, OrganizedSegmenterScenes,
                                            std::tuple{320, 240, 3}, std::tuple{320, 240, 4},
                                            std::tuple{214, 160, 5}));
 
-
-// The pixel-level algorithm the optimised one must reproduce: outlier mask, ground test against
+// The pixel-level algorithm the optimised one must reproduce: outlier mask (the 3x3 or, for frames
+// below outlier.wide_window_below_pixels, the 5x5 statistic), ground test against
 // the given plane, union-find over every pixel and its neighbours within r rows and columns, size
 // limits; clusters numbered by their first pixel in raster order, labels 1-based.
 std::vector<std::uint16_t> ReferenceLabels(const PointCloud& cloud, const Plane& plane,
@@ -94,8 +94,15 @@ std::vector<std::uint16_t> ReferenceLabels(const PointCloud& cloud, const Plane&
   std::vector<std::uint8_t> kept(n);
   for (std::size_t i = 0; i < n; ++i) kept[i] = cloud.points[i].allFinite();
   detail::PixelOutlierWorkspace ws;
-  detail::RemovePixelOutliers(cloud, params.outlier.pixel_neighbours_k, params.outlier.stddev_mul,
-                              params.outlier.depth_normalized, &ws, &kept);
+  const OutlierParams& o = params.outlier;
+  if (n < static_cast<std::size_t>(o.wide_window_below_pixels)) {  // small frames: 5x5 window
+    const auto stats = detail::ComputeWidePixelOutlierMeans(cloud, o.wide_window_k, o.stddev_mul,
+                                                            kept.data(), &ws);
+    for (std::size_t i = 0; i < n; ++i) kept[i] = kept[i] && ws.mean[i] <= stats.threshold;
+  } else {
+    detail::RemovePixelOutliers(cloud, o.pixel_neighbours_k, o.stddev_mul, o.depth_normalized, &ws,
+                                &kept);
+  }
   std::vector<int> parent(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (kept[i] && plane.SignedDistance(cloud.points[i]) > params.plane.ground_margin_m) {
@@ -175,13 +182,48 @@ TEST_P(OrganizedSegmenterReference, SameLabelsAsPixelAlgorithm) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, OrganizedSegmenterReference,
-                         ::testing::Values(std::tuple{640, 480, 1, 0.01},
-                                           std::tuple{320, 240, 1, 0.01},
-                                           std::tuple{214, 160, 1, 0.01},
-                                           std::tuple{320, 240, 2, 0.01},
-                                           std::tuple{321, 239, 3, 0.02},
-                                           std::tuple{214, 160, 4, 0.005}));
+INSTANTIATE_TEST_SUITE_P(
+    Variants, OrganizedSegmenterReference,
+    ::testing::Values(std::tuple{640, 480, 1, 0.01}, std::tuple{320, 240, 1, 0.01},
+                      std::tuple{214, 160, 1, 0.01}, std::tuple{320, 240, 2, 0.01},
+                      std::tuple{321, 239, 3, 0.02}, std::tuple{214, 160, 4, 0.005}));
+
+// Frames below outlier.wide_window_below_pixels take the 5x5 statistic, the others the 3x3 one.
+TEST(OrganizedSegmenterTest, SmallFramesTakeTheWideWindow) {
+  for (const auto& [w, h] : {std::pair{214, 160}, std::pair{320, 240}}) {
+    testing::SyntheticSceneParams sp;
+    sp.width = w;
+    sp.height = h;
+    sp.noise_sigma_m = 0.002;
+    sp.flying_fraction = 0.02;
+    const testing::SyntheticScene scene = testing::MakeSyntheticScene(sp);
+    const SegmentationParams params;
+    detail::PixelOutlierWorkspace ws;
+    const bool wide = w * h < params.outlier.wide_window_below_pixels;
+    EXPECT_EQ(wide, w == 214);
+    const detail::OutlierStatistics stats =
+        wide ? detail::ComputeWidePixelOutlierMeans(scene.cloud_C, params.outlier.wide_window_k,
+                                                    params.outlier.stddev_mul, nullptr, &ws)
+             : detail::ComputePixelOutlierMeans(scene.cloud_C, params.outlier.pixel_neighbours_k,
+                                                params.outlier.stddev_mul,
+                                                params.outlier.depth_normalized, nullptr, &ws);
+    int outliers = 0;
+    for (std::size_t i = 0; i < scene.cloud_C.size(); ++i) {
+      outliers += scene.cloud_C.points[i].allFinite() && !(ws.mean[i] <= stats.threshold);
+    }
+    OrganizedSegmenter segmenter(params);
+    SegmentationResult result;
+    segmenter.Segment(scene.cloud_C, scene.plane_C, &result);
+    EXPECT_EQ(result.num_outliers, outliers) << w << "x" << h;
+    // And 0 turns the wide window off.
+    SegmentationParams narrow;
+    narrow.outlier.wide_window_below_pixels = 0;
+    OrganizedSegmenter(narrow).Segment(scene.cloud_C, scene.plane_C, &result);
+    if (wide) {
+      EXPECT_NE(result.num_outliers, outliers);
+    }
+  }
+}
 
 TEST(OrganizedSegmenterTest, KnownPlaneSkipsEstimation) {
   const auto scene = Scene(320, 240, 8);

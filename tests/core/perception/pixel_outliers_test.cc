@@ -97,22 +97,21 @@ TEST(PixelOutliersTest, DepthNormalisationTreatsNearAndFarAlike) {
   EXPECT_GT(removed_far(false, &near), 0.95 * 19 * 58);  // unnormalised: the far plane goes
 }
 
-
 // The statistic as first written: the 8 squared distances sorted, the square roots of the k
 // smallest summed in ascending order, divided by k (and the depth). The optimised kernel computes
 // each pair's distance once and selects after the square root; the floats must be the same.
+// With radius 2, the same over the 24 neighbours of the 5x5 window.
 float ReferenceMean(const PointCloud& c, const std::vector<std::uint8_t>& keep, int u, int v, int k,
-                    bool normalized) {
+                    bool normalized, int radius = 1) {
   const Eigen::Vector3f& p = c.points[v * c.width + u];
   std::vector<float> d;
-  for (int dv = -1; dv <= 1; ++dv) {
-    for (int du = -1; du <= 1; ++du) {
+  for (int dv = -radius; dv <= radius; ++dv) {
+    for (int du = -radius; du <= radius; ++du) {
       if (du == 0 && dv == 0) continue;
       const int uu = u + du, vv = v + dv;
-      const bool in = uu >= 0 && uu < c.width && vv >= 0 && vv < c.height &&
-                      keep[vv * c.width + uu];
-      const Eigen::Vector3f q =
-          in ? c.points[vv * c.width + uu] : Eigen::Vector3f::Constant(1e9f);
+      const bool in =
+          uu >= 0 && uu < c.width && vv >= 0 && vv < c.height && keep[vv * c.width + uu];
+      const Eigen::Vector3f q = in ? c.points[vv * c.width + uu] : Eigen::Vector3f::Constant(1e9f);
       const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
       d.push_back(dx * dx + dy * dy + dz * dz);
     }
@@ -165,6 +164,60 @@ TEST(PixelOutliersTest, MeansMatchTheScalarReference) {
       }
     }
   }
+}
+
+TEST(PixelOutliersTest, WideWindowMeansMatchTheScalarReference) {
+  for (const int w : {5, 37, 64}) {
+    PointCloud cloud = Plane(w, 29, 1.0f, 0.05f);
+    std::uint64_t state = 11;
+    for (auto& p : cloud.points) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      p *= 1.0f + 0.01f * (static_cast<float>(state >> 40) / static_cast<float>(1 << 24) - 0.5f);
+      if ((state >> 33) % 23 == 0) p = Eigen::Vector3f::Constant(NAN);
+    }
+    const auto keep = Valid(cloud);
+    for (const int k : {1, 5, 8, 20, 24}) {
+      PixelOutlierWorkspace ws;
+      const OutlierStatistics stats = ComputeWidePixelOutlierMeans(cloud, k, 1.0, nullptr, &ws);
+      int valid = 0;
+      double sum = 0, sq = 0;
+      int used = 0;
+      for (int v = 0; v < cloud.height; ++v) {
+        for (int u = 0; u < w; ++u) {
+          const std::size_t i = static_cast<std::size_t>(v) * w + u;
+          valid += keep[i];
+          if (!keep[i]) {
+            EXPECT_EQ(ws.mean[i], INFINITY);
+            continue;
+          }
+          const float m = ReferenceMean(cloud, keep, u, v, k, false, 2);
+          if (m < 1e6f) {
+            EXPECT_EQ(ws.mean[i], m) << u << " " << v << " k " << k;
+            sum += m, sq += double{m} * m, ++used;
+          } else {
+            EXPECT_EQ(ws.mean[i], INFINITY) << u << " " << v << " k " << k;
+          }
+        }
+      }
+      EXPECT_EQ(stats.num_valid, valid);
+      if (used > 1) {
+        const double mu = sum / used;
+        const double sigma = std::sqrt((sq - sum * sum / used) / (used - 1));
+        EXPECT_NEAR(stats.threshold, mu + sigma, 1e-5 * (mu + sigma));
+      }
+    }
+  }
+}
+
+TEST(PixelOutliersTest, WideWindowConsidersOnlyKeptPixels) {
+  PointCloud cloud = Plane(20, 12, 1.0f);
+  std::vector<std::uint8_t> keep(cloud.size(), 1);
+  keep[5 * 20 + 7] = 0;
+  PixelOutlierWorkspace ws;
+  const OutlierStatistics stats = ComputeWidePixelOutlierMeans(cloud, 8, 1.0, keep.data(), &ws);
+  EXPECT_EQ(stats.num_valid, 20 * 12 - 1);
+  EXPECT_EQ(ws.mean[5 * 20 + 7], INFINITY);
+  EXPECT_EQ(ws.mean[5 * 20 + 8], ReferenceMean(cloud, keep, 8, 5, 8, false, 2));
 }
 
 TEST(PixelOutliersTest, OnlyKeptPixelsAreConsidered) {

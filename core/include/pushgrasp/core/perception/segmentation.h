@@ -35,6 +35,19 @@ struct OutlierParams {
   /// Organized backend: divide each mean distance by the pixel's depth, so that one global
   /// threshold treats near and far pixels alike (their spacing grows with depth).
   bool depth_normalized = true;
+  /// Organized backend: frames with fewer pixels than this take the statistic over a 5x5 window
+  /// instead: the mean distance to the `wide_window_k` nearest of the 24 pixel neighbours, not
+  /// divided by the depth (PCL's statistic over about its mean_k = 20 neighbours). At 214x160 the
+  /// inner faces of walls seen at a grazing angle are strips 1 to 3 pixels wide; in the 3x3 window
+  /// their pixels still find 4 close neighbours along the strip, and they survive as fragments
+  /// of 20 to 30 points that PCL's statistic removes (S_L raw object precision 0.494 against
+  /// pcl's 0.531; 0.516 with the 5x5 window, recall up from 0.78 to 0.80). At 320x240 and above
+  /// the two windows score the same, and the 5x5 one costs about 3 times as much, so the default
+  /// 76800 (320x240) gives it to S_L only. 0 = never. >= 0.
+  int wide_window_below_pixels = 76'800;
+  /// Organized backend, 5x5 window: the k nearest of the 24 neighbours, in [1, 24]. 8 of 24 keeps
+  /// the rims of objects as 4 of 8 does in the 3x3 window.
+  int wide_window_k = 8;
 
   void Validate() const;
 };
