@@ -21,19 +21,20 @@ namespace pushgrasp {
 /// that mean exceeds mu + stddev_mul * sigma of all the means in the frame. Organized backend: the
 /// same test with the neighbours taken from the image, the `pixel_neighbours_k` nearest of the 8
 /// pixel neighbours (a point with fewer valid neighbours is an outlier), optionally measured in
-/// units of the pixel's depth.
+/// units of the pixel's depth; on small frames the `wide_window_k` nearest of the 24 in a 5x5
+/// window.
 struct OutlierParams {
   bool enabled = true;
   /// PCL backend: neighbours per point, >= 1. Not given by the paper; 20 is a common PCL setting.
   int mean_k = 20;
   /// Threshold in standard deviations of the mean-distance distribution, > 0.
   double stddev_mul = 1.0;
-  /// Organized backend: the k nearest of the 8 pixel neighbours, in [1, 8]. 4 keeps the rims of
-  /// objects (at a straight depth edge 5 of the 8 neighbours lie on the same surface) and the
-  /// corners of 3 cm stones at 214x160, where a larger k or window strips them.
+  /// Organized backend, 3x3 window: the k nearest of the 8 pixel neighbours, in [1, 8]. 4 keeps the
+  /// rims of objects (at a straight depth edge 5 of the 8 neighbours lie on the same surface) and
+  /// the corners of 3 cm stones, which a larger k strips.
   int pixel_neighbours_k = 4;
-  /// Organized backend: divide each mean distance by the pixel's depth, so that one global
-  /// threshold treats near and far pixels alike (their spacing grows with depth).
+  /// Organized backend, 3x3 window: divide each mean distance by the pixel's depth, so that one
+  /// global threshold treats near and far pixels alike (their spacing grows with depth).
   bool depth_normalized = true;
   /// Organized backend: frames with fewer pixels than this take the statistic over a 5x5 window
   /// instead: the mean distance to the `wide_window_k` nearest of the 24 pixel neighbours, not
