@@ -95,6 +95,15 @@ class RunRecorder final : public robot::CollectionObserver {
       verdicts[key] = verdicts.value(key, 0) + 1;
     }
     j["segments"] = verdicts;
+    j["timing_ms"] = {{"filter", d.timing.filter_ms},
+                      {"action_selection", d.timing.action_selection_ms},
+                      {"grasp_selection", d.timing.grasp_selection_ms},
+                      {"push_generation", d.timing.push_generation_ms}};
+    if (d.type == ActionType::kGrasp || d.type == ActionType::kPush) {
+      action_selection_.Add(d.timing.filter_ms + d.timing.action_selection_ms);
+    }
+    if (d.type == ActionType::kGrasp) grasp_selection_.Add(d.timing.grasp_selection_ms);
+    if (d.type == ActionType::kPush) push_generation_.Add(d.timing.push_generation_ms);
     if (d.type == ActionType::kGrasp) {
       j["grasp"] = {{"position", Vec(d.grasp.X_FG.translation().cast<double>())},
                     {"segment", d.grasp.segment_id}};
@@ -163,6 +172,13 @@ class RunRecorder final : public robot::CollectionObserver {
   void Finish() {
     if (!quiet_) std::fprintf(stderr, "\n");
   }
+  /// Mean milliseconds per action of S3 (theta' and theta_exec), per grasp of S4's choice and
+  /// per push of S5's planning.
+  json DecisionMs() const {
+    return {{"action_selection", action_selection_.Value()},
+            {"grasp_selection", grasp_selection_.Value()},
+            {"push_generation", push_generation_.Value()}};
+  }
   int border_pushes() const { return border_pushes_; }  ///< pushes decided as kBorder
   int too_heavy() const { return too_heavy_; }          ///< pushes reported too heavy
 
@@ -200,6 +216,13 @@ class RunRecorder final : public robot::CollectionObserver {
   const PointCloud* cloud_ = nullptr;
   const SegmentationResult* seg_ = nullptr;
   const GraspResult* grasps_ = nullptr;
+  struct Average {
+    double sum = 0.0;
+    int n = 0;
+    void Add(double v) { sum += v, ++n; }
+    double Value() const { return n ? sum / n : 0.0; }
+  };
+  Average action_selection_, grasp_selection_, push_generation_;
   int frames_ = 0;
   int collected_ = 0;
   int border_pushes_ = 0;
@@ -329,6 +352,7 @@ int RunTrial(const RunOptions& o) {
       {"sim_time_s", simulation.time()},
       {"wall_time_s", wall},
       {"planning_ms_per_action", r.planning_ms.empty() ? 0.0 : planning / r.planning_ms.size()},
+      {"decision_ms", recorder.DecisionMs()},
       {"stones_left", stones_left}};
   WriteTextFile(dir / "summary.json", summary.dump(2) + "\n");
 

@@ -100,6 +100,9 @@ std::vector<GroupSummary> Aggregate(const std::vector<TrialResult>& results) {
     g.actions = Of(ok, [](const TrialResult& r) { return r.actions; });
     g.planning_ms_per_action =
         Of(ok, [](const TrialResult& r) { return r.planning_ms_per_action; });
+    g.action_selection_ms = Of(ok, [](const TrialResult& r) { return r.action_selection_ms; });
+    g.grasp_selection_ms = Of(ok, [](const TrialResult& r) { return r.grasp_selection_ms; });
+    g.push_generation_ms = Of(ok, [](const TrialResult& r) { return r.push_generation_ms; });
     g.sim_time_s = Of(ok, [](const TrialResult& r) { return r.sim_time_s; });
     g.wall_time_s = Of(ok, [](const TrialResult& r) { return r.wall_time_s; });
     g.grasp_success_rate = Ratio(grasps - grasp_failures, grasps);

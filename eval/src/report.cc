@@ -199,20 +199,31 @@ void E3(const ReportInput& in, const std::vector<GroupSummary>& groups, std::ost
          Fixed(t.per_hypothesis_generate_filter_ms(), 4), Fixed(t.per_hypothesis_ms, 4), paper});
   }
   out << "\n";
-  out << "Decision time (S3–S5: action selection, grasp selection with IK for every hypothesis, "
-         "push generation), per decision of the E1 trials; the loop times the three together. "
-         "Paper, on the Atom: 1.6 s action selection, 3.5 s grasp selection, 1.6 s push "
-         "generation, \"an average of 4.2 s\" for the next action.\n\n";
-  out << Header({"trials", "decisions timed in", "planning ms per action: mean [95 % CI]", "min",
-                 "max", "paper"});
+  out << "Decision time per decision of the E1 trials, wall clock on this machine: action "
+         "selection = theta' and theta_exec (failure memory, IK for every hypothesis, base "
+         "placement), per action; grasp selection = the choice among theta_exec, per grasp (the "
+         "joint-limit distances come with the action selection's IK); push generation = S5's "
+         "planning, per push. Paper, on the Atom: 1.6 s, 3.5 s and 1.6 s, \"an average of 4.2 s\" "
+         "for the next action.\n\n";
+  out << Header({"trials", "part", "ms: mean [95 % CI] over trials", "min", "max", "paper, ms"});
   bool any = false;
   for (const char* v : {"push", "no_push"}) {
     const GroupSummary* g = FindGroup(groups, "e1", v);
     if (!g || g->planning_ms_per_action.n == 0) continue;
     any = true;
-    out << Row({std::string("E1 ") + v, std::to_string(g->planning_ms_per_action.n) + " trials",
-                MeanCi(g->planning_ms_per_action, 2), Fixed(g->planning_ms_per_action.min, 2),
-                Fixed(g->planning_ms_per_action.max, 2), "4200 (1600 + 3500 + 1600)"});
+    const std::string trials =
+        std::string("E1 ") + v + " (" + std::to_string(g->planning_ms_per_action.n) + ")";
+    const std::pair<const char*, const Stat*> parts[] = {
+        {"action selection", &g->action_selection_ms},
+        {"grasp selection", &g->grasp_selection_ms},
+        {"push generation", &g->push_generation_ms},
+        {"whole decision (planning per action)", &g->planning_ms_per_action}};
+    const char* paper[] = {"1600", "3500", "1600", "4200"};
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Stat& st = *parts[k].second;
+      out << Row(
+          {trials, parts[k].first, MeanCi(st, 3), Fixed(st.min, 3), Fixed(st.max, 3), paper[k]});
+    }
   }
   if (!any) out << Row({"(no E1 trials in this eval)", "–", "–", "–", "–", "4200"});
   out << "\n";

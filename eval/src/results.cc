@@ -93,6 +93,9 @@ const std::vector<Column>& Columns() {
       PUSHGRASP_DOUBLE(sim_time_s),
       PUSHGRASP_DOUBLE(wall_time_s),
       PUSHGRASP_DOUBLE(planning_ms_per_action),
+      PUSHGRASP_DOUBLE(action_selection_ms),
+      PUSHGRASP_DOUBLE(grasp_selection_ms),
+      PUSHGRASP_DOUBLE(push_generation_ms),
   };
   return kColumns;
 }
@@ -232,6 +235,13 @@ TrialResult ResultFromSummary(const std::string& id, const std::string& summary_
   r.sim_time_s = Get<double>(j, "sim_time_s", source);
   r.wall_time_s = Get<double>(j, "wall_time_s", source);
   r.planning_ms_per_action = Get<double>(j, "planning_ms_per_action", source);
+  if (!j.contains("decision_ms")) {
+    throw std::invalid_argument(source + ": missing field 'decision_ms'");
+  }
+  const json& split = j["decision_ms"];
+  r.action_selection_ms = Get<double>(split, "action_selection", source + ": decision_ms");
+  r.grasp_selection_ms = Get<double>(split, "grasp_selection", source + ": decision_ms");
+  r.push_generation_ms = Get<double>(split, "push_generation", source + ": decision_ms");
   return r;
 }
 
@@ -302,7 +312,9 @@ std::vector<TrialResult> ReadResultsCsv(const std::string& text, const std::stri
 }
 
 const std::vector<std::string>& MeasuredColumns() {
-  static const std::vector<std::string> kMeasured = {"wall_time_s", "planning_ms_per_action"};
+  static const std::vector<std::string> kMeasured = {"wall_time_s", "planning_ms_per_action",
+                                                     "action_selection_ms", "grasp_selection_ms",
+                                                     "push_generation_ms"};
   return kMeasured;
 }
 

@@ -45,7 +45,10 @@ fs::path Fresh(const std::string& name) {
 // between two runs of the same trial; every other column must match.
 std::string Deterministic(const fs::path& csv) {
   std::vector<eval::TrialResult> rows = eval::ReadResultsCsv(Read(csv), csv.string());
-  for (eval::TrialResult& r : rows) r.wall_time_s = r.planning_ms_per_action = 0.0;
+  for (eval::TrialResult& r : rows) {
+    r.wall_time_s = r.planning_ms_per_action = 0.0;
+    r.action_selection_ms = r.grasp_selection_ms = r.push_generation_ms = 0.0;
+  }
   return eval::WriteResultsCsv(rows);
 }
 
@@ -275,7 +278,7 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
   // A corrupt results.csv names the line and the column.
   std::ofstream(dir / "bad.csv") << eval::WriteResultsCsv({eval::FailedResult("e1-push-s001", "x")})
                                  << "e1-push-s002,e1,push,pile,2,S_M,maybe,,0,0,0,0,0,0,0,0,0,0,0,"
-                                    ",0,0,0\n";
+                                    ",0,0,0,0,0,0\n";
   r = RunAll(" eval --collect " + (dir / "bad.csv").string() + " --out " + dir.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("bad.csv:3: column 'status': malformed value 'maybe'"));

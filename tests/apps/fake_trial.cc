@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
     << ", \"push_failures\": 0, \"border_pushes\": " << (pushes > 1) << ", \"too_heavy\": 0"
     << ", \"actions\": " << grasps + pushes << ", \"frames\": " << 10 * seed
     << ", \"stop_reason\": \"workspace_empty\", \"sim_time_s\": " << 1.5 * seed
-    << ", \"wall_time_s\": 0.1, \"planning_ms_per_action\": 0.5}\n";
+    << ", \"wall_time_s\": 0.1, \"planning_ms_per_action\": 0.5, \"decision_ms\": "
+       "{\"action_selection\": 0.4, \"grasp_selection\": 0.01, \"push_generation\": 0.1}}\n";
   f.close();
   std::rename((out + "/summary.json.tmp").c_str(), (out + "/summary.json").c_str());
   return 0;

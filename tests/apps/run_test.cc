@@ -38,7 +38,7 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   for (const char* key :
        {"stones_total", "stones_collected", "grasps", "grasp_failures", "pushes", "push_failures",
         "actions", "stop_reason", "sim_time_s", "wall_time_s", "planning_ms_per_action",
-        "border_pushes", "too_heavy", "border_push", "failure_memory"}) {
+        "border_pushes", "too_heavy", "border_push", "failure_memory", "decision_ms"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["stones_total"], 1);

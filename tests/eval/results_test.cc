@@ -16,7 +16,8 @@ constexpr const char* kSummary = R"({
   "stones_total": 5, "stones_collected": 4, "stones_collected_sensed": 4, "grasps": 7,
   "grasp_failures": 3, "pushes": 2, "push_failures": 1, "border_pushes": 1, "too_heavy": 1,
   "scans": 0, "actions": 9, "frames": 123, "stop_reason": "workspace_empty", "stop_detail": "",
-  "sim_time_s": 81.25, "wall_time_s": 33.5, "planning_ms_per_action": 1.75})";
+  "sim_time_s": 81.25, "wall_time_s": 33.5, "planning_ms_per_action": 1.75,
+  "decision_ms": {"action_selection": 1.5, "grasp_selection": 0.125, "push_generation": 0.25}})";
 
 template <typename F>
 std::string ErrorOf(F f) {
@@ -43,6 +44,9 @@ TEST(ResultsTest, ReadsASummary) {
   EXPECT_EQ(r.stop_reason, "workspace_empty");
   EXPECT_EQ(r.sim_time_s, 81.25);
   EXPECT_EQ(r.planning_ms_per_action, 1.75);
+  EXPECT_EQ(r.action_selection_ms, 1.5);
+  EXPECT_EQ(r.grasp_selection_ms, 0.125);
+  EXPECT_EQ(r.push_generation_ms, 0.25);
 }
 
 TEST(ResultsTest, BadSummariesNameTheField) {
@@ -88,7 +92,7 @@ TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
   std::string short_row = good.substr(0, good.size() - 1);
   short_row = short_row.substr(0, short_row.rfind(',')) + "\n";
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(short_row, "r.csv"); }),
-              AllOf(HasSubstr("r.csv:2"), HasSubstr("22 fields, the header has 23")));
+              AllOf(HasSubstr("r.csv:2"), HasSubstr("25 fields, the header has 26")));
   std::string no_column = good;
   no_column.replace(no_column.find("too_heavy"), 9, "too_light");
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(no_column, "r.csv"); }),

@@ -1,5 +1,7 @@
 #include "pushgrasp/core/action/selection.h"
 
+#include <chrono>
+
 #include "../check.h"
 
 namespace pushgrasp {
@@ -25,10 +27,13 @@ GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
                            std::span<const Eigen::Vector3d> failed_W,
                            const ReachabilityModel& reachability, const SelectionParams& params) {
   params.Validate();
+  using Clock = std::chrono::steady_clock;
+  const auto ms = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
+  const Clock::time_point t0 = Clock::now();
   GraspSelection out;
   const double eps2 = params.eps_discard_m * params.eps_discard_m;
-  int best = -1;
-  bool best_reloc = true;
   for (const FilteredHypothesis& h : theta_prime_W) {
     Candidate c;
     c.hypothesis = h;
@@ -43,19 +48,27 @@ GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
       c.status = c.reach.reachable || c.reach.needs_relocation ? CandidateStatus::kExecutable
                                                                : CandidateStatus::kUnreachable;
     }
+    out.num_executable += c.status == CandidateStatus::kExecutable;
     out.candidates.push_back(c);
+  }
+  const Clock::time_point t1 = Clock::now();
+  int best = -1;
+  bool best_reloc = true;
+  for (std::size_t i = 0; i < out.candidates.size(); ++i) {
+    const Candidate& c = out.candidates[i];
     if (c.status != CandidateStatus::kExecutable) continue;
-    ++out.num_executable;
-    const int i = static_cast<int>(out.candidates.size()) - 1;
     const bool reloc = !c.reach.reachable;
     if (best < 0 || (best_reloc && !reloc) ||
         (reloc == best_reloc &&
-         c.reach.limit_distance > out.candidates[best].reach.limit_distance)) {
-      best = i;
+         c.reach.limit_distance >
+             out.candidates[static_cast<std::size_t>(best)].reach.limit_distance)) {
+      best = static_cast<int>(i);
       best_reloc = reloc;
     }
   }
   out.chosen = best;
+  out.exec_ms = ms(t0, t1);
+  out.choice_ms = ms(t1, Clock::now());
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "pushgrasp/core/pipeline/pipeline.h"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -169,20 +170,30 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     return d;
   }
   Decision d;
+  using Clock = std::chrono::steady_clock;
+  const auto ms_since = [](Clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  };
   if (state->border_pending) {
+    const Clock::time_point t0 = Clock::now();
     d.type = ActionType::kPush;
     d.push = PlanPush(*state->border_pending, PushKind::kBorder, params.workspace_centre_W,
                       params.push, &state->rng);
     d.reason = "the first push on this segment hit a high force: push only its border";
+    d.timing.push_generation_ms = ms_since(t0);
     return d;
   }
 
+  const Clock::time_point t_filter = Clock::now();
   std::vector<FilteredHypothesis> theta_prime;
   FilterHypotheses(params.filter, &state->filter, &theta_prime);
+  d.timing.filter_ms = ms_since(t_filter);
   const std::span<const Eigen::Vector3d> failed =
       params.failure_memory ? std::span<const Eigen::Vector3d>(state->failed_W)
                             : std::span<const Eigen::Vector3d>();
   d.selection = SelectGrasp(theta_prime, failed, reachability, params.selection);
+  d.timing.action_selection_ms = d.selection.exec_ms;
+  d.timing.grasp_selection_ms = d.selection.choice_ms;
   if (d.selection.chosen >= 0) {
     d.type = ActionType::kGrasp;
     d.grasp =
@@ -213,11 +224,13 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
 
   // Pushes a random one of `segments` (indices into targets).
   auto push_one_of = [&](const std::vector<int>& segments, PushKind kind, std::string reason) {
+    const Clock::time_point t0 = Clock::now();
     const int s = segments[state->rng.Index(segments.size())];
     d.type = ActionType::kPush;
     d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], kind, params.workspace_centre_W,
                       params.push, &state->rng);
     d.reason = std::move(reason);
+    d.timing.push_generation_ms = ms_since(t0);
     return d;
   };
   if (params.allow_push && !theta_prime.empty()) {

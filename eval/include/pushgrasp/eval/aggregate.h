@@ -50,6 +50,9 @@ struct GroupSummary {
   Stat too_heavy;
   Stat actions;
   Stat planning_ms_per_action;
+  Stat action_selection_ms;  ///< the split of the decision time, see TrialResult
+  Stat grasp_selection_ms;
+  Stat push_generation_ms;
   Stat sim_time_s;
   Stat wall_time_s;
   /// Successful grasps over grasp attempts, pooled over the trials.

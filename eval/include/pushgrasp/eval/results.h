@@ -33,6 +33,10 @@ struct TrialResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;             ///< measured: differs between runs
   double planning_ms_per_action = 0.0;  ///< measured: differs between runs
+  // Measured, the split of the decision time (summary.json's decision_ms):
+  double action_selection_ms = 0.0;  ///< per action: theta' and theta_exec (IK, base placement)
+  double grasp_selection_ms = 0.0;   ///< per grasp: the choice among theta_exec
+  double push_generation_ms = 0.0;   ///< per push: S5's planning
 };
 
 /// A result from a trial's summary.json text: the identity from `id` (ParseTrialId), the counts

@@ -58,6 +58,12 @@ struct GraspSelection {
   int chosen = -1;                    ///< index into candidates; -1 when theta_exec is empty
   int num_executable = 0;             ///< |theta_exec|
   int num_reachability_checks = 0;
+  /// Wall-clock milliseconds building theta_exec (failure memory, then the reachability checks
+  /// with their IK and base placement: the paper's "action selection") ...
+  double exec_ms = 0.0;
+  /// ... and choosing among it (theta_noreloc first, largest limit distance: "grasp selection";
+  /// the limit distances come with the reachability checks' IK, so this is only the comparison).
+  double choice_ms = 0.0;
 };
 
 /// S3 + S4's choice over theta' (poses in W). `failed_W` holds the positions of theta_failed.

@@ -73,6 +73,14 @@ enum class StopReason {
 std::string_view ToString(ActionType type);
 std::string_view ToString(StopReason reason);
 
+/// Where a decision's time went, wall-clock milliseconds (the split of the paper's IV-D).
+struct DecisionTiming {
+  double filter_ms = 0.0;            ///< theta' from the kappa-frame buffer (temporal filter)
+  double action_selection_ms = 0.0;  ///< S3: theta_exec (failure memory, IK, base placement)
+  double grasp_selection_ms = 0.0;   ///< S4's choice among theta_exec
+  double push_generation_ms = 0.0;   ///< S5: planning the push (0 unless kPush)
+};
+
 struct Decision {
   ActionType type = ActionType::kObserve;
   StopReason stop = StopReason::kNone;
@@ -81,6 +89,7 @@ struct Decision {
   PushPlan push;             ///< kPush
   int next_view = 0;         ///< kScan: the view to move to
   GraspSelection selection;  ///< the S3 result the decision came from (kGrasp, kPush)
+  DecisionTiming timing;
 };
 
 enum class GraspReport { kCollected, kFailed };
