@@ -5,26 +5,18 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "pushgrasp/io/error.h"
 #include "pushgrasp/io/pcd.h"
+#include "testing/measure.h"
 
 namespace pushgrasp {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Whether a shared object whose path contains `name` is mapped into this process.
-bool Mapped(const std::string& name) {
-  std::ifstream maps("/proc/self/maps");
-  std::string line;
-  while (std::getline(maps, line)) {
-    if (line.find(name) != std::string::npos) return true;
-  }
-  return false;
-}
+using testing::Mapped;
 
 TEST(PcdLoaderTest, PclIsMappedOnlyAfterTheFirstRead) {
   EXPECT_FALSE(Mapped("libpcl_")) << "the program itself must not link PCL";

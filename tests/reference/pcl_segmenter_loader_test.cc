@@ -3,25 +3,17 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <stdexcept>
 #include <string>
 
 #include "pushgrasp/reference/pcl_segmenter.h"
+#include "testing/measure.h"
 #include "testing/synthetic_scene.h"
 
 namespace pushgrasp {
 namespace {
 
-// Whether a shared object whose path contains `name` is mapped into this process.
-bool Mapped(const std::string& name) {
-  std::ifstream maps("/proc/self/maps");
-  std::string line;
-  while (std::getline(maps, line)) {
-    if (line.find(name) != std::string::npos) return true;
-  }
-  return false;
-}
+using testing::Mapped;
 
 TEST(PclSegmenterLoaderTest, PclIsMappedOnlyWhenAPclSegmenterIsMade) {
   EXPECT_FALSE(Mapped("libpcl_")) << "the program itself must not link PCL";

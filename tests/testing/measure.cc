@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <fstream>
 
 namespace pushgrasp::testing {
 
@@ -29,6 +30,15 @@ float ReadPass(const PointCloud& cloud) {
   float sum = 0.0f;
   for (const float a : acc) sum += a;
   return sum;
+}
+
+bool Mapped(const std::string& name) {
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  while (std::getline(maps, line)) {
+    if (line.find(name) != std::string::npos) return true;
+  }
+  return false;
 }
 
 }  // namespace pushgrasp::testing

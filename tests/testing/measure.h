@@ -1,5 +1,6 @@
 #pragma once
 // Measuring helpers shared by `pushgrasp bench` and the Google Benchmark suites.
+#include <string>
 #include <vector>
 
 #include "pushgrasp/core/types.h"
@@ -15,5 +16,8 @@ double Median(std::vector<double> v);
 /// One pass reading every coordinate of the cloud: the memory floor of any per-frame stage. The
 /// sum is returned so that the pass cannot be optimised away.
 float ReadPass(const PointCloud& cloud);
+
+/// Whether a file whose path contains `name` (a shared library) is mapped into this process.
+bool Mapped(const std::string& name);
 
 }  // namespace pushgrasp::testing

@@ -17,6 +17,11 @@ TEST(MeasureTest, ReadPassSumsEveryCoordinate) {
   EXPECT_FLOAT_EQ(ReadPass(cloud), 16 * 3.0f + 120.0f);
 }
 
+TEST(MeasureTest, MappedFindsTheLibrariesOfThisProcessOnly) {
+  EXPECT_TRUE(Mapped("libc.so"));
+  EXPECT_FALSE(Mapped("libno_such_library_pushgrasp"));
+}
+
 TEST(MeasureTest, ThreadCpuTimeAdvancesWithWork) {
   const double t0 = ThreadCpuMs();
   volatile double x = 0;
