@@ -115,6 +115,16 @@ void RowMeans4(DirectionRows c, DirectionRows p, const float* z, int w, bool nor
   }
 }
 
+// Sorts 8 lanes-wise (the optimal 19-comparator network).
+inline void Sort8(V8* d) {
+  Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
+  Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
+  Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
+  Sort2(d[2], d[4]), Sort2(d[3], d[5]);
+  Sort2(d[1], d[4]), Sort2(d[3], d[6]);
+  Sort2(d[1], d[2]), Sort2(d[3], d[4]), Sort2(d[5], d[6]);
+}
+
 // Any k: all 8 sorted (optimal 19-comparator network), the k smallest summed in ascending order.
 PUSHGRASP_CLONES
 void RowMeansK(DirectionRows c, DirectionRows p, const float* z, int w, int k, bool normalized,
@@ -123,12 +133,7 @@ void RowMeansK(DirectionRows c, DirectionRows p, const float* z, int w, int k, b
     const int i = u + 1;
     V8 d[8];
     Gather(c, p, i, d);
-    Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
-    Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
-    Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
-    Sort2(d[2], d[4]), Sort2(d[3], d[5]);
-    Sort2(d[1], d[4]), Sort2(d[3], d[6]);
-    Sort2(d[1], d[2]), Sort2(d[3], d[4]), Sort2(d[5], d[6]);
+    Sort8(d);
     V8 s = Splat(0.0f);
     for (int j = 0; j < k; ++j) s += d[j];
     Store(out + u, Finish(s, k, normalized, Load(z + i)));
@@ -209,16 +214,6 @@ inline void WindowDistances(const float* const (&x)[5], const float* const (&y)[
       d[j++] = dx * dx + dy * dy + dz * dz;
     }
   }
-}
-
-// Sorts 8 lanes-wise (the optimal 19-comparator network).
-inline void Sort8(V8* d) {
-  Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
-  Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
-  Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
-  Sort2(d[2], d[4]), Sort2(d[3], d[5]);
-  Sort2(d[1], d[4]), Sort2(d[3], d[6]);
-  Sort2(d[1], d[2]), Sort2(d[3], d[4]), Sort2(d[5], d[6]);
 }
 
 // a (sorted) <- the 8 smallest of sorted a and sorted b, sorted: their bitonic merge.
