@@ -108,7 +108,6 @@ class RunRecorder final : public robot::CollectionObserver {
       j["grasp"] = {{"position", Vec(d.grasp.X_FG.translation().cast<double>())},
                     {"segment", d.grasp.segment_id}};
     } else if (d.type == ActionType::kPush) {
-      border_pushes_ += d.push.kind == PushKind::kBorder;
       j["push"] = {{"kind", ToString(d.push.kind)},
                    {"start", Vec(d.push.start_W)},
                    {"end", Vec(d.push.end_W)}};
@@ -165,7 +164,6 @@ class RunRecorder final : public robot::CollectionObserver {
            {"too_heavy", report == PushReport::kTooHeavy},
            {"sim_time_s", sim_.time()},
            {"truth", Truth()}});
-    too_heavy_ += report == PushReport::kTooHeavy;
     Progress(index + 1);
   }
 
@@ -179,8 +177,6 @@ class RunRecorder final : public robot::CollectionObserver {
             {"grasp_selection", grasp_selection_.Value()},
             {"push_generation", push_generation_.Value()}};
   }
-  int border_pushes() const { return border_pushes_; }  ///< pushes decided as kBorder
-  int too_heavy() const { return too_heavy_; }          ///< pushes reported too heavy
 
  private:
   // Scoring only, never seen by the pipeline: where the stones are after an action.
@@ -225,8 +221,6 @@ class RunRecorder final : public robot::CollectionObserver {
   Average action_selection_, grasp_selection_, push_generation_;
   int frames_ = 0;
   int collected_ = 0;
-  int border_pushes_ = 0;
-  int too_heavy_ = 0;
 };
 
 std::string Indent(const std::string& text) {
@@ -342,8 +336,8 @@ int RunTrial(const RunOptions& o) {
       {"grasp_failures", r.counts.grasp_failures},
       {"pushes", r.counts.pushes},
       {"push_failures", r.counts.push_failures},
-      {"border_pushes", recorder.border_pushes()},
-      {"too_heavy", recorder.too_heavy()},
+      {"border_pushes", r.counts.border_pushes},
+      {"too_heavy", r.too_heavy},
       {"scans", r.scans},
       {"actions", r.counts.actions},
       {"frames", r.frames},
@@ -362,7 +356,8 @@ int RunTrial(const RunOptions& o) {
           .c_str());
   std::printf("%-26s %d / %d\n", "stones collected", collected, stones_total);
   std::printf("%-26s %d (%d failed)\n", "grasps", r.counts.grasps, r.counts.grasp_failures);
-  std::printf("%-26s %d (%d too heavy)\n", "pushes", r.counts.pushes, r.counts.push_failures);
+  std::printf("%-26s %d (%d stopped on force; %d segments marked too heavy)\n", "pushes",
+              r.counts.pushes, r.counts.push_failures, r.too_heavy);
   std::printf("%-26s %d\n", "actions", r.counts.actions);
   std::printf("%-26s %s\n", "stop reason", std::string(ToString(r.stop)).c_str());
   std::printf("%-26s %.1f s simulated, %.1f s wall\n", "time", simulation.time(), wall);

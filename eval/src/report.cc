@@ -306,8 +306,8 @@ std::string RenderReport(const ReportInput& in) {
   if (!in.results.empty()) {
     out << "## Every trial\n\n";
     out << Header({"trial", "status", "stones (robot's count)", "grasps (failed)",
-                   "pushes (too heavy)", "border pushes", "actions", "stop", "sim s", "wall s",
-                   "planning ms/action"});
+                   "pushes (segments too heavy)", "border pushes", "actions", "stop", "sim s",
+                   "wall s", "planning ms/action"});
     for (const TrialResult& r : in.results) {
       if (!r.ok) {
         out << Row({r.id, "failed: " + r.reason, "–", "–", "–", "–", "–", "–", "–", "–", "–"});

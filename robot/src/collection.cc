@@ -200,6 +200,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
     }
   }
   result.counts = state.counts;
+  result.too_heavy = static_cast<int>(state.too_heavy_W.size());
   return result;
 }
 

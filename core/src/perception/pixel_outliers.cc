@@ -115,8 +115,16 @@ void RowMeans4(DirectionRows c, DirectionRows p, const float* z, int w, bool nor
   }
 }
 
-// Sorts 8 lanes-wise (the optimal 19-comparator network).
-inline void Sort8(V8* d) {
+// The scalar twin of Sort2, for the statistic one pixel at a time (RowMeansScalar).
+inline void Sort2(float& a, float& b) {  // minss / maxss, no branch
+  const float lo = std::min(a, b);
+  b = std::max(a, b);
+  a = lo;
+}
+
+// Sorts 8 values, lanes or floats (the optimal 19-comparator network).
+template <typename T>
+inline void Sort8(T* d) {
   Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
   Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
   Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
@@ -142,24 +150,13 @@ void RowMeansK(DirectionRows c, DirectionRows p, const float* z, int w, int k, b
 
 // The same statistic one pixel at a time, for CPUs without AVX2 (there the 8-lane code of the
 // default clone is lowered to slow scalar sequences). Same operations, same floats.
-inline void Sort2(float& a, float& b) {  // minss / maxss, no branch
-  const float lo = std::min(a, b);
-  b = std::max(a, b);
-  a = lo;
-}
-
 void RowMeansScalar(const DirectionRows& c, const DirectionRows& p, const float* z, int w, int k,
                     bool normalized, float* out) {
   for (int u = 0; u < w; ++u) {
     const int i = u + 1;
     float d[8] = {c.right[i],      c.right[i - 1],      c.down[i],      p.down[i],
                   c.down_right[i], p.down_right[i - 1], c.down_left[i], p.down_left[i + 1]};
-    Sort2(d[0], d[2]), Sort2(d[1], d[3]), Sort2(d[4], d[6]), Sort2(d[5], d[7]);
-    Sort2(d[0], d[4]), Sort2(d[1], d[5]), Sort2(d[2], d[6]), Sort2(d[3], d[7]);
-    Sort2(d[0], d[1]), Sort2(d[2], d[3]), Sort2(d[4], d[5]), Sort2(d[6], d[7]);
-    Sort2(d[2], d[4]), Sort2(d[3], d[5]);
-    Sort2(d[1], d[4]), Sort2(d[3], d[6]);
-    Sort2(d[1], d[2]), Sort2(d[3], d[4]), Sort2(d[5], d[6]);
+    Sort8(d);
     float s = 0.0f;
     for (int j = 0; j < k; ++j) s += d[j];
     const float m = s * (1.0f / (static_cast<float>(k) * (normalized ? z[i] : 1.0f)));

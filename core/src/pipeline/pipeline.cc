@@ -295,6 +295,7 @@ void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const Pipe
 void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& params,
                 PipelineState* state) {
   ++state->counts.pushes;
+  state->counts.border_pushes += plan.kind == PushKind::kBorder;
   if (outcome == PushReport::kDone) {
     state->border_pending.reset();
     // The stroke moved whatever lay along it: failures recorded there describe a scene that is

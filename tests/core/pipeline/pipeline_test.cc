@@ -168,6 +168,7 @@ TEST(PipelineTest, TooLargeSegmentsArePushedThenBorderPushedThenAvoided) {
   EXPECT_EQ(after.stop, StopReason::kNothingToDo);
   EXPECT_EQ(s.counts.pushes, 2);
   EXPECT_EQ(s.counts.push_failures, 2);
+  EXPECT_EQ(s.counts.border_pushes, 1);
 }
 
 TEST(PipelineTest, WithoutBorderPushAForceAbortMarksTheSegmentAtOnce) {

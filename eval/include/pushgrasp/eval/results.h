@@ -26,7 +26,7 @@ struct TrialResult {
   int pushes = 0;
   int push_failures = 0;
   int border_pushes = 0;  ///< pushes of kind border
-  int too_heavy = 0;      ///< pushes aborted on force: the segment marked too heavy
+  int too_heavy = 0;      ///< segments marked too heavy (their pushes stopped on force)
   int actions = 0;        ///< grasps + pushes
   int frames = 0;
   std::string stop_reason;

@@ -71,6 +71,7 @@ struct CollectionResult {
   StopReason stop = StopReason::kNone;
   std::string stop_detail;
   ActionCounts counts;  ///< samples: collected according to the robot's own sensors
+  int too_heavy = 0;    ///< segments marked too heavy (to be avoided)
   int scans = 0;
   int frames = 0;
   std::vector<double> planning_ms;  ///< Decide time of every action

@@ -101,8 +101,9 @@ struct ActionCounts {
   int grasps = 0;
   int grasp_failures = 0;
   int pushes = 0;
-  int push_failures = 0;
-  int samples = 0;  ///< grasps reported collected
+  int push_failures = 0;  ///< pushes stopped on force (or unreachable)
+  int border_pushes = 0;  ///< pushes of kind kBorder, done or not
+  int samples = 0;        ///< grasps reported collected
 };
 
 /// The pipeline's mutable state, explicit.
