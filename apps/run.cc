@@ -141,15 +141,19 @@ class RunRecorder final : public robot::CollectionObserver {
 
   void OnGrasp(int index, const robot::GraspSkillResult& g, const robot::TransportResult* t,
                GraspReport report) override {
-    Write({{"type", "outcome"},
-           {"action", index},
-           {"skill", "grasp"},
-           {"grasp", robot::ToString(g.outcome)},
-           {"transport", t ? std::string(robot::ToString(t->outcome)) : std::string("none")},
-           {"load_N", g.load_N},
-           {"collected", report == GraspReport::kCollected},
-           {"sim_time_s", sim_.time()},
-           {"truth", Truth()}});
+    json line = {{"type", "outcome"},
+                 {"action", index},
+                 {"skill", "grasp"},
+                 {"grasp", robot::ToString(g.outcome)},
+                 {"transport", t ? std::string(robot::ToString(t->outcome)) : std::string("none")},
+                 {"load_N", g.load_N},
+                 {"collected", report == GraspReport::kCollected},
+                 {"sim_time_s", sim_.time()},
+                 {"truth", Truth()}};
+    if (t && t->outcome == robot::TransportOutcome::kDropped) {
+      line["dropped_after_s"] = t->dropped_at_s;
+    }
+    Write(line);
     collected_ += report == GraspReport::kCollected;
     Progress(index + 1);
   }

@@ -316,6 +316,7 @@ TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& 
   Eigen::VectorXd q = r.arm(kSide).JointPositions();
   std::vector<Eigen::VectorXd> plan;
   std::vector<double> arc = {0.0};
+  std::vector<double> corner_arc = {0.0};
   for (std::size_t c = 1; c < corners.size(); ++c) {
     const Eigen::Vector3d d = corners[c] - corners[c - 1];
     const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / p.plan_step_m)));
@@ -335,27 +336,32 @@ TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& 
       plan.push_back(q);
       arc.push_back(arc.back() + d.norm() / n);
     }
+    corner_arc.push_back(arc.back());
   }
-  // Execute on a cosine time profile over the whole arc length, watching the fingers.
+  // Execute each straight piece on its own cosine time profile (the hand comes to rest at every
+  // corner: turning at speed threw off stones resting loosely on the hand), watching the fingers.
   const double empty = r.hand->EmptyClosedAngleSum() - p.finger_margin_rad;
   const double tick = p.carry.tick_s;
-  const int n = std::max(
-      1, static_cast<int>(std::ceil(0.5 * M_PI * arc.back() / (p.carry.speed_mps * tick))));
   const Eigen::VectorXd q0 = r.arm(kSide).JointPositions();
-  int empty_ticks = 0;
+  int empty_ticks = 0, ticks = 0;
   std::size_t seg = 0;
-  for (int k = 1; k <= n; ++k) {
-    const double s = arc.back() * 0.5 * (1.0 - std::cos(M_PI * k / n));
-    while (seg + 1 < arc.size() - 1 && arc[seg + 1] < s) ++seg;
-    const double a = arc[seg], b = arc[seg + 1];
-    const double t = b > a ? std::clamp((s - a) / (b - a), 0.0, 1.0) : 1.0;
-    const Eigen::VectorXd& qa = seg == 0 ? q0 : plan[seg - 1];
-    r.arm(kSide).Servo(qa + t * (plan[seg] - qa), tick);
-    empty_ticks = FingerSum(r) > empty ? empty_ticks + 1 : 0;
-    if (empty_ticks >= p.confirm_ticks) {
-      res.outcome = TransportOutcome::kDropped;
-      res.dropped_at_s = k * tick;
-      return res;
+  for (std::size_t c = 1; c < corner_arc.size(); ++c) {
+    const double a0 = corner_arc[c - 1], length = corner_arc[c] - a0;
+    const int n = std::max(
+        1, static_cast<int>(std::ceil(0.5 * M_PI * length / (p.carry.speed_mps * tick))));
+    for (int k = 1; k <= n; ++k, ++ticks) {
+      const double s = a0 + length * 0.5 * (1.0 - std::cos(M_PI * k / n));
+      while (seg + 1 < arc.size() - 1 && arc[seg + 1] < s) ++seg;
+      const double a = arc[seg], b = arc[seg + 1];
+      const double t = b > a ? std::clamp((s - a) / (b - a), 0.0, 1.0) : 1.0;
+      const Eigen::VectorXd& qa = seg == 0 ? q0 : plan[seg - 1];
+      r.arm(kSide).Servo(qa + t * (plan[seg] - qa), tick);
+      empty_ticks = FingerSum(r) > empty ? empty_ticks + 1 : 0;
+      if (empty_ticks >= p.confirm_ticks) {
+        res.outcome = TransportOutcome::kDropped;
+        res.dropped_at_s = (ticks + 1) * tick;
+        return res;
+      }
     }
   }
   // Open slowly: snapping stiff fingers open can fling the stone out of the container.

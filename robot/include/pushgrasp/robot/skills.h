@@ -124,7 +124,7 @@ std::string_view ToString(TransportOutcome o);
 struct TransportParams {
   /// The carry: straight up to the drop height, then a straight line to the drop pose with the
   /// hand kept pointing down (a joint-space move can tilt the hand and spill the stone).
-  MoveParams carry{0.4, 0.01};
+  MoveParams carry{0.2, 0.01};
   double plan_step_m = 0.02;       ///< spacing of the planned points, > 0
   double max_plan_jump_rad = 0.2;  ///< largest joint change between planned points, > 0
   double release_s = 0.6;          ///< the hand opens gradually over this time, > 0

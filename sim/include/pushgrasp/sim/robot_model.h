@@ -38,7 +38,7 @@ struct RobotModelParams {
   /// The back container: floor centre in the base frame and inner size, metres.
   double container_x_m = -0.2;
   double container_y_m = -0.3;
-  double container_floor_z_m = 0.85;
+  double container_floor_z_m = 0.80;
   double container_inner_m = 0.2;
   double container_depth_m = 0.12;
   void Validate() const;
