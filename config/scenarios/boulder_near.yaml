@@ -9,6 +9,8 @@ stones: {count: 1, num_scanned: 1}
 boulder:
   side: near
   size_m: 0.2
-  offset_m: [0.0, 0.12]     # boulder centre relative to the bed centre
+  # boulder centre relative to the bed centre; the stone's push toward the centre clears the
+  # boulder (at [0, 0.12] that line passed 9 cm from the centre of a boulder of 10 cm radius)
+  offset_m: [0.12, 0.12]
   gap_m: 0.01
   sink_m: 0.03              # depth of the boulder in the gravel

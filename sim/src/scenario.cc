@@ -254,6 +254,10 @@ ScenarioParams ScenarioPreset(const std::string& name) {
     p.boulder.side = name == "boulder_far"    ? BoulderSide::kFar
                      : name == "boulder_line" ? BoulderSide::kLine
                                               : BoulderSide::kNear;
+    // The paper's near case: the stone is seen and its push toward the centre clears the boulder.
+    // With the boulder at (0, 0.12) that line passed 9 cm from the boulder's centre (10 cm
+    // radius), so "near" was partly the line case; at (0.12, 0.12) it passes 13 cm away.
+    if (p.boulder.side == BoulderSide::kNear) p.boulder.offset_m = {0.12, 0.12};
   } else {
     std::string list;
     for (const auto& n : ScenarioPresetNames()) list += (list.empty() ? "" : ", ") + n;

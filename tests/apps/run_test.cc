@@ -123,6 +123,17 @@ TEST(RunTest, SingleCollectsItsStoneWithOneGrasp) {
   }
 }
 
+// The paper's E2 near case: the stone beside the boulder is collected (the pushes toward the
+// centre that hit the boulder stop on force and mark it too heavy).
+TEST(RunTest, BoulderNearSideCollectsItsStone) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_boulder_near";
+  fs::remove_all(dir);
+  ASSERT_EQ(RunTrial("--scenario boulder_near --seed 1 --quiet --out " + dir.string()), 0);
+  const json summary = ReadSummary(dir);
+  EXPECT_EQ(summary["stones_total"], 1);
+  EXPECT_EQ(summary["stones_collected"], 1);
+}
+
 TEST(RunTest, AKilledRunLeavesALogWhoseLinesAllParse) {
   const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_killed";
   fs::remove_all(dir);

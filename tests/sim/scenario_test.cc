@@ -124,6 +124,16 @@ TEST(ScenarioTest, BoulderSidesPutTheStoneWhereTheyShould) {
     const Eigen::Vector2d d = st - b;
     if (side == BoulderSide::kNear) {
       EXPECT_LT(d.x(), -0.05) << name;  // nearer the robot
+      // and the line from the stone to the workspace centre clears the boulder's footprint
+      const Eigen::Vector2d u = (centre - st).normalized();
+      const double off_line = std::abs(u.x() * (b - st).y() - u.y() * (b - st).x());
+      const auto radius = [](const BodySpec& body) {
+        double r = 0.0;
+        for (const auto& v : body.vertices)
+          r = std::max(r, (body.X_WB.linear() * v).head<2>().norm());
+        return r;
+      };
+      EXPECT_GT(off_line, radius(*s.boulder) + radius(s.stones[0])) << name;
     }
     if (side == BoulderSide::kFar) {
       EXPECT_GT(d.x(), 0.05) << name;
