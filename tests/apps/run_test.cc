@@ -134,6 +134,29 @@ TEST(RunTest, BoulderNearSideCollectsItsStone) {
   EXPECT_EQ(summary["stones_collected"], 1);
 }
 
+// The paper's E1 ablation: on the same five pile seeds, the robot collects fewer stones with
+// pushing forbidden (measured 4.2 against 1.6, docs/RESULTS.md). Ten pile trials, two at a time.
+TEST(RunTest, ThePileWithoutPushingCollectsFewerStonesOnTheSameSeeds) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_pile_e1";
+  fs::remove_all(dir);
+  const pushgrasp::testing::CliRun r =
+      pushgrasp::testing::RunCli(std::string(PUSHGRASP_CLI) +
+                                 " eval --experiment e1 --trials 5 --jobs 2 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  int with_push = 0, without_push = 0;
+  for (int seed = 1; seed <= 5; ++seed) {
+    const std::string s = "-s00" + std::to_string(seed);
+    const json push = ReadSummary(dir / "trials" / ("e1-push" + s));
+    const json no_push = ReadSummary(dir / "trials" / ("e1-no_push" + s));
+    EXPECT_EQ(push["stones_total"], 5) << s;
+    EXPECT_EQ(no_push["pushes"], 0) << s;
+    with_push += push["stones_collected"].get<int>();
+    without_push += no_push["stones_collected"].get<int>();
+  }
+  EXPECT_GT(with_push, without_push);
+  EXPECT_GE(with_push, 15);  // at least 3 of 5 stones per trial on average
+}
+
 TEST(RunTest, AKilledRunLeavesALogWhoseLinesAllParse) {
   const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_killed";
   fs::remove_all(dir);
