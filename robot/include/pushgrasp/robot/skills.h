@@ -122,8 +122,9 @@ enum class TransportOutcome { kDelivered, kDropped, kUnreachable };
 std::string_view ToString(TransportOutcome o);
 
 struct TransportParams {
-  /// The carry: straight up to the drop height, then a straight line to the drop pose with the
-  /// hand kept pointing down (a joint-space move can tilt the hand and spill the stone).
+  /// The carry: straight up to the path's height, then straight lines through the path's poses
+  /// with the hand kept pointing down (a joint-space move can tilt the hand and spill the stone),
+  /// each line on its own cosine profile at this peak speed, at rest at every corner.
   MoveParams carry{0.2, 0.01};
   double plan_step_m = 0.02;       ///< spacing of the planned points, > 0
   double max_plan_jump_rad = 0.2;  ///< largest joint change between planned points, > 0
