@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 
 #include <cmath>
+#include <vector>
 
 #include "pushgrasp/robot/interfaces.h"
 #include "pushgrasp/robot/kinematics.h"
@@ -55,9 +56,11 @@ class FakeArm final : public Arm {
     q_ = q;
     w_->time_s += dt_s;
     ++servo_calls;
+    tool_positions.push_back(q.head<3>());
   }
   void Set(const Eigen::VectorXd& q) { q_ = q; }
   int servo_calls = 0;
+  std::vector<Eigen::Vector3d> tool_positions;  ///< after every Servo
 
  private:
   FakeWorld* w_;

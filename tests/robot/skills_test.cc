@@ -122,6 +122,32 @@ TEST(TransportTest, DeliversAndOpensTheHand) {
       0.0, 1e-6);
 }
 
+TEST(TransportTest, TheCarryComesToRestAtEveryCornerOfItsPath) {
+  FakeRobot f;
+  f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
+  EXPECT_CALL(f.hand, CommandClosure(_)).Times(AnyNumber());
+  const Eigen::Vector3d corner(0.2, -0.4, 0.5);
+  const std::vector<Eigen::Isometry3d> path = {
+      Eigen::Isometry3d(Eigen::Translation3d(corner)),
+      Eigen::Isometry3d(Eigen::Translation3d(-0.2, -0.3, 0.5))};
+  ASSERT_EQ(Transport(f.robot, path).outcome, TransportOutcome::kDelivered);
+  const std::vector<Eigen::Vector3d>& p = f.arm.tool_positions;
+  ASSERT_GT(p.size(), 10u);
+  std::size_t at_corner = 0;
+  double peak_step = 0.0;
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    peak_step = std::max(peak_step, (p[k] - p[k - 1]).norm());
+    if ((p[k] - corner).norm() < (p[at_corner] - corner).norm()) at_corner = k;
+  }
+  ASSERT_GT(at_corner, 0u);
+  ASSERT_LT(at_corner + 1, p.size());
+  EXPECT_NEAR((p[at_corner] - corner).norm(), 0.0, 1e-6);
+  // The peak speed is the carry's (0.2 m/s at 10 ms ticks); beside the corner it is near zero.
+  EXPECT_NEAR(peak_step, 0.2 * 0.01, 2e-4);
+  EXPECT_LT((p[at_corner] - p[at_corner - 1]).norm(), 0.05 * peak_step);
+  EXPECT_LT((p[at_corner + 1] - p[at_corner]).norm(), 0.05 * peak_step);
+}
+
 TEST(TransportTest, UnreachablePathIsAnOutcome) {
   FakeRobot f;
   f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
