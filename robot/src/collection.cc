@@ -187,8 +187,9 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       }
       const PushResult p = Push(robot, d.push.start_W, d.push.end_W, params.push);
       // An unreachable push cannot change the scene either: it counts as a failed one.
-      const auto outcome =
-          p.outcome == PushOutcome::kDone ? PushReport::kDone : PushReport::kTooHeavy;
+      const auto outcome = p.outcome == PushOutcome::kDone          ? PushReport::kDone
+                           : p.outcome == PushOutcome::kUnreachable ? PushReport::kUnreachable
+                                                                    : PushReport::kTooHeavy;
       const bool retreated = Retreat(robot, ArmSide::kLeft, params.safe_left);
       ReportPush(d.push, outcome, params.pipeline, &state);
       obs.OnPush(index, p, outcome);

@@ -179,7 +179,9 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     d.type = ActionType::kPush;
     d.push = PlanPush(*state->border_pending, PushKind::kBorder, params.workspace_centre_W,
                       params.push, &state->rng);
-    d.reason = "the first push on this segment hit a high force: push only its border";
+    d.reason = state->border_cause == PushReport::kUnreachable
+                   ? "the first push on this segment was out of reach: push only its border"
+                   : "the first push on this segment hit a high force: push only its border";
     d.timing.push_generation_ms = ms_since(t0);
     return d;
   }
@@ -313,6 +315,7 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
       if (t.segment_id != plan.segment_id) continue;
       if (params.border_push) {
         state->border_pending = t;
+        state->border_cause = outcome;
       } else {
         state->too_heavy_W.push_back(BoxCentreW(t));
       }

@@ -7,6 +7,7 @@ namespace pushgrasp {
 namespace {
 
 using ::testing::_;
+using ::testing::HasSubstr;
 using ::testing::Return;
 
 class MockReachability : public ReachabilityModel {
@@ -169,6 +170,26 @@ TEST(PipelineTest, TooLargeSegmentsArePushedThenBorderPushedThenAvoided) {
   EXPECT_EQ(s.counts.pushes, 2);
   EXPECT_EQ(s.counts.push_failures, 2);
   EXPECT_EQ(s.counts.border_pushes, 1);
+}
+
+TEST(PipelineTest, AnUnreachablePushLeadsToTheBorderPushAndSaysSo) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).Times(0);
+  const Frame boulder = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}});
+  ObserveN(boulder, p.fresh_frames, p, &s);
+  const Decision split = Decide(p, reach, &s);
+  ASSERT_EQ(split.type, ActionType::kPush) << split.reason;
+  ReportPush(split.push, PushReport::kUnreachable, p, &s);
+  ObserveN(boulder, p.fresh_frames, p, &s);
+  const Decision border = Decide(p, reach, &s);
+  ASSERT_EQ(border.type, ActionType::kPush);
+  EXPECT_EQ(border.push.kind, PushKind::kBorder);
+  EXPECT_THAT(border.reason, HasSubstr("out of reach"));
+  ReportPush(border.push, PushReport::kUnreachable, p, &s);
+  EXPECT_EQ(s.too_heavy_W.size(), 1u);
+  EXPECT_EQ(s.counts.push_failures, 2);
 }
 
 TEST(PipelineTest, WithoutBorderPushAForceAbortMarksTheSegmentAtOnce) {

@@ -93,7 +93,9 @@ struct Decision {
 };
 
 enum class GraspReport { kCollected, kFailed };
-enum class PushReport { kDone, kTooHeavy };
+/// How a push ended: done, stopped on a high force, or out of the rod's reach (its start lies in a
+/// wall, say). Both failures lead to the border push, then mark the segment to be avoided.
+enum class PushReport { kDone, kTooHeavy, kUnreachable };
 
 /// What the run has done so far.
 struct ActionCounts {
@@ -109,11 +111,12 @@ struct ActionCounts {
 /// The pipeline's mutable state, explicit.
 struct PipelineState {
   TemporalFilterState filter;
-  std::vector<Eigen::Vector3d> failed_W;     ///< theta_failed (grasp positions)
-  std::vector<Eigen::Vector3d> too_heavy_W;  ///< box centres of segments marked too heavy
-  std::vector<PushTarget> targets;           ///< the newest frame's segments, in W
-  std::vector<BoxVerdict> verdicts;          ///< their box verdicts
-  std::optional<PushTarget> border_pending;  ///< a first push on this segment failed
+  std::vector<Eigen::Vector3d> failed_W;            ///< theta_failed (grasp positions)
+  std::vector<Eigen::Vector3d> too_heavy_W;         ///< box centres of segments marked too heavy
+  std::vector<PushTarget> targets;                  ///< the newest frame's segments, in W
+  std::vector<BoxVerdict> verdicts;                 ///< their box verdicts
+  std::optional<PushTarget> border_pending;         ///< a first push on this segment failed
+  PushReport border_cause = PushReport::kTooHeavy;  ///< how that first push failed
   int fresh_frames = 0;
   ActionCounts counts;
   int views_seen_empty = 0;
