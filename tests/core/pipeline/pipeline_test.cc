@@ -145,51 +145,38 @@ TEST(PipelineTest, ADonePushForgetsTheFailuresAlongItsStrokeOnly) {
   EXPECT_EQ(s.failed_W[0].x() > 0, !first);
 }
 
+// Both ways a push fails (stopped on force, out of the rod's reach) escalate the same way, and the
+// border push's reason names the cause.
 TEST(PipelineTest, TooLargeSegmentsArePushedThenBorderPushedThenAvoided) {
-  const PipelineParams p = Params();
-  PipelineState s = MakePipelineState(p);
-  MockReachability reach;
-  EXPECT_CALL(reach, Check(_)).Times(0);
-  const Frame boulder = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}});
-  ObserveN(boulder, p.fresh_frames, p, &s);
-  const Decision split = Decide(p, reach, &s);
-  ASSERT_EQ(split.type, ActionType::kPush) << split.reason;
-  EXPECT_EQ(split.push.kind, PushKind::kSplit);
-  ReportPush(split.push, PushReport::kTooHeavy, p, &s);
-  ObserveN(boulder, p.fresh_frames, p, &s);
-  const Decision border = Decide(p, reach, &s);
-  ASSERT_EQ(border.type, ActionType::kPush);
-  EXPECT_EQ(border.push.kind, PushKind::kBorder);
-  EXPECT_EQ(border.push.segment_id, split.push.segment_id);
-  ReportPush(border.push, PushReport::kTooHeavy, p, &s);
-  ASSERT_EQ(s.too_heavy_W.size(), 1u);
-  ObserveN(boulder, p.fresh_frames, p, &s);
-  const Decision after = Decide(p, reach, &s);
-  EXPECT_EQ(after.type, ActionType::kStop);
-  EXPECT_EQ(after.stop, StopReason::kNothingToDo);
-  EXPECT_EQ(s.counts.pushes, 2);
-  EXPECT_EQ(s.counts.push_failures, 2);
-  EXPECT_EQ(s.counts.border_pushes, 1);
-}
-
-TEST(PipelineTest, AnUnreachablePushLeadsToTheBorderPushAndSaysSo) {
-  const PipelineParams p = Params();
-  PipelineState s = MakePipelineState(p);
-  MockReachability reach;
-  EXPECT_CALL(reach, Check(_)).Times(0);
-  const Frame boulder = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}});
-  ObserveN(boulder, p.fresh_frames, p, &s);
-  const Decision split = Decide(p, reach, &s);
-  ASSERT_EQ(split.type, ActionType::kPush) << split.reason;
-  ReportPush(split.push, PushReport::kUnreachable, p, &s);
-  ObserveN(boulder, p.fresh_frames, p, &s);
-  const Decision border = Decide(p, reach, &s);
-  ASSERT_EQ(border.type, ActionType::kPush);
-  EXPECT_EQ(border.push.kind, PushKind::kBorder);
-  EXPECT_THAT(border.reason, HasSubstr("out of reach"));
-  ReportPush(border.push, PushReport::kUnreachable, p, &s);
-  EXPECT_EQ(s.too_heavy_W.size(), 1u);
-  EXPECT_EQ(s.counts.push_failures, 2);
+  for (const PushReport failure : {PushReport::kTooHeavy, PushReport::kUnreachable}) {
+    SCOPED_TRACE(failure == PushReport::kTooHeavy ? "too heavy" : "unreachable");
+    const PipelineParams p = Params();
+    PipelineState s = MakePipelineState(p);
+    MockReachability reach;
+    EXPECT_CALL(reach, Check(_)).Times(0);
+    const Frame boulder = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}});
+    ObserveN(boulder, p.fresh_frames, p, &s);
+    const Decision split = Decide(p, reach, &s);
+    ASSERT_EQ(split.type, ActionType::kPush) << split.reason;
+    EXPECT_EQ(split.push.kind, PushKind::kSplit);
+    ReportPush(split.push, failure, p, &s);
+    ObserveN(boulder, p.fresh_frames, p, &s);
+    const Decision border = Decide(p, reach, &s);
+    ASSERT_EQ(border.type, ActionType::kPush);
+    EXPECT_EQ(border.push.kind, PushKind::kBorder);
+    EXPECT_EQ(border.push.segment_id, split.push.segment_id);
+    EXPECT_THAT(border.reason,
+                HasSubstr(failure == PushReport::kTooHeavy ? "high force" : "out of reach"));
+    ReportPush(border.push, failure, p, &s);
+    ASSERT_EQ(s.too_heavy_W.size(), 1u);
+    ObserveN(boulder, p.fresh_frames, p, &s);
+    const Decision after = Decide(p, reach, &s);
+    EXPECT_EQ(after.type, ActionType::kStop);
+    EXPECT_EQ(after.stop, StopReason::kNothingToDo);
+    EXPECT_EQ(s.counts.pushes, 2);
+    EXPECT_EQ(s.counts.push_failures, 2);
+    EXPECT_EQ(s.counts.border_pushes, 1);
+  }
 }
 
 TEST(PipelineTest, WithoutBorderPushAForceAbortMarksTheSegmentAtOnce) {
