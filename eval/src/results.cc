@@ -311,11 +311,10 @@ std::vector<TrialResult> ReadResultsCsv(const std::string& text, const std::stri
   return results;
 }
 
-const std::vector<std::string>& MeasuredColumns() {
-  static const std::vector<std::string> kMeasured = {"wall_time_s", "planning_ms_per_action",
-                                                     "action_selection_ms", "grasp_selection_ms",
-                                                     "push_generation_ms"};
-  return kMeasured;
+TrialResult WithoutMeasuredTimes(TrialResult r) {
+  r.wall_time_s = r.planning_ms_per_action = 0.0;
+  r.action_selection_ms = r.grasp_selection_ms = r.push_generation_ms = 0.0;
+  return r;
 }
 
 void SortResults(std::vector<TrialResult>* results) {

@@ -186,7 +186,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
         MoveJoints(robot, ArmSide::kLeft, params.safe_left.q_ready, params.safe_left.duration_s);
       }
       const PushResult p = Push(robot, d.push.start_W, d.push.end_W, params.push);
-      // An unreachable push cannot change the scene either: it counts as a failed one.
+      // An unreachable push cannot change the scene either: the pipeline treats it as failed.
       const auto outcome = p.outcome == PushOutcome::kDone          ? PushReport::kDone
                            : p.outcome == PushOutcome::kUnreachable ? PushReport::kUnreachable
                                                                     : PushReport::kTooHeavy;

@@ -202,6 +202,12 @@ Vertices RandomStone(Rng& rng, double size_m, const RandomStoneParams& params) {
   return Normalized(v, size_m);
 }
 
+double HorizontalRadius(const Vertices& v, const Eigen::Matrix3d& R) {
+  double r = 0;
+  for (const auto& p : v) r = std::max(r, (R * p).head<2>().norm());
+  return r;
+}
+
 double MaxExtent(const Vertices& v) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (const auto& p : v) {

@@ -138,12 +138,6 @@ bool Free(const std::vector<Disc>& placed, const Eigen::Vector2d& xy, double r, 
   return true;
 }
 
-double HorizontalRadius(const Vertices& v, const Eigen::Matrix3d& R) {
-  double r = 0;
-  for (const auto& p : v) r = std::max(r, (R * p).head<2>().norm());
-  return r;
-}
-
 }  // namespace
 
 std::string ToString(ScenarioType type) {

@@ -19,6 +19,12 @@ using robot::ArmSide;
 // half the hand's opening below it (3 cm clearance let stones catch the rim and fall beside it).
 constexpr double kCarryAboveRim = 0.08;
 
+// Where the hand releases a stone, in the base frame B: above the back bin's centre.
+Eigen::Vector3d DropPoint_B(const RobotModelParams& c) {
+  return {c.container_x_m, c.container_y_m,
+          c.container_floor_z_m + c.container_depth_m + kCarryAboveRim};
+}
+
 int Id(const mjModel* m, int type, const std::string& name) {
   const int id = mj_name2id(m, type, name.c_str());
   if (id < 0)
@@ -403,19 +409,17 @@ robot::SafePoseParams SimRobot::SafeMotion(ArmSide side) const {
 }
 
 Eigen::Isometry3d SimRobot::ContainerDropPose() const {
-  const RobotModelParams& c = params_.model;
-  const Eigen::Vector3d p_B(c.container_x_m, c.container_y_m,
-                            c.container_floor_z_m + c.container_depth_m + kCarryAboveRim);
-  return base_->Odometry().ToIsometry() * DownPose(p_B, Eigen::Vector3d::UnitX());
+  return base_->Odometry().ToIsometry() *
+         DownPose(DropPoint_B(params_.model), Eigen::Vector3d::UnitX());
 }
 
 std::vector<Eigen::Isometry3d> SimRobot::ContainerPath() const {
   const Eigen::Isometry3d X_WB = base_->Odometry().ToIsometry();
-  const Eigen::Isometry3d drop = ContainerDropPose();
-  const Eigen::Vector3d drop_B = X_WB.inverse() * drop.translation();
+  const Eigen::Vector3d drop_B = DropPoint_B(params_.model);
   const double z = drop_B.z();
   return {X_WB * DownPose(Eigen::Vector3d(0.45, -0.55, z), Eigen::Vector3d::UnitX()),
-          X_WB * DownPose(Eigen::Vector3d(drop_B.x(), -0.5, z), Eigen::Vector3d::UnitX()), drop};
+          X_WB * DownPose(Eigen::Vector3d(drop_B.x(), -0.5, z), Eigen::Vector3d::UnitX()),
+          X_WB * DownPose(drop_B, Eigen::Vector3d::UnitX())};
 }
 
 robot::Pose2d SimRobot::TrueBasePose() const { return base_->True(); }

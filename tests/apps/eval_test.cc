@@ -45,10 +45,7 @@ fs::path Fresh(const std::string& name) {
 // between two runs of the same trial; every other column must match.
 std::string Deterministic(const fs::path& csv) {
   std::vector<eval::TrialResult> rows = eval::ReadResultsCsv(Read(csv), csv.string());
-  for (eval::TrialResult& r : rows) {
-    r.wall_time_s = r.planning_ms_per_action = 0.0;
-    r.action_selection_ms = r.grasp_selection_ms = r.push_generation_ms = 0.0;
-  }
+  for (eval::TrialResult& r : rows) r = eval::WithoutMeasuredTimes(r);
   return eval::WriteResultsCsv(rows);
 }
 

@@ -61,7 +61,9 @@ TEST(SweepGraspTest, SensorVerdictGraspedWhenFingersBlockedAndLoaded) {
   // The load appears once the hand closes (a stone in it).
   EXPECT_CALL(f.hand, CommandClosure(_)).Times(AnyNumber()).WillRepeatedly([&](double c) {
     if (c >= 1.0) f.world.load_N = 1.0;
-    if (f.world.load_N > 0) EXPECT_GE(c, 1.0) << "opened while holding the stone";
+    if (f.world.load_N > 0) {
+      EXPECT_GE(c, 1.0) << "opened while holding the stone";
+    }
   });
   Eigen::Isometry3d X_WG = RodPose({0.5, 0.0, 0.02}, Eigen::Vector3d::UnitY());
   const GraspSkillResult r = SweepGrasp(f.robot, X_WG);
@@ -142,8 +144,9 @@ TEST(TransportTest, TheCarryComesToRestAtEveryCornerOfItsPath) {
   ASSERT_GT(at_corner, 0u);
   ASSERT_LT(at_corner + 1, p.size());
   EXPECT_NEAR((p[at_corner] - corner).norm(), 0.0, 1e-6);
-  // The peak speed is the carry's (0.2 m/s at 10 ms ticks); beside the corner it is near zero.
-  EXPECT_NEAR(peak_step, 0.2 * 0.01, 2e-4);
+  // The peak speed is the carry's; beside the corner it is near zero.
+  const MoveParams carry = TransportParams{}.carry;
+  EXPECT_NEAR(peak_step, carry.speed_mps * carry.tick_s, 0.1 * carry.speed_mps * carry.tick_s);
   EXPECT_LT((p[at_corner] - p[at_corner - 1]).norm(), 0.05 * peak_step);
   EXPECT_LT((p[at_corner + 1] - p[at_corner]).norm(), 0.05 * peak_step);
 }

@@ -122,28 +122,23 @@ TEST(ScenarioTest, BoulderSidesPutTheStoneWhereTheyShould) {
     const Eigen::Vector2d b = s.boulder->X_WB.translation().head<2>();
     const Eigen::Vector2d st = s.stones[0].X_WB.translation().head<2>();
     const Eigen::Vector2d d = st - b;
+    // The boulder's distance from the line through the stone and the workspace centre.
+    const Eigen::Vector2d to_centre = centre - st;
+    const Eigen::Vector2d u = to_centre.normalized();
+    const double off_line = std::abs(u.x() * (b - st).y() - u.y() * (b - st).x());
     if (side == BoulderSide::kNear) {
       EXPECT_LT(d.x(), -0.05) << name;  // nearer the robot
-      // and the line from the stone to the workspace centre clears the boulder's footprint
-      const Eigen::Vector2d u = (centre - st).normalized();
-      const double off_line = std::abs(u.x() * (b - st).y() - u.y() * (b - st).x());
-      const auto radius = [](const BodySpec& body) {
-        double r = 0.0;
-        for (const auto& v : body.vertices)
-          r = std::max(r, (body.X_WB.linear() * v).head<2>().norm());
-        return r;
-      };
-      EXPECT_GT(off_line, radius(*s.boulder) + radius(s.stones[0])) << name;
+      // and the stone's push toward the centre clears the boulder
+      EXPECT_GT(off_line, HorizontalRadius(s.boulder->vertices, s.boulder->X_WB.linear()) +
+                              HorizontalRadius(s.stones[0].vertices, s.stones[0].X_WB.linear()))
+          << name;
     }
     if (side == BoulderSide::kFar) {
       EXPECT_GT(d.x(), 0.05) << name;
     }
     if (side == BoulderSide::kLine) {
       // The boulder lies between the stone and the workspace centre.
-      const Eigen::Vector2d to_centre = centre - st;
-      const double along = (b - st).dot(to_centre.normalized());
-      const double off_line = std::abs(to_centre.normalized().x() * (b - st).y() -
-                                       to_centre.normalized().y() * (b - st).x());
+      const double along = (b - st).dot(u);
       EXPECT_GT(along, 0.05) << name;
       EXPECT_LT(along, to_centre.norm()) << name;
       EXPECT_LT(off_line, 1e-9) << name;

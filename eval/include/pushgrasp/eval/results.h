@@ -26,7 +26,7 @@ struct TrialResult {
   int pushes = 0;
   int push_failures = 0;
   int border_pushes = 0;  ///< pushes of kind border
-  int too_heavy = 0;      ///< segments marked too heavy (their pushes stopped on force)
+  int too_heavy = 0;      ///< segments marked too heavy (their pushes failed: force or reach)
   int actions = 0;        ///< grasps + pushes
   int frames = 0;
   std::string stop_reason;
@@ -53,9 +53,9 @@ std::string WriteResultsCsv(const std::vector<TrialResult>& results);
 /// for a missing header column, a wrong number of fields or a malformed number.
 std::vector<TrialResult> ReadResultsCsv(const std::string& text, const std::string& source);
 
-/// The columns whose values are measured times (wall clock, planning), which differ from run to
-/// run of the same trial; every other column is a function of the trial's seed and flags.
-const std::vector<std::string>& MeasuredColumns();
+/// `r` with its measured times (wall clock, planning and its split) zeroed: they differ from run
+/// to run of the same trial; every other field is a function of the trial's seed and flags.
+TrialResult WithoutMeasuredTimes(TrialResult r);
 
 /// Results in report order: experiment and variant as in the plan, then seed, then id.
 void SortResults(std::vector<TrialResult>* results);

@@ -38,6 +38,9 @@ Vertices RandomStone(Rng& rng, double size_m, const RandomStoneParams& params = 
 
 /// Largest extent of the axis-aligned bounding box.
 double MaxExtent(const Vertices& v);
+/// Radius of the footprint: the largest horizontal distance of a vertex from the origin once
+/// rotated by R (the body's orientation in W).
+double HorizontalRadius(const Vertices& v, const Eigen::Matrix3d& R);
 /// Moves the vertices so the bounding-box centre is at the origin and scales them uniformly so the
 /// largest extent is `size_m`. Throws std::invalid_argument for an empty or degenerate set.
 Vertices Normalized(const Vertices& v, double size_m);
