@@ -66,12 +66,24 @@ class RunRecorder final : public robot::CollectionObserver {
     seg_ = &seg;
     grasps_ = &grasps;
     ++frames_;
+    json boxes = json::array();  // per segment: its box verdict, point count and trimmed size
+    for (const Segment& s : seg.segments) {
+      json b = {{"segment", s.id}, {"points", s.num_points()}, {"verdict", "too_few_points"}};
+      for (const SegmentBox& box : grasps.boxes) {
+        if (box.segment_id != s.id) continue;
+        const Eigen::Vector3f size = box.trimmed.size();
+        b["verdict"] = ToString(box.verdict);
+        b["size_m"] = {size.x(), size.y(), size.z()};
+      }
+      boxes.push_back(std::move(b));
+    }
     Write({{"type", "perception"},
            {"frame", frames_},
            {"sim_time_s", sim_.time()},
            {"status", ToString(seg.status)},
            {"segments", seg.segments.size()},
            {"hypotheses", grasps.hypotheses.size()},
+           {"boxes", std::move(boxes)},
            {"timing_ms",
             {{"outlier_removal", seg.timing.outlier_ms},
              {"plane", seg.timing.plane_ms},

@@ -29,7 +29,7 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   fs::remove_all(dir);
   std::string out;
   ASSERT_EQ(
-      RunTrial("--scenario single --seed 3 --max-actions 2 --quiet --out " + dir.string(), &out),
+      RunTrial("--scenario single --seed 1 --max-actions 2 --quiet --out " + dir.string(), &out),
       0);
   EXPECT_NE(out.find("stones collected"), std::string::npos) << out;
   EXPECT_NE(out.find("run folder: " + dir.string()), std::string::npos) << out;
@@ -48,13 +48,18 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   // Every log line is JSON; there are perception lines and at least one decision.
   std::ifstream log(dir / "log.jsonl");
   std::string line;
-  int perception = 0, decisions = 0;
+  int perception = 0, decisions = 0, boxes = 0;
   while (std::getline(log, line)) {
     const json j = json::parse(line);
     perception += j["type"] == "perception";
     decisions += j["type"] == "decision";
+    if (j["type"] != "perception") continue;
+    // One entry per segment, with its box verdict (and the box size when it has a box).
+    ASSERT_EQ(j["boxes"].size(), j["segments"].get<std::size_t>()) << line;
+    for (const json& b : j["boxes"]) boxes += b["verdict"] == "graspable" && b["size_m"].size() == 3;
   }
   EXPECT_GE(perception, 10);  // a decision waits for kappa fresh frames
+  EXPECT_GE(boxes, 10);       // the stone, in every frame before its grasp
   EXPECT_GE(decisions, 1);
   // Per decision: a picture, the depth frame it saw and that frame's camera file.
   int pictures = 0, depths = 0, cameras = 0;

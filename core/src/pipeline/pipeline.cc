@@ -105,6 +105,7 @@ double DistanceToStroke(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 void AfterAction(PipelineState* state) {
   ClearFrames(&state->filter);
   state->fresh_frames = 0;
+  state->frames_with_segments = 0;
   state->views_seen_empty = 0;
   ++state->counts.actions;
 }
@@ -133,8 +134,8 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
   state->current_view = obs.view;
 
   const SegmentationResult& seg = *obs.segmentation;
-  state->targets.clear();
-  state->verdicts.clear();
+  std::vector<PushTarget> targets;
+  std::vector<BoxVerdict> verdicts;
   const Eigen::Isometry3d X_WP = obs.X_WC * seg.X_CP.cast<double>();
   for (std::size_t i = 0; i < seg.segments.size(); ++i) {
     const Segment& s = seg.segments[i];
@@ -150,9 +151,16 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
     const auto pts = seg.SegmentPoints(s);
     const std::size_t step = std::max<std::size_t>(1, pts.size() / kFootprintSample);
     for (std::size_t k = 0; k < pts.size(); k += step) t.footprint_P.push_back(pts[k].head<2>());
-    state->targets.push_back(std::move(t));
-    state->verdicts.push_back(box->verdict);
+    targets.push_back(std::move(t));
+    verdicts.push_back(box->verdict);
   }
+  const bool has_segment = std::any_of(verdicts.begin(), verdicts.end(),
+                                       [](BoxVerdict v) { return v != BoxVerdict::kTooSmall; });
+  if (has_segment || state->frames_with_segments == 0) {
+    state->targets = std::move(targets);
+    state->verdicts = std::move(verdicts);
+  }
+  state->frames_with_segments += has_segment;
 }
 
 Decision Decide(const PipelineParams& params, const ReachabilityModel& reachability,
@@ -328,6 +336,7 @@ void ReportScan(int view, PipelineState* state) {
   state->current_view = view;
   ClearFrames(&state->filter);
   state->fresh_frames = 0;
+  state->frames_with_segments = 0;
 }
 
 }  // namespace pushgrasp

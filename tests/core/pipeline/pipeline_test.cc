@@ -257,6 +257,27 @@ TEST(PipelineTest, AStoneTheFilterNeverConfirmedIsPushedNotLeftBehind) {
   EXPECT_EQ(Decide(no_push, reach, &s2).stop, StopReason::kNothingToDo);
 }
 
+TEST(PipelineTest, AViewIsEmptyOnlyWhenEveryFreshFrameWas) {
+  const PipelineParams p = Params();
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).Times(0);
+  const Frame stone = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}});
+  const Frame fragment = MakeFrame({{-0.1, 0.0, 0.02, 0.005, 0.02}});  // too small: noise
+  const Frame empty = MakeFrame({});
+  // A low stone's segment drops out of most frames; the newest frame is empty.
+  PipelineState s = MakePipelineState(p);
+  Observe(stone.obs(), p, &s);
+  ObserveN(empty, p.fresh_frames - 1, p, &s);
+  const Decision d = Decide(p, reach, &s);
+  ASSERT_EQ(d.type, ActionType::kPush) << d.reason;
+  EXPECT_NEAR(d.push.through_W.x(), 0.2, 1e-3);
+  // After the action only the new frames count: all empty, or holding noise only, is empty.
+  ReportPush(d.push, PushReport::kDone, p, &s);
+  Observe(fragment.obs(), p, &s);
+  ObserveN(empty, p.fresh_frames - 1, p, &s);
+  EXPECT_EQ(Decide(p, reach, &s).stop, StopReason::kWorkspaceEmpty);
+}
+
 TEST(PipelineTest, ATooSmallFragmentDoesNotHideTheStoneTheHypothesesBelongTo) {
   const PipelineParams p = Params();
   PipelineState s = MakePipelineState(p);

@@ -12,6 +12,9 @@
 // - "Too large to grasp" (case 2) means a box verdict of too_wide or too_tall; too_small boxes are
 //   noise: they count as no segment, and a hypothesis of theta' belongs to the nearest segment
 //   that is not too small.
+// - The segments a decision sees are those of the newest frame since the last action that held
+//   one (not too small): a low stone's segment drops below the size or point limits in some
+//   frames, and a view is seen empty only when every fresh frame was.
 // - theta_failed forgets the failures within eps_discard of a push's stroke once the push is done:
 //   the stroke moved what lay there (pushes go toward the centre, where the old failures gather).
 // - A graspable-sized segment none of theta' belongs to (the filter never confirmed it) is pushed
@@ -113,8 +116,11 @@ struct PipelineState {
   TemporalFilterState filter;
   std::vector<Eigen::Vector3d> failed_W;            ///< theta_failed (grasp positions)
   std::vector<Eigen::Vector3d> too_heavy_W;         ///< box centres of segments marked too heavy
-  std::vector<PushTarget> targets;                  ///< the newest frame's segments, in W
-  std::vector<BoxVerdict> verdicts;                 ///< their box verdicts
+  /// The segments (in W) of the newest frame since the last action that saw one not too small,
+  /// else of the newest frame.
+  std::vector<PushTarget> targets;
+  std::vector<BoxVerdict> verdicts;  ///< their box verdicts
+  int frames_with_segments = 0;      ///< frames since the last action that saw such a segment
   std::optional<PushTarget> border_pending;         ///< a first push on this segment failed
   PushReport border_cause = PushReport::kTooHeavy;  ///< how that first push failed
   int fresh_frames = 0;
