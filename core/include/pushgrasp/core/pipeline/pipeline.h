@@ -114,8 +114,8 @@ struct ActionCounts {
 /// The pipeline's mutable state, explicit.
 struct PipelineState {
   TemporalFilterState filter;
-  std::vector<Eigen::Vector3d> failed_W;            ///< theta_failed (grasp positions)
-  std::vector<Eigen::Vector3d> too_heavy_W;         ///< box centres of segments marked too heavy
+  std::vector<Eigen::Vector3d> failed_W;     ///< theta_failed (grasp positions)
+  std::vector<Eigen::Vector3d> too_heavy_W;  ///< box centres of segments marked too heavy
   /// The segments (in W) of the newest frame since the last action that saw one not too small,
   /// else of the newest frame.
   std::vector<PushTarget> targets;
