@@ -21,6 +21,12 @@ void PushPlannerParams::Validate() const {
         border_depth_m);
   Check(Finite(centre_tolerance_m) && centre_tolerance_m >= 0, "centre_tolerance_m",
         "must be finite and >= 0", centre_tolerance_m);
+  Check(Finite(max_turn_rad) && max_turn_rad >= 0 && max_turn_rad <= std::numbers::pi,
+        "max_turn_rad", "must be in [0, pi]", max_turn_rad);
+  Check(turn_steps >= 1, "turn_steps", "must be >= 1", turn_steps);
+  Check(!area_W || (area_W->min().allFinite() && area_W->max().allFinite() &&
+                    (area_W->max().array() > area_W->min().array()).all()),
+        "area_W", "needs finite corners with max > min", 0);
 }
 
 std::string_view ToString(PushKind kind) {
@@ -58,34 +64,51 @@ PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d
   const Rectangle2& r = target.box.footprint;
   const Eigen::Vector2d box_centre = r.center.cast<double>();
   const Eigen::Vector2d centre_P = (target.X_WP.inverse() * centre_W).head<2>();
-  Eigen::Vector2d d = centre_P - box_centre;
-  if (d.norm() < params.centre_tolerance_m) {
+  Eigen::Vector2d toward = centre_P - box_centre;
+  if (toward.norm() < params.centre_tolerance_m) {
     const double a = rng->Uniform(0.0, 2.0 * std::numbers::pi);
-    d = {std::cos(a), std::sin(a)};
+    toward = {std::cos(a), std::sin(a)};
   }
-  d.normalize();
-  const Eigen::Vector2d n(-d.y(), d.x());
-
-  Eigen::Vector2d through = box_centre;
+  toward.normalize();
+  Eigen::Vector2d split_point = box_centre;
   if (kind == PushKind::kSplit && !target.footprint_P.empty()) {
-    through = target.footprint_P[rng->Index(target.footprint_P.size())].cast<double>();
-  } else if (kind == PushKind::kBorder) {
-    const double side = rng->Uniform() < 0.5 ? -1.0 : 1.0;
-    const double half = Support(r, box_centre, side * n);
-    // Overlap the footprint by border_depth_m, or by half of a half width narrower than that.
-    through = box_centre + side * n * (half - std::min(params.border_depth_m, 0.5 * half));
+    split_point = target.footprint_P[rng->Index(target.footprint_P.size())].cast<double>();
   }
-  const double behind = std::max(0.0, Support(r, through, -d));
-  const Eigen::Vector2d start = through - d * (behind + params.approach_m);
-  const Eigen::Vector2d end = through + d * params.push_length_m;
+  const double side = kind == PushKind::kBorder && rng->Uniform() < 0.5 ? -1.0 : 1.0;
+
   const double z = params.tip_height_m;
-  PushPlan plan;
-  plan.kind = kind;
-  plan.segment_id = target.segment_id;
-  plan.start_W = target.X_WP * Eigen::Vector3d(start.x(), start.y(), z);
-  plan.end_W = target.X_WP * Eigen::Vector3d(end.x(), end.y(), z);
-  plan.through_W = target.X_WP * Eigen::Vector3d(through.x(), through.y(), z);
-  return plan;
+  const auto plan_along = [&](const Eigen::Vector2d& d) {
+    const Eigen::Vector2d n(-d.y(), d.x());
+    Eigen::Vector2d through = split_point;
+    if (kind == PushKind::kBorder) {
+      const double half = Support(r, box_centre, side * n);
+      // Overlap the footprint by border_depth_m, or by half of a half width narrower than that.
+      through = box_centre + side * n * (half - std::min(params.border_depth_m, 0.5 * half));
+    }
+    const double behind = std::max(0.0, Support(r, through, -d));
+    const Eigen::Vector2d start = through - d * (behind + params.approach_m);
+    const Eigen::Vector2d end = through + d * params.push_length_m;
+    PushPlan plan;
+    plan.kind = kind;
+    plan.segment_id = target.segment_id;
+    plan.start_W = target.X_WP * Eigen::Vector3d(start.x(), start.y(), z);
+    plan.end_W = target.X_WP * Eigen::Vector3d(end.x(), end.y(), z);
+    plan.through_W = target.X_WP * Eigen::Vector3d(through.x(), through.y(), z);
+    return plan;
+  };
+  const PushPlan straight = plan_along(toward);
+  if (!params.area_W || params.area_W->contains(straight.start_W.head<2>())) return straight;
+  const double step = params.max_turn_rad / params.turn_steps;
+  for (int k = 1; k <= params.turn_steps; ++k) {
+    for (const double sign : {1.0, -1.0}) {
+      const double a = sign * k * step;
+      const Eigen::Vector2d d(std::cos(a) * toward.x() - std::sin(a) * toward.y(),
+                              std::sin(a) * toward.x() + std::cos(a) * toward.y());
+      const PushPlan turned = plan_along(d);
+      if (params.area_W->contains(turned.start_W.head<2>())) return turned;
+    }
+  }
+  return straight;
 }
 
 }  // namespace pushgrasp

@@ -6,7 +6,7 @@
 // grasp): push through a random point of a random segment, toward the centre, to split a pile.
 // After a push aborted on force: a second push on the same segment that only crosses its border.
 // All three are straight strokes of the rod tip just above the support plane, starting outside
-// the segment's footprint.
+// the segment's footprint; against a wall the stroke turns until it starts where the rod fits.
 
 #include <Eigen/Geometry>
 #include <optional>
@@ -41,6 +41,14 @@ struct PushPlannerParams {
   double border_depth_m = 0.02;
   /// A segment closer than this to the workspace centre is pushed in a random direction, metres.
   double centre_tolerance_m = 0.03;
+  /// Floor plan of W (x, y) where the rod may come down, e.g. the bed's interior less the rod's
+  /// radius; unset = anywhere. A stroke toward the centre that would start outside it (the stone
+  /// lies against a wall) turns away from that direction, alternately to either side in steps of
+  /// max_turn_rad / turn_steps, until it starts inside; if none does, the straight stroke is kept
+  /// (and fails on the wall, which the pipeline then escalates).
+  std::optional<Eigen::AlignedBox2d> area_W;
+  double max_turn_rad = 1.5707963267948966;  ///< in [0, pi]; pi/2 = along the wall
+  int turn_steps = 3;                        ///< >= 1
   void Validate() const;
 };
 
