@@ -66,7 +66,9 @@ class RunRecorder final : public robot::CollectionObserver {
     seg_ = &seg;
     grasps_ = &grasps;
     ++frames_;
-    json boxes = json::array();  // per segment: its box verdict, point count and trimmed size
+    // Per segment: its box verdict, point count, and the trimmed box's size and centre in W.
+    json boxes = json::array();
+    const Eigen::Isometry3d X_WP = frame.X_WC * seg.X_CP.cast<double>();
     for (const Segment& s : seg.segments) {
       json b = {{"segment", s.id}, {"points", s.num_points()}, {"verdict", "too_few_points"}};
       for (const SegmentBox& box : grasps.boxes) {
@@ -74,6 +76,7 @@ class RunRecorder final : public robot::CollectionObserver {
         const Eigen::Vector3f size = box.trimmed.size();
         b["verdict"] = ToString(box.verdict);
         b["size_m"] = {size.x(), size.y(), size.z()};
+        b["centre_W"] = Vec(X_WP * box.trimmed.center_P().cast<double>());
       }
       boxes.push_back(std::move(b));
     }

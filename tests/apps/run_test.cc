@@ -56,8 +56,9 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
     if (j["type"] != "perception") continue;
     // One entry per segment, with its box verdict (and the box size when it has a box).
     ASSERT_EQ(j["boxes"].size(), j["segments"].get<std::size_t>()) << line;
-    for (const json& b : j["boxes"])
-      boxes += b["verdict"] == "graspable" && b["size_m"].size() == 3;
+    for (const json& b : j["boxes"]) {
+      boxes += b["verdict"] == "graspable" && b["size_m"].size() == 3 && b["centre_W"].size() == 3;
+    }
   }
   EXPECT_GE(perception, 10);  // a decision waits for kappa fresh frames
   EXPECT_GE(boxes, 10);       // the stone, in every frame before its grasp
