@@ -299,7 +299,7 @@ int RunTrial(const RunOptions& o) {
   const Eigen::Vector2d bed_half(0.5 * bed.length_m - kRodClearance,
                                  0.5 * bed.width_m - kRodClearance);
   const Eigen::Vector2d bed_centre(bed.center_x_m, bed.center_y_m);
-  p.pipeline.push.area_W = Eigen::AlignedBox2d(bed_centre - bed_half, bed_centre + bed_half);
+  p.pipeline.push_area_W = Eigen::AlignedBox2d(bed_centre - bed_half, bed_centre + bed_half);
   p.pipeline.seed = DeriveSeed(scenario.seed, 0x91be);
   p.grasp = config.grasp;
   p.safe_right = sim_robot.SafeMotion(robot::ArmSide::kRight);

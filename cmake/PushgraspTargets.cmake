@@ -27,14 +27,18 @@ function(pushgrasp_add_library name)
   pushgrasp_target_defaults(pushgrasp_${name})
 endfunction()
 
-# pushgrasp_add_test(<name> SOURCES ... [DEPS ...]): one GoogleTest executable registered with CTest.
+# pushgrasp_add_test(<name> SOURCES ... [DEPS ...] [TIMEOUT s]): one GoogleTest executable
+# registered with CTest; each test case times out after TIMEOUT seconds (default 300).
 function(pushgrasp_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PUSHGRASP_REAL_DATA_DIR="${PUSHGRASP_REAL_DATA_DIR}"
     PUSHGRASP_SOURCE_DIR="${PUSHGRASP_SOURCE_DIR}")
   pushgrasp_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()

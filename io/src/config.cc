@@ -67,12 +67,15 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(pipeline.border_push),
     PUSHGRASP_FIELD(pipeline.failure_memory),
     PUSHGRASP_FIELD(pipeline.heavy_match_m),
+    PUSHGRASP_FIELD(pipeline.min_segment_frames),
     PUSHGRASP_FIELD(pipeline.selection.eps_discard_m),
     PUSHGRASP_FIELD(pipeline.push.push_length_m),
     PUSHGRASP_FIELD(pipeline.push.approach_m),
     PUSHGRASP_FIELD(pipeline.push.tip_height_m),
     PUSHGRASP_FIELD(pipeline.push.border_depth_m),
     PUSHGRASP_FIELD(pipeline.push.centre_tolerance_m),
+    PUSHGRASP_FIELD(pipeline.push.max_turn_rad),
+    PUSHGRASP_FIELD(pipeline.push.turn_steps),
 };
 
 #undef PUSHGRASP_FIELD
@@ -224,6 +227,7 @@ void PipelineConfig::Validate() const {
   p.max_actions = max_actions;
   p.target_samples = target_samples;
   p.heavy_match_m = heavy_match_m;
+  p.min_segment_frames = min_segment_frames;
   p.selection = selection;
   p.push = push;
   p.Validate();
@@ -242,6 +246,7 @@ PipelineParams ToPipelineParams(const Config& config) {
   p.border_push = c.border_push;
   p.failure_memory = c.failure_memory;
   p.heavy_match_m = c.heavy_match_m;
+  p.min_segment_frames = c.min_segment_frames;
   return p;
 }
 

@@ -2,7 +2,9 @@ pushgrasp_add_test(detect_test SOURCES detect_test.cc DEPS pushgrasp::testing nl
 target_compile_definitions(detect_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
 add_dependencies(detect_test pushgrasp)
 if(PUSHGRASP_BUILD_SIM)
-  pushgrasp_add_test(run_test SOURCES run_test.cc DEPS pushgrasp::testing nlohmann_json::nlohmann_json)
+  # The pile eval test runs ten trials (about 3 minutes alone, more beside other tests).
+  pushgrasp_add_test(run_test SOURCES run_test.cc DEPS pushgrasp::testing nlohmann_json::nlohmann_json
+                     TIMEOUT 900)
   target_compile_definitions(run_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
   add_dependencies(run_test pushgrasp)
   pushgrasp_add_test(sim_skill_test SOURCES sim_skill_test.cc DEPS pushgrasp::testing)

@@ -150,7 +150,7 @@ TEST(RunTest, ThePileWithoutPushingCollectsFewerStonesOnTheSameSeeds) {
       pushgrasp::testing::RunCli(std::string(PUSHGRASP_CLI) +
                                  " eval --experiment e1 --trials 5 --jobs 2 --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  int with_push = 0, without_push = 0;
+  int with_push = 0, without_push = 0, all_five = 0;
   for (int seed = 1; seed <= 5; ++seed) {
     const std::string s = "-s00" + std::to_string(seed);
     const json push = ReadSummary(dir / "trials" / ("e1-push" + s));
@@ -159,9 +159,13 @@ TEST(RunTest, ThePileWithoutPushingCollectsFewerStonesOnTheSameSeeds) {
     EXPECT_EQ(no_push["pushes"], 0) << s;
     with_push += push["stones_collected"].get<int>();
     without_push += no_push["stones_collected"].get<int>();
+    all_five += push["stones_collected"] == 5;
   }
   EXPECT_GT(with_push, without_push);
-  EXPECT_GE(with_push, 15);  // at least 3 of 5 stones per trial on average
+  // Measured on this machine: 23 stones, all five in 3 of the 5 trials (the goal is 4 of 5); the
+  // bounds leave room for another machine's floating point to send a trial another way.
+  EXPECT_GE(with_push, 18);
+  EXPECT_GE(all_five, 2);
 }
 
 TEST(RunTest, AKilledRunLeavesALogWhoseLinesAllParse) {

@@ -59,12 +59,15 @@ using ::testing::HasSubstr;
   X(pipeline.border_push, false)                      \
   X(pipeline.failure_memory, false)                   \
   X(pipeline.heavy_match_m, 0.06)                     \
+  X(pipeline.min_segment_frames, 2)                   \
   X(pipeline.selection.eps_discard_m, 0.07)           \
   X(pipeline.push.push_length_m, 0.12)                \
   X(pipeline.push.approach_m, 0.05)                   \
   X(pipeline.push.tip_height_m, 0.015)                \
   X(pipeline.push.border_depth_m, 0.025)              \
-  X(pipeline.push.centre_tolerance_m, 0.035)
+  X(pipeline.push.centre_tolerance_m, 0.035)          \
+  X(pipeline.push.max_turn_rad, 1.0)                  \
+  X(pipeline.push.turn_steps, 2)
 
 constexpr const char* kFullYaml = R"(# every key, none at its default
 segmentation:
@@ -106,6 +109,7 @@ pipeline:
   border_push: false
   failure_memory: false
   heavy_match_m: 0.06
+  min_segment_frames: 2
   selection: {eps_discard_m: 0.07}
   push:
     push_length_m: 0.12
@@ -113,6 +117,8 @@ pipeline:
     tip_height_m: 0.015
     border_depth_m: 0.025
     centre_tolerance_m: 0.035
+    max_turn_rad: 1.0
+    turn_steps: 2
 )";
 
 Config NonDefaultConfig() {
@@ -272,6 +278,7 @@ TEST(ConfigTest, PipelineSectionMapsOntoPipelineParams) {
   EXPECT_EQ(p.selection.eps_discard_m, 0.07);
   EXPECT_EQ(p.push.push_length_m, 0.12);
   EXPECT_EQ(p.push.centre_tolerance_m, 0.035);
+  EXPECT_EQ(p.min_segment_frames, 2);
   const PipelineParams d = ToPipelineParams(Config{});
   EXPECT_TRUE(d.border_push);
   EXPECT_TRUE(d.failure_memory);

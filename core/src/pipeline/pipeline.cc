@@ -20,9 +20,14 @@ void PipelineParams::Validate() const {
   Check(max_actions >= 1, "max_actions", "must be >= 1", max_actions);
   Check(target_samples >= 0, "target_samples", "must be >= 0", target_samples);
   Check(num_views >= 1, "num_views", "must be >= 1", num_views);
+  Check(min_segment_frames >= 1 && min_segment_frames <= fresh_frames, "min_segment_frames",
+        "must be in [1, fresh_frames]", min_segment_frames);
   Check(detail::Finite(heavy_match_m) && heavy_match_m > 0, "heavy_match_m",
         "must be finite and > 0", heavy_match_m);
   Check(workspace_centre_W.allFinite(), "workspace_centre_W", "must be finite", 0);
+  Check(!push_area_W || (push_area_W->min().allFinite() && push_area_W->max().allFinite() &&
+                         (push_area_W->max().array() > push_area_W->min().array()).all()),
+        "push_area_W", "needs finite corners with max > min", 0);
 }
 
 std::string_view ToString(ActionType type) {
@@ -105,9 +110,39 @@ double DistanceToStroke(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 void AfterAction(PipelineState* state) {
   ClearFrames(&state->filter);
   state->fresh_frames = 0;
-  state->frames_with_segments = 0;
+  state->recent.clear();
   state->views_seen_empty = 0;
   ++state->counts.actions;
+}
+
+// The segments a decision sees: those of the newest recent frame holding a persistent segment
+// that is not too small, keeping its persistent ones only (a segment is persistent when segments
+// were seen within heavy_match_m of its box centre in at least min_segment_frames recent frames).
+void SelectTargets(const PipelineParams& params, PipelineState* state) {
+  state->targets.clear();
+  state->verdicts.clear();
+  const auto persistent = [&](const PushTarget& t) {
+    int frames = 0;
+    for (const RecentSegments& f : state->recent) {
+      frames += std::any_of(f.targets.begin(), f.targets.end(), [&](const PushTarget& u) {
+        return (BoxCentreW(u) - BoxCentreW(t)).head<2>().norm() < params.heavy_match_m;
+      });
+    }
+    return frames >= params.min_segment_frames;
+  };
+  for (auto f = state->recent.rbegin(); f != state->recent.rend(); ++f) {
+    for (std::size_t i = 0; i < f->targets.size(); ++i) {
+      if (!persistent(f->targets[i])) continue;
+      state->targets.push_back(f->targets[i]);
+      state->verdicts.push_back(f->verdicts[i]);
+    }
+    if (std::any_of(state->verdicts.begin(), state->verdicts.end(),
+                    [](BoxVerdict v) { return v != BoxVerdict::kTooSmall; })) {
+      return;
+    }
+    state->targets.clear();
+    state->verdicts.clear();
+  }
 }
 
 Decision Stop(StopReason reason, std::string why, Decision d = {}) {
@@ -154,13 +189,10 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
     targets.push_back(std::move(t));
     verdicts.push_back(box->verdict);
   }
-  const bool has_segment = std::any_of(verdicts.begin(), verdicts.end(),
-                                       [](BoxVerdict v) { return v != BoxVerdict::kTooSmall; });
-  if (has_segment || state->frames_with_segments == 0) {
-    state->targets = std::move(targets);
-    state->verdicts = std::move(verdicts);
+  if (state->recent.size() >= static_cast<std::size_t>(params.filter.kappa)) {
+    state->recent.erase(state->recent.begin());
   }
-  state->frames_with_segments += has_segment;
+  state->recent.push_back({std::move(targets), std::move(verdicts)});
 }
 
 Decision Decide(const PipelineParams& params, const ReachabilityModel& reachability,
@@ -177,6 +209,7 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     d.reason = "waiting for fresh frames after the last action";
     return d;
   }
+  SelectTargets(params, state);
   Decision d;
   using Clock = std::chrono::steady_clock;
   const auto ms_since = [](Clock::time_point t0) {
@@ -186,7 +219,7 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     const Clock::time_point t0 = Clock::now();
     d.type = ActionType::kPush;
     d.push = PlanPush(*state->border_pending, PushKind::kBorder, params.workspace_centre_W,
-                      params.push, &state->rng);
+                      params.push, &state->rng, params.push_area_W);
     d.reason = state->border_cause == PushReport::kUnreachable
                    ? "the first push on this segment was out of reach: push only its border"
                    : "the first push on this segment hit a high force: push only its border";
@@ -238,7 +271,7 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     const int s = segments[state->rng.Index(segments.size())];
     d.type = ActionType::kPush;
     d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], kind, params.workspace_centre_W,
-                      params.push, &state->rng);
+                      params.push, &state->rng, params.push_area_W);
     d.reason = std::move(reason);
     d.timing.push_generation_ms = ms_since(t0);
     return d;
@@ -336,7 +369,7 @@ void ReportScan(int view, PipelineState* state) {
   state->current_view = view;
   ClearFrames(&state->filter);
   state->fresh_frames = 0;
-  state->frames_with_segments = 0;
+  state->recent.clear();
 }
 
 }  // namespace pushgrasp

@@ -24,9 +24,6 @@ void PushPlannerParams::Validate() const {
   Check(Finite(max_turn_rad) && max_turn_rad >= 0 && max_turn_rad <= std::numbers::pi,
         "max_turn_rad", "must be in [0, pi]", max_turn_rad);
   Check(turn_steps >= 1, "turn_steps", "must be >= 1", turn_steps);
-  Check(!area_W || (area_W->min().allFinite() && area_W->max().allFinite() &&
-                    (area_W->max().array() > area_W->min().array()).all()),
-        "area_W", "needs finite corners with max > min", 0);
 }
 
 std::string_view ToString(PushKind kind) {
@@ -59,8 +56,12 @@ double Support(const Rectangle2& r, const Eigen::Vector2d& q, const Eigen::Vecto
 }  // namespace
 
 PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d& centre_W,
-                  const PushPlannerParams& params, Rng* rng) {
+                  const PushPlannerParams& params, Rng* rng,
+                  const std::optional<Eigen::AlignedBox2d>& area_W) {
   params.Validate();
+  Check(!area_W || (area_W->min().allFinite() && area_W->max().allFinite() &&
+                    (area_W->max().array() > area_W->min().array()).all()),
+        "area_W", "needs finite corners with max > min", 0);
   const Rectangle2& r = target.box.footprint;
   const Eigen::Vector2d box_centre = r.center.cast<double>();
   const Eigen::Vector2d centre_P = (target.X_WP.inverse() * centre_W).head<2>();
@@ -97,7 +98,7 @@ PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d
     return plan;
   };
   const PushPlan straight = plan_along(toward);
-  if (!params.area_W || params.area_W->contains(straight.start_W.head<2>())) return straight;
+  if (!area_W || area_W->contains(straight.start_W.head<2>())) return straight;
   const double step = params.max_turn_rad / params.turn_steps;
   for (int k = 1; k <= params.turn_steps; ++k) {
     for (const double sign : {1.0, -1.0}) {
@@ -105,7 +106,7 @@ PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d
       const Eigen::Vector2d d(std::cos(a) * toward.x() - std::sin(a) * toward.y(),
                               std::sin(a) * toward.x() + std::cos(a) * toward.y());
       const PushPlan turned = plan_along(d);
-      if (params.area_W->contains(turned.start_W.head<2>())) return turned;
+      if (area_W->contains(turned.start_W.head<2>())) return turned;
     }
   }
   return straight;

@@ -240,9 +240,10 @@ TEST(PipelineTest, AStoneTheFilterNeverConfirmedIsPushedNotLeftBehind) {
   PipelineState s = MakePipelineState(p);
   MockReachability reach;
   EXPECT_CALL(reach, Check(_)).Times(0);  // theta' is empty: nothing to check
-  // Seen in the newest frame only: fewer than l_min of the last kappa frames hold it.
-  ObserveN(MakeFrame({}), p.fresh_frames - 1, p, &s);
-  Observe(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}).obs(), p, &s);
+  // Seen in the newest frames only, fewer than l_min of the last kappa.
+  ASSERT_LT(p.min_segment_frames, p.filter.l_min);
+  ObserveN(MakeFrame({}), p.fresh_frames - p.min_segment_frames, p, &s);
+  ObserveN(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}), p.min_segment_frames, p, &s);
   const Decision d = Decide(p, reach, &s);
   ASSERT_EQ(d.type, ActionType::kPush) << d.reason;
   EXPECT_EQ(d.push.kind, PushKind::kMoveObject);
@@ -252,30 +253,39 @@ TEST(PipelineTest, AStoneTheFilterNeverConfirmedIsPushedNotLeftBehind) {
   PipelineParams no_push = p;
   no_push.allow_push = false;
   PipelineState s2 = MakePipelineState(no_push);
-  ObserveN(MakeFrame({}), p.fresh_frames - 1, no_push, &s2);
-  Observe(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}).obs(), no_push, &s2);
+  ObserveN(MakeFrame({}), p.fresh_frames - p.min_segment_frames, no_push, &s2);
+  ObserveN(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}), p.min_segment_frames, no_push, &s2);
   EXPECT_EQ(Decide(no_push, reach, &s2).stop, StopReason::kNothingToDo);
 }
 
-TEST(PipelineTest, AViewIsEmptyOnlyWhenEveryFreshFrameWas) {
+TEST(PipelineTest, ASegmentCountsWhenSeenInEnoughFramesNotOnlyInTheNewest) {
   const PipelineParams p = Params();
   MockReachability reach;
   EXPECT_CALL(reach, Check(_)).Times(0);
   const Frame stone = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}});
-  const Frame fragment = MakeFrame({{-0.1, 0.0, 0.02, 0.005, 0.02}});  // too small: noise
+  const Frame ghost = MakeFrame({{-0.1, 0.0, 0.03, 0.03, 0.02}});     // noise of one frame
+  const Frame fragment = MakeFrame({{0.3, 0.0, 0.02, 0.005, 0.02}});  // too small: noise
   const Frame empty = MakeFrame({});
-  // A low stone's segment drops out of most frames; the newest frame is empty.
+  // A low stone's segment drops out of most frames, the newest among them.
   PipelineState s = MakePipelineState(p);
-  Observe(stone.obs(), p, &s);
-  ObserveN(empty, p.fresh_frames - 1, p, &s);
+  ObserveN(stone, p.min_segment_frames, p, &s);
+  ObserveN(empty, p.fresh_frames - p.min_segment_frames, p, &s);
   const Decision d = Decide(p, reach, &s);
   ASSERT_EQ(d.type, ActionType::kPush) << d.reason;
   EXPECT_NEAR(d.push.through_W.x(), 0.2, 1e-3);
-  // After the action only the new frames count: all empty, or holding noise only, is empty.
+  // After the action only the new frames count: a graspable-sized segment of one frame and a
+  // too-small one of every frame leave the view empty.
   ReportPush(d.push, PushReport::kDone, p, &s);
-  Observe(fragment.obs(), p, &s);
-  ObserveN(empty, p.fresh_frames - 1, p, &s);
-  EXPECT_EQ(Decide(p, reach, &s).stop, StopReason::kWorkspaceEmpty);
+  Observe(ghost.obs(), p, &s);
+  ObserveN(fragment, p.fresh_frames - 1, p, &s);
+  const Decision stop = Decide(p, reach, &s);
+  EXPECT_EQ(stop.stop, StopReason::kWorkspaceEmpty) << stop.reason;
+  EXPECT_TRUE(s.targets.empty());
+  // Seen in one frame fewer than min_segment_frames, the stone is noise too.
+  PipelineState t = MakePipelineState(p);
+  ObserveN(stone, p.min_segment_frames - 1, p, &t);
+  ObserveN(empty, p.fresh_frames - p.min_segment_frames + 1, p, &t);
+  EXPECT_EQ(Decide(p, reach, &t).stop, StopReason::kWorkspaceEmpty);
 }
 
 TEST(PipelineTest, ATooSmallFragmentDoesNotHideTheStoneTheHypothesesBelongTo) {

@@ -87,9 +87,9 @@ TEST(PlanPushTest, AgainstAWallTheStrokeTurnsUntilItStartsWhereTheRodFits) {
   PushPlannerParams p;
   const PushPlan straight = PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng);
   // A wall just behind the box: the straight stroke (along -y) would start at y = 0.26.
-  p.area_W = Eigen::AlignedBox2d(Eigen::Vector2d(0.0, -0.4), Eigen::Vector2d(1.0, 0.25));
-  const PushPlan turned = PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng);
-  EXPECT_TRUE(p.area_W->contains(turned.start_W.head<2>())) << turned.start_W.transpose();
+  Eigen::AlignedBox2d area(Eigen::Vector2d(0.0, -0.4), Eigen::Vector2d(1.0, 0.25));
+  const PushPlan turned = PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng, area);
+  EXPECT_TRUE(area.contains(turned.start_W.head<2>())) << turned.start_W.transpose();
   EXPECT_NEAR((turned.through_W - straight.through_W).norm(), 0, 1e-9);  // still the box centre
   const double turn = std::acos((turned.end_W - turned.start_W)
                                     .normalized()
@@ -97,10 +97,12 @@ TEST(PlanPushTest, AgainstAWallTheStrokeTurnsUntilItStartsWhereTheRodFits) {
   EXPECT_GT(turn, 0.1);
   EXPECT_LE(turn, p.max_turn_rad + 1e-9);
   // Room enough: the stroke is the straight one; no room anywhere: the straight one too.
-  p.area_W = Eigen::AlignedBox2d(Eigen::Vector2d(0.0, -0.4), Eigen::Vector2d(1.0, 0.4));
-  EXPECT_EQ(PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng).start_W, straight.start_W);
-  p.area_W = Eigen::AlignedBox2d(Eigen::Vector2d(0.49, 0.19), Eigen::Vector2d(0.51, 0.21));
-  EXPECT_EQ(PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng).start_W, straight.start_W);
+  area = Eigen::AlignedBox2d(Eigen::Vector2d(0.0, -0.4), Eigen::Vector2d(1.0, 0.4));
+  EXPECT_EQ(PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng, area).start_W,
+            straight.start_W);
+  area = Eigen::AlignedBox2d(Eigen::Vector2d(0.49, 0.19), Eigen::Vector2d(0.51, 0.21));
+  EXPECT_EQ(PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng, area).start_W,
+            straight.start_W);
 }
 
 TEST(PlanPushTest, RejectsNonsenseParams) {
@@ -111,9 +113,9 @@ TEST(PlanPushTest, RejectsNonsenseParams) {
   PushPlannerParams q;
   q.turn_steps = 0;
   EXPECT_THROW(q.Validate(), std::invalid_argument);
-  q = {};
-  q.area_W = Eigen::AlignedBox2d(Eigen::Vector2d(1, 1), Eigen::Vector2d(0, 0));
-  EXPECT_THROW(q.Validate(), std::invalid_argument);
+  const Eigen::AlignedBox2d inverted(Eigen::Vector2d(1, 1), Eigen::Vector2d(0, 0));
+  EXPECT_THROW(PlanPush(Target(), PushKind::kSplit, kCentre, {}, &rng, inverted),
+               std::invalid_argument);
 }
 
 }  // namespace

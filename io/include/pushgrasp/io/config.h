@@ -30,9 +30,10 @@ struct PipelineConfig {
   bool allow_push = PipelineParams{}.allow_push;          ///< false: ablation "no pushing"
   bool border_push = PipelineParams{}.border_push;        ///< false: ablation "no border push"
   bool failure_memory = PipelineParams{}.failure_memory;  ///< false: ablation "no failure memory"
-  double heavy_match_m = PipelineParams{}.heavy_match_m;  ///< too-heavy segment match, metres, > 0
-  SelectionParams selection;                              ///< S3 (eps_discard)
-  PushPlannerParams push;                                 ///< S5
+  double heavy_match_m = PipelineParams{}.heavy_match_m;  ///< segment match, metres, > 0
+  int min_segment_frames = PipelineParams{}.min_segment_frames;  ///< in [1, fresh_frames]
+  SelectionParams selection;                                     ///< S3 (eps_discard)
+  PushPlannerParams push;                                        ///< S5
   /// Throws std::invalid_argument naming the field (as PipelineParams::Validate).
   void Validate() const;
 };

@@ -77,8 +77,11 @@ struct ClusterParams {
   /// Two points belong to one cluster when a chain of neighbours closer than this links them
   /// (metres, > 0; PCL's ClusterTolerance).
   double tolerance_m = 0.01;
-  /// Clusters with fewer points are dropped (noise), >= 1.
-  int min_points = 20;
+  /// Clusters with fewer points are dropped (noise), >= 1. Not given by the paper. At S_M from
+  /// 1.05 m the part of a 3-3.5 cm stone above the ground margin covers 12-20 pixels (20 lost
+  /// such stones: single seed 3); S2's box verdict and the pipeline's persistence over frames
+  /// reject the noise clusters this lets through.
+  int min_points = 12;
   /// Clusters with more points are dropped, >= min_points.
   int max_points = 1'000'000;
   /// Organized backend only: pixels up to this many rows/columns apart are neighbour candidates,

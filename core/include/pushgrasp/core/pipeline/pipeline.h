@@ -8,13 +8,13 @@
 //   stone too), and a decision waits for `fresh_frames` new frames, so theta' only ever holds
 //   hypotheses of the current scene.
 // - Segments are matched across frames by their box centres in W (within `heavy_match_m`): that
-//   is how a segment marked too heavy is recognised and avoided later.
+//   is how a segment marked too heavy is recognised and avoided later, and how a segment seen
+//   over several frames is told from noise.
 // - "Too large to grasp" (case 2) means a box verdict of too_wide or too_tall; too_small boxes are
 //   noise: they count as no segment, and a hypothesis of theta' belongs to the nearest segment
 //   that is not too small.
-// - The segments a decision sees are those of the newest frame since the last action that held
-//   one (not too small): a low stone's segment drops below the size or point limits in some
-//   frames, and a view is seen empty only when every fresh frame was.
+// - The segments a decision sees come from all frames since the last action, not the newest
+//   alone: see `min_segment_frames`.
 // - theta_failed forgets the failures within eps_discard of a push's stroke once the push is done:
 //   the stroke moved what lay there (pushes go toward the centre, where the old failures gather).
 // - A graspable-sized segment none of theta' belongs to (the filter never confirmed it) is pushed
@@ -46,12 +46,22 @@ struct PipelineParams {
   /// Views the scanning strategy has (>= 1): the workspace is empty when all of them were seen
   /// without a segment since the last action.
   int num_views = 1;
-  bool allow_push = true;       ///< ablation "no pushing" when false
-  bool border_push = true;      ///< ablation "no border push" when false
-  bool failure_memory = true;   ///< ablation "no failure memory" when false (theta_failed unused)
-  double heavy_match_m = 0.04;  ///< a segment this close to a too-heavy one is that one, > 0
+  /// A segment counts when segments were seen within heavy_match_m of its box centre in at least
+  /// this many of the frames since the last action, in [1, fresh_frames]: a noise cluster shows
+  /// in one frame, while a low stone's segment stays but drops below the size or point limits in
+  /// some frames. A decision sees the counted segments of the newest frame holding one that is not
+  /// too small; a view is empty when no frame does.
+  int min_segment_frames = 3;
+  bool allow_push = true;      ///< ablation "no pushing" when false
+  bool border_push = true;     ///< ablation "no border push" when false
+  bool failure_memory = true;  ///< ablation "no failure memory" when false (theta_failed unused)
+  /// Segments whose box centres are this close (in the plane) are one segment (across frames,
+  /// and for the too-heavy ones), metres, > 0.
+  double heavy_match_m = 0.04;
   /// Centre of the workspace in W: pushes go toward it.
   Eigen::Vector3d workspace_centre_W = {0.75, 0.0, 0.75};
+  /// Where the rod may come down (floor plan of W), see PlanPush; unset = anywhere.
+  std::optional<Eigen::AlignedBox2d> push_area_W;
   std::uint64_t seed = 1;
   void Validate() const;
 };
@@ -111,16 +121,23 @@ struct ActionCounts {
   int samples = 0;        ///< grasps reported collected
 };
 
+/// One frame's segments as push targets in W, with their box verdicts.
+struct RecentSegments {
+  std::vector<PushTarget> targets;
+  std::vector<BoxVerdict> verdicts;
+};
+
 /// The pipeline's mutable state, explicit.
 struct PipelineState {
   TemporalFilterState filter;
   std::vector<Eigen::Vector3d> failed_W;     ///< theta_failed (grasp positions)
   std::vector<Eigen::Vector3d> too_heavy_W;  ///< box centres of segments marked too heavy
-  /// The segments (in W) of the newest frame since the last action that saw one not too small,
-  /// else of the newest frame.
+  /// The segments (in W) of the frames since the last action, the newest kappa of them.
+  std::vector<RecentSegments> recent;
+  /// The segments the last decision saw (see PipelineParams::min_segment_frames) and their box
+  /// verdicts.
   std::vector<PushTarget> targets;
-  std::vector<BoxVerdict> verdicts;  ///< their box verdicts
-  int frames_with_segments = 0;      ///< frames since the last action that saw such a segment
+  std::vector<BoxVerdict> verdicts;
   std::optional<PushTarget> border_pending;         ///< a first push on this segment failed
   PushReport border_cause = PushReport::kTooHeavy;  ///< how that first push failed
   int fresh_frames = 0;

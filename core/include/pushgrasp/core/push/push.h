@@ -41,14 +41,12 @@ struct PushPlannerParams {
   double border_depth_m = 0.02;
   /// A segment closer than this to the workspace centre is pushed in a random direction, metres.
   double centre_tolerance_m = 0.03;
-  /// Floor plan of W (x, y) where the rod may come down, e.g. the bed's interior less the rod's
-  /// radius; unset = anywhere. A stroke toward the centre that would start outside it (the stone
-  /// lies against a wall) turns away from that direction, alternately to either side in steps of
-  /// max_turn_rad / turn_steps, until it starts inside; if none does, the straight stroke is kept
-  /// (and fails on the wall, which the pipeline then escalates).
-  std::optional<Eigen::AlignedBox2d> area_W;
-  double max_turn_rad = 1.5707963267948966;  ///< in [0, pi]; pi/2 = along the wall
-  int turn_steps = 3;                        ///< >= 1
+  /// A stroke that would start outside PlanPush's area (the stone lies against a wall) turns
+  /// away from the centre direction, alternately to either side in steps of max_turn_rad /
+  /// turn_steps, until it starts inside; if none does, the straight stroke is kept (and fails on
+  /// the wall, which the pipeline then escalates). Radians in [0, pi]; pi/2 = along the wall.
+  double max_turn_rad = 1.5707963267948966;
+  int turn_steps = 3;  ///< >= 1
   void Validate() const;
 };
 
@@ -69,7 +67,10 @@ struct PushPlan {
 
 /// Plans one push of `target` toward `centre_W` (projected on the segment's plane). Random choices
 /// (the point for kSplit, the side for kBorder, the direction near the centre) come from `rng`.
+/// `area_W` is the floor plan of W (x, y) where the rod may come down, e.g. the bed's interior
+/// less the rod's radius; unset = anywhere.
 PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d& centre_W,
-                  const PushPlannerParams& params, Rng* rng);
+                  const PushPlannerParams& params, Rng* rng,
+                  const std::optional<Eigen::AlignedBox2d>& area_W = std::nullopt);
 
 }  // namespace pushgrasp
