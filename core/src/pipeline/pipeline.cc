@@ -25,9 +25,7 @@ void PipelineParams::Validate() const {
   Check(detail::Finite(heavy_match_m) && heavy_match_m > 0, "heavy_match_m",
         "must be finite and > 0", heavy_match_m);
   Check(workspace_centre_W.allFinite(), "workspace_centre_W", "must be finite", 0);
-  Check(!push_area_W || (push_area_W->min().allFinite() && push_area_W->max().allFinite() &&
-                         (push_area_W->max().array() > push_area_W->min().array()).all()),
-        "push_area_W", "needs finite corners with max > min", 0);
+  ValidatePushArea(push_area_W, "push_area_W");
 }
 
 std::string_view ToString(ActionType type) {
@@ -189,7 +187,7 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
     targets.push_back(std::move(t));
     verdicts.push_back(box->verdict);
   }
-  if (state->recent.size() >= static_cast<std::size_t>(params.filter.kappa)) {
+  if (state->recent.size() >= static_cast<std::size_t>(params.fresh_frames)) {
     state->recent.erase(state->recent.begin());
   }
   state->recent.push_back({std::move(targets), std::move(verdicts)});

@@ -26,6 +26,12 @@ void PushPlannerParams::Validate() const {
   Check(turn_steps >= 1, "turn_steps", "must be >= 1", turn_steps);
 }
 
+void ValidatePushArea(const std::optional<Eigen::AlignedBox2d>& area_W, const char* field) {
+  Check(!area_W || (area_W->min().allFinite() && area_W->max().allFinite() &&
+                    (area_W->max().array() > area_W->min().array()).all()),
+        field, "needs finite corners with max > min", 0);
+}
+
 std::string_view ToString(PushKind kind) {
   switch (kind) {
     case PushKind::kMoveObject:
@@ -59,9 +65,7 @@ PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d
                   const PushPlannerParams& params, Rng* rng,
                   const std::optional<Eigen::AlignedBox2d>& area_W) {
   params.Validate();
-  Check(!area_W || (area_W->min().allFinite() && area_W->max().allFinite() &&
-                    (area_W->max().array() > area_W->min().array()).all()),
-        "area_W", "needs finite corners with max > min", 0);
+  ValidatePushArea(area_W, "area_W");
   const Rectangle2& r = target.box.footprint;
   const Eigen::Vector2d box_centre = r.center.cast<double>();
   const Eigen::Vector2d centre_P = (target.X_WP.inverse() * centre_W).head<2>();
@@ -102,10 +106,7 @@ PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d
   const double step = params.max_turn_rad / params.turn_steps;
   for (int k = 1; k <= params.turn_steps; ++k) {
     for (const double sign : {1.0, -1.0}) {
-      const double a = sign * k * step;
-      const Eigen::Vector2d d(std::cos(a) * toward.x() - std::sin(a) * toward.y(),
-                              std::sin(a) * toward.x() + std::cos(a) * toward.y());
-      const PushPlan turned = plan_along(d);
+      const PushPlan turned = plan_along(Eigen::Rotation2Dd(sign * k * step) * toward);
       if (area_W->contains(turned.start_W.head<2>())) return turned;
     }
   }

@@ -286,6 +286,14 @@ TEST(PipelineTest, ASegmentCountsWhenSeenInEnoughFramesNotOnlyInTheNewest) {
   ObserveN(stone, p.min_segment_frames - 1, p, &t);
   ObserveN(empty, p.fresh_frames - p.min_segment_frames + 1, p, &t);
   EXPECT_EQ(Decide(p, reach, &t).stop, StopReason::kWorkspaceEmpty);
+  // The frames counted are those since the last action, whatever the filter's own window.
+  PipelineParams one_frame_filter = p;
+  one_frame_filter.filter.kappa = 1;
+  one_frame_filter.filter.l_min = 1;
+  PipelineState u = MakePipelineState(one_frame_filter);
+  ObserveN(stone, p.min_segment_frames, one_frame_filter, &u);
+  ObserveN(empty, p.fresh_frames - p.min_segment_frames, one_frame_filter, &u);
+  EXPECT_EQ(Decide(one_frame_filter, reach, &u).type, ActionType::kPush);
 }
 
 TEST(PipelineTest, ATooSmallFragmentDoesNotHideTheStoneTheHypothesesBelongTo) {
@@ -352,6 +360,21 @@ TEST(PipelineTest, ObserveRejectsMissingResults) {
   PipelineParams bad = p;
   bad.fresh_frames = 0;
   EXPECT_THROW(MakePipelineState(bad), std::invalid_argument);
+  // The field is named.
+  const auto message = [&](const PipelineParams& q) {
+    try {
+      q.Validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  bad = p;
+  bad.min_segment_frames = p.fresh_frames + 1;
+  EXPECT_THAT(message(bad), HasSubstr("min_segment_frames"));
+  bad = p;
+  bad.push_area_W = Eigen::AlignedBox2d(Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1));
+  EXPECT_THAT(message(bad), HasSubstr("push_area_W"));
 }
 
 }  // namespace

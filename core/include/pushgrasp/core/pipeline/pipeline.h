@@ -132,7 +132,7 @@ struct PipelineState {
   TemporalFilterState filter;
   std::vector<Eigen::Vector3d> failed_W;     ///< theta_failed (grasp positions)
   std::vector<Eigen::Vector3d> too_heavy_W;  ///< box centres of segments marked too heavy
-  /// The segments (in W) of the frames since the last action, the newest kappa of them.
+  /// The segments (in W) of the frames since the last action, the newest fresh_frames of them.
   std::vector<RecentSegments> recent;
   /// The segments the last decision saw (see PipelineParams::min_segment_frames) and their box
   /// verdicts.

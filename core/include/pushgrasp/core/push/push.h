@@ -65,6 +65,10 @@ struct PushPlan {
   Eigen::Vector3d through_W = Eigen::Vector3d::Zero();  ///< the point of the segment aimed at
 };
 
+/// Throws std::invalid_argument naming `field` unless area_W is unset or has finite corners with
+/// max > min.
+void ValidatePushArea(const std::optional<Eigen::AlignedBox2d>& area_W, const char* field);
+
 /// Plans one push of `target` toward `centre_W` (projected on the segment's plane). Random choices
 /// (the point for kSplit, the side for kBorder, the direction near the centre) come from `rng`.
 /// `area_W` is the floor plan of W (x, y) where the rod may come down, e.g. the bed's interior
