@@ -381,8 +381,9 @@ int RunTrial(const RunOptions& o) {
   std::printf("%-26s %d / %d\n", "stones collected", collected, stones_total);
   std::printf("%-26s %d (%d failed)\n", "grasps", r.counts.grasps, r.counts.grasp_failures);
   std::printf(
-      "%-26s %d (%d failed: stopped on force or out of reach; %d segments marked too heavy)\n",
-      "pushes", r.counts.pushes, r.counts.push_failures, r.too_heavy);
+      "%-26s %d (%d failed: stopped on force or out of reach; %d segment%s marked too "
+      "heavy)\n",
+      "pushes", r.counts.pushes, r.counts.push_failures, r.too_heavy, r.too_heavy == 1 ? "" : "s");
   std::printf("%-26s %d\n", "actions", r.counts.actions);
   std::printf("%-26s %s\n", "stop reason", std::string(ToString(r.stop)).c_str());
   std::printf("%-26s %.1f s simulated, %.1f s wall\n", "time", simulation.time(), wall);
