@@ -150,8 +150,8 @@ struct PipelineState {
 /// A fresh state for `params` (seeded RNG).
 PipelineState MakePipelineState(const PipelineParams& params);
 
-/// Takes one frame: S2's hypotheses (moved to W) into the temporal filter, the segments as push
-/// targets. Throws std::invalid_argument when the observation lacks its results.
+/// Takes one frame: S2's hypotheses (moved to W) into the temporal filter, its segments as push
+/// targets into `recent`. Throws std::invalid_argument when the observation lacks its results.
 void Observe(const Observation& obs, const PipelineParams& params, PipelineState* state);
 
 /// The next action, from the state only (S3, S4's choice, S5 planning, scanning, stopping).
