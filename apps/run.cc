@@ -287,19 +287,21 @@ int RunTrial(const RunOptions& o) {
   robot::CollectionParams p;
   p.pipeline = ToPipelineParams(config);
   p.pipeline.workspace_centre_W = {bed.center_x_m, bed.center_y_m, bed.surface_z_m};
-  constexpr double kWallMargin = 0.02;  // keeps the inner faces of the walls out of the region
+  // The bed's inner floor plan less a margin along every wall.
+  const auto bed_inside = [&](double margin_m) {
+    const Eigen::Vector2d centre(bed.center_x_m, bed.center_y_m);
+    const Eigen::Vector2d half(0.5 * bed.length_m - margin_m, 0.5 * bed.width_m - margin_m);
+    return Eigen::AlignedBox2d(centre - half, centre + half);
+  };
+  constexpr double kWallMargin = 0.02;     // keeps the inner faces of the walls out of the region
+  constexpr double kRodClearance = 0.015;  // the rod's radius (12 mm) and a little
+  const Eigen::AlignedBox2d crop = bed_inside(kWallMargin);
   WorkspaceRegion region;
-  region.min_W = {bed.center_x_m - 0.5 * bed.length_m + kWallMargin,
-                  bed.center_y_m - 0.5 * bed.width_m + kWallMargin};
-  region.max_W = {bed.center_x_m + 0.5 * bed.length_m - kWallMargin,
-                  bed.center_y_m + 0.5 * bed.width_m - kWallMargin};
+  region.min_W = crop.min();
+  region.max_W = crop.max();
   region.floor_z_W = bed.surface_z_m;
   p.workspace = region;
-  constexpr double kRodClearance = 0.015;  // the rod's radius (12 mm) and a little
-  const Eigen::Vector2d bed_half(0.5 * bed.length_m - kRodClearance,
-                                 0.5 * bed.width_m - kRodClearance);
-  const Eigen::Vector2d bed_centre(bed.center_x_m, bed.center_y_m);
-  p.pipeline.push_area_W = Eigen::AlignedBox2d(bed_centre - bed_half, bed_centre + bed_half);
+  p.pipeline.push_area_W = bed_inside(kRodClearance);
   p.pipeline.seed = DeriveSeed(scenario.seed, 0x91be);
   p.grasp = config.grasp;
   p.safe_right = sim_robot.SafeMotion(robot::ArmSide::kRight);
