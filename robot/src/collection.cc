@@ -113,6 +113,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
   GraspWorkspace grasp_ws;
   GraspResult grasps;
   int waited = 0;
+  int unusable = 0;  // frames in a row whose segmentation found no support plane
   for (;;) {
     robot.hand->Wait(params.frame_period_s);
     const CameraFrame frame = robot.camera->Capture();
@@ -128,6 +129,14 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
     Observe(o, params.pipeline, &state);
     ++result.frames;
     obs.OnFrame(frame, cloud_C, segmentation, grasps);
+    unusable = segmentation.status == SegmentationStatus::kOk ? 0 : unusable + 1;
+    if (unusable >= params.max_frames_per_decision) {
+      result.stop = StopReason::kRobotFault;
+      result.stop_detail = "the camera gave " + std::to_string(unusable) +
+                           " frames in a row without a support plane (segmentation status " +
+                           std::string(ToString(segmentation.status)) + ")";
+      break;
+    }
 
     const auto t0 = std::chrono::steady_clock::now();
     const Decision d = Decide(params.pipeline, reachability, &state);

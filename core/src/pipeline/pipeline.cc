@@ -156,6 +156,7 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
   if (!obs.segmentation || !obs.grasps) {
     throw std::invalid_argument("Observe needs the frame's segmentation and grasp results");
   }
+  if (obs.segmentation->status != SegmentationStatus::kOk) return;
   const Eigen::Isometry3f X_WC = obs.X_WC.cast<float>();
   std::vector<GraspHypothesis> hyps_W;
   hyps_W.reserve(obs.grasps->hypotheses.size());

@@ -211,6 +211,25 @@ TEST(PipelineTest, EmptyViewsAreScannedThenTheRunStops) {
   EXPECT_EQ(d.stop, StopReason::kWorkspaceEmpty);
 }
 
+TEST(PipelineTest, FramesWithoutAPlaneAreNotFreshFramesAndNeverMakeAViewEmpty) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  for (const SegmentationStatus status :
+       {SegmentationStatus::kNoValidPoints, SegmentationStatus::kNoPlane}) {
+    Frame blind = MakeFrame({});
+    blind.seg.status = status;
+    ObserveN(blind, 3 * p.fresh_frames, p, &s);
+    EXPECT_EQ(s.fresh_frames, 0);
+    EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kObserve);
+  }
+  // Usable frames still count, and a stone among blind frames is grasped.
+  const Frame stone = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}});
+  ObserveN(stone, p.fresh_frames, p, &s);
+  EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kGrasp);
+}
+
 TEST(PipelineTest, StopsAtTheTargetAndAtTheActionBudget) {
   PipelineParams p = Params();
   p.target_samples = 1;

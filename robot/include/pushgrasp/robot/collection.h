@@ -46,7 +46,9 @@ struct CollectionParams {
   std::vector<Eigen::Isometry3d> carry_path_B = {Eigen::Isometry3d::Identity()};
   /// Seconds the camera waits between frames (its frame period), > 0.
   double frame_period_s = 1.0 / 15.0;
-  /// A decision that has waited this many frames without an action is an error, >= 1.
+  /// A decision that has waited this many frames without an action is an error, and this many
+  /// frames in a row without a support plane (no valid depth, say) stop the run with
+  /// StopReason::kRobotFault, >= 1.
   int max_frames_per_decision = 100;
   void Validate() const;
 };
@@ -93,8 +95,9 @@ class KinematicsReachability final : public ReachabilityModel {
 };
 
 /// Runs the loop until the pipeline stops, or with StopReason::kRobotFault when an arm cannot get
-/// back to its safe pose (it would hide the workspace). Throws std::invalid_argument for bad params
-/// and std::runtime_error when a decision waits for frames forever.
+/// back to its safe pose (it would hide the workspace) or the camera gives
+/// max_frames_per_decision frames in a row without a support plane. Throws std::invalid_argument
+/// for bad params and std::runtime_error when a decision waits for frames forever.
 CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
                                const CollectionParams& params, CollectionObserver* observer);
 

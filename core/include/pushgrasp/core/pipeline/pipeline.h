@@ -81,7 +81,9 @@ enum class StopReason {
   kWorkspaceEmpty,
   kActionBudget,
   kNothingToDo,
-  kRobotFault,  ///< set by the loop, not by Decide: the robot could not carry out an action
+  /// Set by the loop, not by Decide: the robot could not carry out an action, or its camera gave
+  /// no usable frame.
+  kRobotFault,
 };
 std::string_view ToString(ActionType type);
 std::string_view ToString(StopReason reason);
@@ -151,7 +153,10 @@ struct PipelineState {
 PipelineState MakePipelineState(const PipelineParams& params);
 
 /// Takes one frame: S2's hypotheses (moved to W) into the temporal filter, its segments as push
-/// targets into `recent`. Throws std::invalid_argument when the observation lacks its results.
+/// targets into `recent`. A frame whose segmentation status is not kOk (no valid depth, no support
+/// plane) says nothing about the workspace and is ignored: it is not one of the fresh frames a
+/// decision waits for, so a blind camera never makes a view look empty. Throws
+/// std::invalid_argument when the observation lacks its results.
 void Observe(const Observation& obs, const PipelineParams& params, PipelineState* state);
 
 /// The next action, from the state only (S3, S4's choice, S5 planning, scanning, stopping).
