@@ -206,6 +206,7 @@ void AddSimCommand(CLI::App& app) {
   render->add_flag("--quiet", opt->quiet, "no summary on stdout");
   render->callback([opt] { RunCommand("sim render", [&] { return RunRender(*opt); }); });
   AddSimSkillCommand(*sim);
+  AddSimGraspSurveyCommand(*sim);
 }
 
 }  // namespace pushgrasp::apps

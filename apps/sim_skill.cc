@@ -1,11 +1,16 @@
 // pushgrasp sim skill: one robot skill on a freshly generated scene, outcome beside ground truth.
+// pushgrasp sim grasp-survey: the sweeping grasp on every stone of some scenes, at its true pose.
 
+#include <array>
 #include <cstdio>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "commands.h"
+#include "pushgrasp/io/atomic_file.h"
 #include "pushgrasp/io/error.h"
+#include "pushgrasp/sim/grasp_survey.h"
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/skill_trial.h"
 
@@ -67,7 +72,91 @@ int RunSkill(const SkillOptions& o) {
   return kExitOk;
 }
 
+struct SurveyOptions {
+  std::string scenario = "pile";
+  int seeds = 1;
+  std::uint64_t first_seed = 1;
+  std::string csv;
+  bool quiet = false;
+};
+
+int RunSurvey(const SurveyOptions& o) {
+  if (o.seeds < 1) throw ConfigError("--seeds must be >= 1");
+  struct Band {
+    const char* name;
+    double below_m;
+    std::array<int, 2> lifted{}, tried{};
+  };
+  std::array<Band, 4> bands = {Band{"< 2.2 cm", 0.022}, Band{"2.2-2.7 cm", 0.027},
+                               Band{"2.7-3.2 cm", 0.032}, Band{">= 3.2 cm", 1e9}};
+  std::ostringstream csv;
+  csv << "seed,stone,axis,size_m,top_above_bed_m,outcome,truth_lifted,moved_m\n";
+  int total = 0, agree = 0;
+  for (int i = 0; i < o.seeds; ++i) {
+    sim::GraspSurveyParams p;
+    p.scenario = o.scenario;
+    p.seed = o.first_seed + static_cast<std::uint64_t>(i);
+    std::vector<sim::GraspSurveyAttempt> attempts;
+    try {
+      attempts = sim::RunGraspSurvey(p, [&](int done, int n) {
+        if (!o.quiet) {
+          std::fprintf(stderr, "\rseed %llu (%d of %d): attempt %d of %d   ",
+                       static_cast<unsigned long long>(p.seed), i + 1, o.seeds, done, n);
+        }
+      });
+    } catch (const sim::ScenarioError& e) {
+      throw ConfigError(e.what());
+    }
+    for (const sim::GraspSurveyAttempt& a : attempts) {
+      const int axis = a.axis == sim::ClosingAxis::kAcrossShort ? 0 : 1;
+      for (Band& b : bands) {
+        if (a.top_above_bed_m >= b.below_m) continue;
+        ++b.tried[axis];
+        b.lifted[axis] += a.truth_lifted;
+        break;
+      }
+      ++total;
+      agree += a.truth_lifted == (a.outcome == robot::GraspOutcome::kGrasped);
+      csv << p.seed << "," << a.stone << "," << sim::ToString(a.axis) << "," << a.size_m << ","
+          << a.top_above_bed_m << "," << robot::ToString(a.outcome) << "," << a.truth_lifted << ","
+          << a.moved_m << "\n";
+    }
+  }
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  if (!o.csv.empty()) WriteTextFile(o.csv, csv.str());
+  std::printf("grasp survey: scenario %s, seeds %llu-%llu, each stone alone at its true pose\n",
+              o.scenario.c_str(), static_cast<unsigned long long>(o.first_seed),
+              static_cast<unsigned long long>(o.first_seed + o.seeds - 1));
+  std::printf("%-18s %-16s %-16s\n", "stands out by", "across short", "across long");
+  for (const Band& b : bands) {
+    std::printf("%-18s %3d of %-9d %3d of %-9d\n", b.name, b.lifted[0], b.tried[0], b.lifted[1],
+                b.tried[1]);
+  }
+  std::printf("skill verdict agrees with the truth in %d of %d attempts\n", agree, total);
+  if (!o.csv.empty()) std::printf("attempts: %s\n", o.csv.c_str());
+  return kExitOk;
+}
+
 }  // namespace
+
+void AddSimGraspSurveyCommand(CLI::App& sim_cmd) {
+  auto opt = std::make_shared<SurveyOptions>();
+  CLI::App* cmd = sim_cmd.add_subcommand(
+      "grasp-survey",
+      "The sweeping grasp's mechanics apart from perception: every stone of each scene, alone on\n"
+      "the gravel (the others moved off the bed), grasped at its true position closing across\n"
+      "its footprint's short axis and across its long one. Ground truth places and scores the\n"
+      "grasps (a diagnostic of the skill, not the pipeline). Prints the lifts by how far the\n"
+      "stones stand out of the gravel.");
+  cmd->add_option("--scenario", opt->scenario, "preset or scenario .yaml")->capture_default_str();
+  cmd->add_option("--seeds", opt->seeds, "scenes: seeds first-seed .. first-seed + seeds - 1")
+      ->capture_default_str();
+  cmd->add_option("--first-seed", opt->first_seed, "seed of the first scene")
+      ->capture_default_str();
+  cmd->add_option("--csv", opt->csv, "write one row per attempt to this CSV file");
+  cmd->add_flag("--quiet", opt->quiet, "no progress line");
+  cmd->callback([opt] { RunCommand("sim grasp-survey", [&] { return RunSurvey(*opt); }); });
+}
 
 void AddSimSkillCommand(CLI::App& sim_cmd) {
   auto opt = std::make_shared<SkillOptions>();

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "testing/cli.h"
@@ -26,8 +27,30 @@ TEST(SimSkillTest, BoulderPushAbortsAndTheTruthShowsItStayed) {
   EXPECT_NE(r.out.find("boulder moved 0.0000 m"), std::string::npos) << r.out;
 }
 
-TEST(SimSkillTest, UnknownSkillIsAUsageError) {
-  EXPECT_EQ(Skill("--skill juggle").code, 2);
+TEST(SimSkillTest, UnknownSkillIsAUsageError) { EXPECT_EQ(Skill("--skill juggle").code, 2); }
+
+TEST(SimGraspSurveyTest, TabulatesTheLiftsAndWritesOneCsvRowPerAttempt) {
+  const std::string csv = ::testing::TempDir() + "grasp_survey.csv";
+  const auto r = pushgrasp::testing::RunCli(std::string(PUSHGRASP_CLI) +
+                                            " sim grasp-survey --scenario single --seeds 2 "
+                                            "--quiet --csv " +
+                                            csv);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("seeds 1-2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("agrees with the truth in 4 of 4 attempts"), std::string::npos) << r.out;
+  std::ifstream in(csv);
+  std::string line;
+  int rows = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line, "seed,stone,axis,size_m,top_above_bed_m,outcome,truth_lifted,moved_m");
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 4);
+}
+
+TEST(SimGraspSurveyTest, BadArgumentsAreUsageErrors) {
+  const std::string cli = std::string(PUSHGRASP_CLI) + " sim grasp-survey --quiet ";
+  EXPECT_EQ(pushgrasp::testing::RunCli(cli + "--seeds 0").code, 2);
+  EXPECT_EQ(pushgrasp::testing::RunCli(cli + "--scenario no_such_scenario").code, 2);
 }
 
 }  // namespace
