@@ -5,9 +5,8 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "pushgrasp/core/random.h"
-#include "pushgrasp/sim/robot_model.h"
 #include "pushgrasp/sim/scenario.h"
+#include "pushgrasp/sim/skill_trial.h"
 
 namespace pushgrasp::sim {
 namespace {
@@ -60,13 +59,9 @@ std::vector<GraspSurveyAttempt> RunGraspSurvey(const GraspSurveyParams& p,
   std::vector<GraspSurveyAttempt> out;
   for (int k = 0; k < stones; ++k) {
     for (const ClosingAxis axis : {ClosingAxis::kAcrossShort, ClosingAxis::kAcrossLong}) {
-      WorldSpec spec = BuildScenarioWorld(sp);
-      AddRobot(&spec, p.robot.model);
-      Simulation sim(std::move(spec));
-      SimRobotParams rp = p.robot;
-      rp.seed = DeriveSeed(p.seed, 0x40b07);
-      SimRobot robot(sim, rp);
-      sim.Settle(sp);
+      const RobotScene scene = MakeRobotScene(sp, p.robot);
+      Simulation& sim = *scene.sim;
+      SimRobot& robot = *scene.robot;
       if (k >= sim.num_stones()) return out;
       ClearBedBut(&sim, k);
       const StoneTruth before = sim.Truth().stones[static_cast<std::size_t>(k)];

@@ -51,18 +51,26 @@ TrialSkill ParseTrialSkill(const std::string& name) {
   throw std::invalid_argument("skill: expected grasp, push or boulder-push, got '" + name + "'");
 }
 
+RobotScene MakeRobotScene(const ScenarioParams& scenario, const SimRobotParams& robot) {
+  WorldSpec spec = BuildScenarioWorld(scenario);
+  AddRobot(&spec, robot.model);
+  RobotScene scene;
+  scene.sim = std::make_unique<Simulation>(std::move(spec));
+  SimRobotParams rp = robot;
+  rp.seed = DeriveSeed(scenario.seed, 0x40b07);
+  scene.robot = std::make_unique<SimRobot>(*scene.sim, rp);
+  scene.sim->Settle(scenario);
+  return scene;
+}
+
 SkillTrialResult RunSkillTrial(const SkillTrialParams& p) {
   const auto t_start = Clock::now();
   SkillTrialResult res;
   ScenarioParams sp = ResolveScenario(p.scenario);
   sp.seed = p.seed;
-  WorldSpec spec = BuildScenarioWorld(sp);
-  AddRobot(&spec, p.robot.model);
-  Simulation sim(std::move(spec));
-  SimRobotParams rp = p.robot;
-  rp.seed = DeriveSeed(p.seed, 0x40b07);
-  SimRobot robot(sim, rp);
-  sim.Settle(sp);
+  const RobotScene scene = MakeRobotScene(sp, p.robot);
+  Simulation& sim = *scene.sim;
+  SimRobot& robot = *scene.robot;
   const robot::Robot& R = robot.robot();
   const bool has_stone = sim.num_stones() > 0;
   const Eigen::Vector3d stone0 = has_stone

@@ -8,11 +8,13 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "pushgrasp/core/push/push.h"
 #include "pushgrasp/robot/skills.h"
+#include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/sim_robot.h"
 
 namespace pushgrasp::sim {
@@ -66,6 +68,14 @@ struct SkillTrialResult {
   double total_wall_s = 0.0;  ///< including scene generation and settling
   double sim_time_s = 0.0;
 };
+
+/// A scenario's world with the robot in it, built and settled: the scene of a skill trial. The
+/// robot's seed is derived from the scenario's, as `pushgrasp run` derives it.
+struct RobotScene {
+  std::unique_ptr<Simulation> sim;
+  std::unique_ptr<SimRobot> robot;
+};
+RobotScene MakeRobotScene(const ScenarioParams& scenario, const SimRobotParams& robot);
 
 /// Runs the trial. Throws std::invalid_argument / ScenarioError for bad params.
 SkillTrialResult RunSkillTrial(const SkillTrialParams& params);
