@@ -29,6 +29,7 @@ void AddRunCommand(CLI::App& app);    ///< only when built with PUSHGRASP_BUILD_
 void AddEvalCommand(CLI::App& app);   ///< only when built with PUSHGRASP_BUILD_SIM
 /// `sim skill` on the `sim` subcommand (apps/sim_skill.cc); only with PUSHGRASP_BUILD_SIM.
 void AddSimSkillCommand(CLI::App& sim_cmd);
+/// `sim grasp-survey` on the `sim` subcommand (apps/sim_skill.cc); only with PUSHGRASP_BUILD_SIM.
 void AddSimGraspSurveyCommand(CLI::App& sim_cmd);
 
 }  // namespace pushgrasp::apps

@@ -127,6 +127,10 @@ int RunSurvey(const SurveyOptions& o) {
   std::printf("grasp survey: scenario %s, seeds %llu-%llu, each stone alone at its true pose\n",
               o.scenario.c_str(), static_cast<unsigned long long>(o.first_seed),
               static_cast<unsigned long long>(o.first_seed + o.seeds - 1));
+  if (total == 0) {
+    std::printf("no stone lies on the bed in these scenes: nothing was grasped\n");
+    return kExitOk;
+  }
   std::printf("%-18s %-16s %-16s\n", "stands out by", "across short", "across long");
   for (const Band& b : bands) {
     std::printf("%-18s %3d of %-9d %3d of %-9d\n", b.name, b.lifted[0], b.tried[0], b.lifted[1],

@@ -55,14 +55,14 @@ std::vector<GraspSurveyAttempt> RunGraspSurvey(const GraspSurveyParams& p,
   p.grasp.Validate();
   ScenarioParams sp = ResolveScenario(p.scenario);
   sp.seed = p.seed;
-  const int stones = sp.stones.count;
+  // The scene's stones, not stones.count: a vpg scenario takes its objects from its file.
+  const int stones = static_cast<int>(BuildScenarioWorld(sp).stones.size());
   std::vector<GraspSurveyAttempt> out;
   for (int k = 0; k < stones; ++k) {
     for (const ClosingAxis axis : {ClosingAxis::kAcrossShort, ClosingAxis::kAcrossLong}) {
       const RobotScene scene = MakeRobotScene(sp, p.robot);
       Simulation& sim = *scene.sim;
       SimRobot& robot = *scene.robot;
-      if (k >= sim.num_stones()) return out;
       ClearBedBut(&sim, k);
       const StoneTruth before = sim.Truth().stones[static_cast<std::size_t>(k)];
       // x_G, the closing direction, along the footprint's short axis or its long one.

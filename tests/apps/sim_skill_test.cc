@@ -47,6 +47,16 @@ TEST(SimGraspSurveyTest, TabulatesTheLiftsAndWritesOneCsvRowPerAttempt) {
   EXPECT_EQ(rows, 4);
 }
 
+TEST(SimGraspSurveyTest, ScenesWithoutStonesSaySoInsteadOfAnEmptyTable) {
+  const std::string yaml = ::testing::TempDir() + "no_stones.yaml";
+  std::ofstream(yaml) << "type: scatter\nstones:\n  count: 0\n  num_scanned: 0\n";
+  const auto r = pushgrasp::testing::RunCli(std::string(PUSHGRASP_CLI) +
+                                            " sim grasp-survey --quiet --scenario " + yaml);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("no stone lies on the bed in these scenes"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("stands out by"), std::string::npos) << r.out;
+}
+
 TEST(SimGraspSurveyTest, BadArgumentsAreUsageErrors) {
   const std::string cli = std::string(PUSHGRASP_CLI) + " sim grasp-survey --quiet ";
   EXPECT_EQ(pushgrasp::testing::RunCli(cli + "--seeds 0").code, 2);

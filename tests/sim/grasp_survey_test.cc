@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -41,6 +44,26 @@ TEST(GraspSurveyTest, EveryStoneOfThePileIsGraspedAloneAcrossBothAxes) {
     EXPECT_EQ(again[i].outcome, attempts[i].outcome);
     EXPECT_DOUBLE_EQ(again[i].moved_m, attempts[i].moved_m);
   }
+}
+
+// A vpg scenario's objects come from its file, whatever stones.count says (5 by default).
+TEST(GraspSurveyTest, TheStonesAreTheScenesOwn) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::filesystem::path vpg = std::filesystem::path(PUSHGRASP_REAL_DATA_DIR) / "vpg";
+  std::ifstream source(vpg / "test-cases" / "test-10-obj-00.txt");
+  std::string line;
+  std::getline(source, line);  // the case's first object lies outside the workspace: the second
+  std::getline(source, line);
+  std::ofstream(dir / "pushgrasp_survey_one.txt") << line << "\n";
+  std::ofstream(dir / "pushgrasp_survey_one.yaml")
+      << "type: vpg\nvpg:\n  file: " << (dir / "pushgrasp_survey_one.txt").string()
+      << "\n  mesh_dir: " << (vpg / "blocks").string() << "\n";
+  GraspSurveyParams p;
+  p.scenario = (dir / "pushgrasp_survey_one.yaml").string();
+  std::vector<std::pair<int, int>> calls;
+  const auto attempts = RunGraspSurvey(p, [&](int done, int n) { calls.emplace_back(done, n); });
+  ASSERT_EQ(attempts.size(), 2u);
+  EXPECT_EQ(calls, (std::vector<std::pair<int, int>>{{1, 2}, {2, 2}}));
 }
 
 TEST(GraspSurveyTest, AnUnknownScenarioIsAnError) {
