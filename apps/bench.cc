@@ -86,18 +86,23 @@ double PeakRssMb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
-std::vector<BenchFrame> RenderFrames(const BenchOptions& o, sim::CameraModelParams model,
-                                     int stones) {
+// The bench's scenario with `stones` stones. Crowded scenes (more than 10) take smaller stones
+// that may nearly touch: the bed then holds 50.
+sim::ScenarioParams BenchScenario(const BenchOptions& o, int stones) {
   sim::ScenarioParams p = sim::ResolveScenario(o.scenario);
   p.stones.count = stones;
   p.stones.num_scanned = std::min(p.stones.num_scanned, stones);
-  // Crowded scenes for the scale study: smaller stones that may nearly touch (the bed then holds
-  // 50).
   if (stones > 10) {
     p.scatter.min_gap_m = std::min(p.scatter.min_gap_m, 0.005);
     p.scatter.margin_m = std::min(p.scatter.margin_m, 0.02);
     p.stones.max_size_m = std::min(p.stones.max_size_m, 0.06);
   }
+  return p;
+}
+
+std::vector<BenchFrame> RenderFrames(const BenchOptions& o, sim::CameraModelParams model,
+                                     int stones) {
+  sim::ScenarioParams p = BenchScenario(o, stones);
   sim::ScenarioReport report;
   sim::Simulation simulation(sim::BuildScenarioWorld(p, {}, &report));
   simulation.Settle(p);
@@ -357,10 +362,7 @@ class S3Bench {
 
  private:
   static sim::WorldSpec Spec(const BenchOptions& o) {
-    sim::ScenarioParams p = sim::ResolveScenario(o.scenario);
-    p.stones.count = o.stones;
-    p.stones.num_scanned = std::min(p.stones.num_scanned, o.stones);
-    sim::WorldSpec spec = sim::BuildScenarioWorld(p);
+    sim::WorldSpec spec = sim::BuildScenarioWorld(BenchScenario(o, o.stones));
     sim::AddRobot(&spec);
     return spec;
   }

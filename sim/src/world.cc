@@ -52,6 +52,7 @@ std::string Box(const std::string& name, const Eigen::Vector3d& centre, const Ei
 }
 
 constexpr double kBedBase = 0.02;  // heightfield slab below its lowest point
+constexpr std::size_t kContactsPerStone = 40;
 
 }  // namespace
 
@@ -177,13 +178,17 @@ std::string WorldToMjcf(const WorldSpec& spec) {
   const BedParams& bed = w.bed;
   const PhysicsParams& ph = w.physics;
   const double elev = std::max(spec.bed.MaxHeight(), 1e-4);
+  // Room for the robot's contacts and kContactsPerStone for every stone (the measured peak of a
+  // stone on the heightfield and its neighbours); a full buffer drops contacts and the physics
+  // diverges.
+  const std::size_t nconmax = 400 + kContactsPerStone * spec.stones.size();
   std::ostringstream x;
   x << "<mujoco model=\"pushgrasp_world\">\n"
     << "  <compiler angle=\"radian\"/>\n"
     << "  <option timestep=\"" << Num(ph.timestep_s) << "\" cone=\"elliptic\" impratio=\""
     << Num(ph.impratio) << "\" solver=\"Newton\" iterations=\"" << ph.iterations
     << "\" tolerance=\"1e-10\"/>\n"
-    << "  <size nconmax=\"400\" njmax=\"1600\"/>\n"
+    << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << 4 * nconmax << "\"/>\n"
     << "  <visual><global offwidth=\"640\" offheight=\"480\"/><quality offsamples=\"0\"/>"
        "<map znear=\"0.01\" zfar=\"20\"/></visual>\n"
     << "  <statistic extent=\"2\" center=\"" << Vec({bed.center_x_m, bed.center_y_m, 0.8})

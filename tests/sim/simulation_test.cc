@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -41,6 +42,21 @@ TEST(SimulationTest, EveryPresetSettles) {
       ExpectSettled(p, sim, r);
     }
   }
+}
+
+// The contact buffer grows with the stones: 50 nearly touching stones (the bench's crowded
+// scene) overflowed a fixed 400 contacts and the physics diverged.
+TEST(SimulationTest, FiftyCrowdedStonesSettleWithoutFillingTheContactBuffer) {
+  ScenarioParams p = ScenarioPreset("scatter");
+  p.stones.count = 50;
+  p.stones.num_scanned = std::min(p.stones.num_scanned, 50);
+  p.stones.max_size_m = 0.06;
+  p.scatter.min_gap_m = 0.005;
+  p.scatter.margin_m = 0.02;
+  Simulation sim(BuildScenarioWorld(p));
+  const SettleReport r = sim.Settle(p);
+  ExpectSettled(p, sim, r);
+  EXPECT_EQ(sim.data()->warning[mjWARN_CONTACTFULL].number, 0);
 }
 
 TEST(SimulationTest, PileLeavesTouchingAndSeparatedStones) {
