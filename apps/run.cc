@@ -41,6 +41,7 @@ struct RunOptions {
   std::optional<int> max_actions;  // unset: the config's pipeline.max_actions
   std::string out;
   bool quiet = false;
+  std::string teach_in;  // empty: the compiled-in sweep
 };
 
 json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -265,6 +266,8 @@ int RunTrial(const RunOptions& o) {
   }
   if (o.no_push) config.pipeline.allow_push = false;
   const bool push = config.pipeline.allow_push;
+  const robot::SweepTrajectory sweep =
+      o.teach_in.empty() ? robot::DefaultSweepTrajectory() : robot::LoadSweepTrajectory(o.teach_in);
 
   const fs::path dir =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-seed" + std::to_string(scenario.seed))
@@ -304,6 +307,7 @@ int RunTrial(const RunOptions& o) {
   p.pipeline.push_area_W = bed_inside(kRodClearance);
   p.pipeline.seed = DeriveSeed(scenario.seed, 0x91be);
   p.grasp = config.grasp;
+  p.sweep.sweep = sweep;
   p.safe_right = sim_robot.SafeMotion(robot::ArmSide::kRight);
   p.safe_left = sim_robot.SafeMotion(robot::ArmSide::kLeft);
   const robot::Pose2d start = sim_robot.robot().base->Odometry();
@@ -319,7 +323,8 @@ int RunTrial(const RunOptions& o) {
                 "run:\n  scenario: " + scenario.name +
                     "\n  seed: " + std::to_string(scenario.seed) + "\n  camera: " + o.camera +
                     "\n  backend: " + o.backend + "\n  push: " + (push ? "true" : "false") +
-                    "\n  max_actions: " + std::to_string(config.pipeline.max_actions) + "\n" +
+                    "\n  max_actions: " + std::to_string(config.pipeline.max_actions) +
+                    "\n  teach_in: " + (o.teach_in.empty() ? "default" : o.teach_in) + "\n" +
                     ConfigToYaml(config) + "scenario:\n" + Indent(sim::ScenarioToYaml(scenario)));
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
@@ -424,6 +429,9 @@ void AddRunCommand(CLI::App& app) {
                   "action budget (grasps + pushes); default: the config's pipeline.max_actions (" +
                       std::to_string(PipelineParams{}.max_actions) + ")");
   cmd->add_option("--out", o->out, "run folder (default: runs/<scenario>-seed<seed>)");
+  cmd->add_option("--teach-in", o->teach_in,
+                  "sweep trajectory YAML for the grasp (format: data/teach_in/sweep_grasp.yaml; "
+                  "default: the compiled-in one, the same samples)");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->callback([o] { RunCommand("run", [&] { return RunTrial(*o); }); });
 }

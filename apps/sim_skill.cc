@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "pushgrasp/io/atomic_file.h"
 #include "pushgrasp/io/error.h"
+#include "pushgrasp/robot/teach_in.h"
 #include "pushgrasp/sim/grasp_survey.h"
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/skill_trial.h"
@@ -22,7 +23,18 @@ struct SkillOptions {
   std::int64_t seed = 1;
   std::string skill = "grasp";
   bool no_transport = false;
+  std::string teach_in;
 };
+
+constexpr const char* kTeachInHelp =
+    "sweep trajectory YAML for the grasp (format: data/teach_in/sweep_grasp.yaml; default: the "
+    "compiled-in one, the same samples)";
+
+// The grasp's sweep: the file's, or the compiled-in default. Throws std::invalid_argument naming
+// the file and the sample.
+robot::SweepTrajectory TeachIn(const std::string& file) {
+  return file.empty() ? robot::DefaultSweepTrajectory() : robot::LoadSweepTrajectory(file);
+}
 
 const char* YesNo(bool b) { return b ? "yes" : "no"; }
 
@@ -36,6 +48,7 @@ int RunSkill(const SkillOptions& o) {
   p.scenario = o.scenario;
   p.seed = static_cast<std::uint64_t>(o.seed);
   p.transport = !o.no_transport;
+  p.grasp.sweep = TeachIn(o.teach_in);
   sim::SkillTrialResult r;
   try {
     r = sim::RunSkillTrial(p);
@@ -78,10 +91,12 @@ struct SurveyOptions {
   std::uint64_t first_seed = 1;
   std::string csv;
   bool quiet = false;
+  std::string teach_in;
 };
 
 int RunSurvey(const SurveyOptions& o) {
   if (o.seeds < 1) throw ConfigError("--seeds must be >= 1");
+  const robot::SweepTrajectory sweep = TeachIn(o.teach_in);
   struct Band {
     const char* name;
     double below_m;
@@ -96,6 +111,7 @@ int RunSurvey(const SurveyOptions& o) {
     sim::GraspSurveyParams p;
     p.scenario = o.scenario;
     p.seed = o.first_seed + static_cast<std::uint64_t>(i);
+    p.grasp.sweep = sweep;
     std::vector<sim::GraspSurveyAttempt> attempts;
     try {
       attempts = sim::RunGraspSurvey(p, [&](int done, int n) {
@@ -127,6 +143,7 @@ int RunSurvey(const SurveyOptions& o) {
   std::printf("grasp survey: scenario %s, seeds %llu-%llu, each stone alone at its true pose\n",
               o.scenario.c_str(), static_cast<unsigned long long>(o.first_seed),
               static_cast<unsigned long long>(o.first_seed + o.seeds - 1));
+  std::printf("teach-in: %s\n", o.teach_in.empty() ? "the default" : o.teach_in.c_str());
   if (total == 0) {
     std::printf("no stone lies on the bed in these scenes: nothing was grasped\n");
     return kExitOk;
@@ -159,6 +176,7 @@ void AddSimGraspSurveyCommand(CLI::App& sim_cmd) {
       ->capture_default_str();
   cmd->add_option("--csv", opt->csv, "write one row per attempt to this CSV file");
   cmd->add_flag("--quiet", opt->quiet, "no progress line");
+  cmd->add_option("--teach-in", opt->teach_in, kTeachInHelp);
   cmd->callback([opt] { RunCommand("sim grasp-survey", [&] { return RunSurvey(*opt); }); });
 }
 
@@ -173,6 +191,7 @@ void AddSimSkillCommand(CLI::App& sim_cmd) {
   cmd->add_option("--seed", opt->seed, "scenario seed")->capture_default_str();
   cmd->add_option("--skill", opt->skill, "grasp | push | boulder-push")->capture_default_str();
   cmd->add_flag("--no-transport", opt->no_transport, "grasp: stop after the lift");
+  cmd->add_option("--teach-in", opt->teach_in, kTeachInHelp);
   cmd->callback([opt] { RunCommand("sim skill", [&] { return RunSkill(*opt); }); });
 }
 

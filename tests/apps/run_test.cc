@@ -194,4 +194,11 @@ TEST(RunTest, BadOptionsAreUsageErrors) {
   EXPECT_EQ(RunTrial("--max-actions 0 --quiet --out /tmp/pushgrasp_run_test_bad"), 2);
 }
 
+TEST(RunTest, AnUnreadableTeachInFailsBeforeTheRunFolderIsMade) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_bad_teach_in";
+  fs::remove_all(dir);
+  EXPECT_EQ(RunTrial("--quiet --teach-in /nonexistent/sweep.yaml --out " + dir.string()), 3);
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 }  // namespace

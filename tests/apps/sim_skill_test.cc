@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "testing/cli.h"
 
@@ -55,6 +56,43 @@ TEST(SimGraspSurveyTest, ScenesWithoutStonesSaySoInsteadOfAnEmptyTable) {
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("no stone lies on the bed in these scenes"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("stands out by"), std::string::npos) << r.out;
+}
+
+// Rows of a survey CSV whose truth_lifted column is 1, and all rows.
+std::pair<int, int> LiftedRows(const std::string& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  int lifted = 0, rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    lifted += line.find(",1,") != std::string::npos;
+  }
+  return {lifted, rows};
+}
+
+TEST(SimGraspSurveyTest, GraspsWithTheTeachInItIsGiven) {
+  const std::string cli = std::string(PUSHGRASP_CLI) +
+                          " sim grasp-survey --scenario single --seeds 2 --quiet --teach-in ";
+  // The repository's file holds the default samples: every attempt lifts the stone.
+  const std::string csv = ::testing::TempDir() + "survey_file.csv";
+  const std::string file = std::string(PUSHGRASP_SOURCE_DIR) + "/data/teach_in/sweep_grasp.yaml";
+  auto r = pushgrasp::testing::RunCli(cli + file + " --csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("teach-in: " + file), std::string::npos) << r.out;
+  EXPECT_EQ(LiftedRows(csv), std::make_pair(4, 4));
+  // A sweep that backs the hand 8 cm away from the gravel before it closes lifts nothing.
+  const std::string away = ::testing::TempDir() + "away.yaml";
+  std::ofstream(away) << "samples:\n  - [0.0, 0.0, 0.0, 0.0]\n  - [0.3, 0.0, 0.08, 0.0]\n"
+                         "  - [1.0, 0.0, 0.08, 1.0]\n";
+  const std::string csv_away = ::testing::TempDir() + "survey_away.csv";
+  r = pushgrasp::testing::RunCli(cli + away + " --csv " + csv_away);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(LiftedRows(csv_away), std::make_pair(0, 4));
+  // A malformed file is bad input, named, before anything is simulated.
+  const std::string bad = ::testing::TempDir() + "bad_sweep.yaml";
+  std::ofstream(bad) << "samples:\n  - [0.0, 0.0, 0.0, 2.0]\n";
+  EXPECT_EQ(pushgrasp::testing::RunCli(cli + bad).code, 3);
 }
 
 TEST(SimGraspSurveyTest, BadArgumentsAreUsageErrors) {

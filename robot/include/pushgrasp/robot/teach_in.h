@@ -2,7 +2,8 @@
 // The sweeping grasp's recorded teach-in trajectory (paper III-D): from the contact pose, the hand
 // retracts/advances along its approach axis, rotates its wrist about the grasp frame's y axis and
 // closes its fingers, coordinated in time. The default is compiled in (DefaultSweepTrajectory);
-// data/teach_in/sweep_grasp.yaml holds the same samples and can be edited and loaded instead:
+// data/teach_in/sweep_grasp.yaml holds the same samples and can be edited and loaded instead
+// (`--teach-in FILE` of `pushgrasp run`, `sim skill` and `sim grasp-survey`):
 //
 //   # t_s  wrist_rotation_rad  hand_distance_m  closure
 //   samples:
