@@ -28,6 +28,18 @@ TEST(SimSkillTest, BoulderPushAbortsAndTheTruthShowsItStayed) {
   EXPECT_NE(r.out.find("boulder moved 0.0000 m"), std::string::npos) << r.out;
 }
 
+TEST(SimSkillTest, GraspsWithTheTeachInItIsGiven) {
+  // A sweep that backs the hand 8 cm off the gravel before it closes cannot lift the stone.
+  const std::string away = ::testing::TempDir() + "skill_away.yaml";
+  std::ofstream(away) << "samples:\n  - [0.0, 0.0, 0.0, 0.0]\n  - [0.3, 0.0, 0.08, 0.0]\n"
+                         "  - [1.0, 0.0, 0.08, 1.0]\n";
+  const auto r =
+      Skill("--scenario single --seed 5 --skill grasp --no-transport --teach-in " + away);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("outcome: grasp not_lifted"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("truth:   stone lifted no"), std::string::npos) << r.out;
+}
+
 TEST(SimSkillTest, UnknownSkillIsAUsageError) { EXPECT_EQ(Skill("--skill juggle").code, 2); }
 
 TEST(SimGraspSurveyTest, TabulatesTheLiftsAndWritesOneCsvRowPerAttempt) {
