@@ -221,22 +221,11 @@ NamedKey KeyNamedIn(std::string_view section, std::string_view message) {
 
 }  // namespace
 
-void PipelineConfig::Validate() const {
-  PipelineParams p;
-  p.fresh_frames = fresh_frames;
-  p.max_actions = max_actions;
-  p.target_samples = target_samples;
-  p.heavy_match_m = heavy_match_m;
-  p.min_segment_frames = min_segment_frames;
-  p.selection = selection;
-  p.push = push;
-  p.Validate();
-}
+namespace {
 
-PipelineParams ToPipelineParams(const Config& config) {
+// The pipeline section's values over PipelineParams' defaults.
+PipelineParams FromSection(const PipelineConfig& c) {
   PipelineParams p;
-  const PipelineConfig& c = config.pipeline;
-  p.filter = config.filter;
   p.selection = c.selection;
   p.push = c.push;
   p.fresh_frames = c.fresh_frames;
@@ -247,6 +236,16 @@ PipelineParams ToPipelineParams(const Config& config) {
   p.failure_memory = c.failure_memory;
   p.heavy_match_m = c.heavy_match_m;
   p.min_segment_frames = c.min_segment_frames;
+  return p;
+}
+
+}  // namespace
+
+void PipelineConfig::Validate() const { FromSection(*this).Validate(); }
+
+PipelineParams ToPipelineParams(const Config& config) {
+  PipelineParams p = FromSection(config.pipeline);
+  p.filter = config.filter;
   return p;
 }
 
