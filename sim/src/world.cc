@@ -178,9 +178,9 @@ std::string WorldToMjcf(const WorldSpec& spec) {
   const BedParams& bed = w.bed;
   const PhysicsParams& ph = w.physics;
   const double elev = std::max(spec.bed.MaxHeight(), 1e-4);
-  // Room for the robot's contacts and kContactsPerStone for every stone (the measured peak of a
-  // stone on the heightfield and its neighbours); a full buffer drops contacts and the physics
-  // diverges.
+  // Room for the robot's contacts and kContactsPerStone for every stone: settling peaks at 11-14
+  // contacts per stone (pile, and scatter scenes of 10-50 stones), so 40 leaves three times that.
+  // A full buffer drops contacts and the physics diverges.
   const std::size_t nconmax = 400 + kContactsPerStone * spec.stones.size();
   std::ostringstream x;
   x << "<mujoco model=\"pushgrasp_world\">\n"
