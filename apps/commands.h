@@ -2,6 +2,11 @@
 // Each subcommand of the pushgrasp CLI registers itself on the root app.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+
+namespace pushgrasp::robot {
+struct SweepTrajectory;
+}
 
 namespace pushgrasp::apps {
 
@@ -31,5 +36,12 @@ void AddEvalCommand(CLI::App& app);   ///< only when built with PUSHGRASP_BUILD_
 void AddSimSkillCommand(CLI::App& sim_cmd);
 /// `sim grasp-survey` on the `sim` subcommand (apps/sim_skill.cc); only with PUSHGRASP_BUILD_SIM.
 void AddSimGraspSurveyCommand(CLI::App& sim_cmd);
+
+/// `--teach-in FILE` on a command that grasps (`run`, `sim skill`, `sim grasp-survey`), into
+/// `file` (apps/sim_skill.cc); only with PUSHGRASP_BUILD_SIM.
+void AddTeachInOption(CLI::App& cmd, std::string* file);
+/// The sweep `--teach-in` names: the file's, or robot::DefaultSweepTrajectory() when `file` is
+/// empty. Throws std::invalid_argument naming the file (and the sample).
+robot::SweepTrajectory LoadTeachIn(const std::string& file);
 
 }  // namespace pushgrasp::apps

@@ -20,6 +20,7 @@
 #include "pushgrasp/io/image.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
 #include "pushgrasp/robot/collection.h"
+#include "pushgrasp/robot/teach_in.h"
 #include "pushgrasp/sim/robot_model.h"
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/sim_robot.h"
@@ -266,8 +267,7 @@ int RunTrial(const RunOptions& o) {
   }
   if (o.no_push) config.pipeline.allow_push = false;
   const bool push = config.pipeline.allow_push;
-  const robot::SweepTrajectory sweep =
-      o.teach_in.empty() ? robot::DefaultSweepTrajectory() : robot::LoadSweepTrajectory(o.teach_in);
+  const robot::SweepTrajectory sweep = LoadTeachIn(o.teach_in);
 
   const fs::path dir =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-seed" + std::to_string(scenario.seed))
@@ -429,9 +429,7 @@ void AddRunCommand(CLI::App& app) {
                   "action budget (grasps + pushes); default: the config's pipeline.max_actions (" +
                       std::to_string(PipelineParams{}.max_actions) + ")");
   cmd->add_option("--out", o->out, "run folder (default: runs/<scenario>-seed<seed>)");
-  cmd->add_option("--teach-in", o->teach_in,
-                  "sweep trajectory YAML for the grasp (format: data/teach_in/sweep_grasp.yaml; "
-                  "default: the compiled-in one, the same samples)");
+  AddTeachInOption(*cmd, &o->teach_in);
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->callback([o] { RunCommand("run", [&] { return RunTrial(*o); }); });
 }

@@ -26,16 +26,6 @@ struct SkillOptions {
   std::string teach_in;
 };
 
-constexpr const char* kTeachInHelp =
-    "sweep trajectory YAML for the grasp (format: data/teach_in/sweep_grasp.yaml; default: the "
-    "compiled-in one, the same samples)";
-
-// The grasp's sweep: the file's, or the compiled-in default. Throws std::invalid_argument naming
-// the file and the sample.
-robot::SweepTrajectory TeachIn(const std::string& file) {
-  return file.empty() ? robot::DefaultSweepTrajectory() : robot::LoadSweepTrajectory(file);
-}
-
 const char* YesNo(bool b) { return b ? "yes" : "no"; }
 
 int RunSkill(const SkillOptions& o) {
@@ -48,7 +38,7 @@ int RunSkill(const SkillOptions& o) {
   p.scenario = o.scenario;
   p.seed = static_cast<std::uint64_t>(o.seed);
   p.transport = !o.no_transport;
-  p.grasp.sweep = TeachIn(o.teach_in);
+  p.grasp.sweep = LoadTeachIn(o.teach_in);
   sim::SkillTrialResult r;
   try {
     r = sim::RunSkillTrial(p);
@@ -96,7 +86,7 @@ struct SurveyOptions {
 
 int RunSurvey(const SurveyOptions& o) {
   if (o.seeds < 1) throw ConfigError("--seeds must be >= 1");
-  const robot::SweepTrajectory sweep = TeachIn(o.teach_in);
+  const robot::SweepTrajectory sweep = LoadTeachIn(o.teach_in);
   struct Band {
     const char* name;
     double below_m;
@@ -160,6 +150,16 @@ int RunSurvey(const SurveyOptions& o) {
 
 }  // namespace
 
+void AddTeachInOption(CLI::App& cmd, std::string* file) {
+  cmd.add_option("--teach-in", *file,
+                 "sweep trajectory YAML for the grasp (format: data/teach_in/sweep_grasp.yaml; "
+                 "default: the compiled-in one, the same samples)");
+}
+
+robot::SweepTrajectory LoadTeachIn(const std::string& file) {
+  return file.empty() ? robot::DefaultSweepTrajectory() : robot::LoadSweepTrajectory(file);
+}
+
 void AddSimGraspSurveyCommand(CLI::App& sim_cmd) {
   auto opt = std::make_shared<SurveyOptions>();
   CLI::App* cmd = sim_cmd.add_subcommand(
@@ -176,7 +176,7 @@ void AddSimGraspSurveyCommand(CLI::App& sim_cmd) {
       ->capture_default_str();
   cmd->add_option("--csv", opt->csv, "write one row per attempt to this CSV file");
   cmd->add_flag("--quiet", opt->quiet, "no progress line");
-  cmd->add_option("--teach-in", opt->teach_in, kTeachInHelp);
+  AddTeachInOption(*cmd, &opt->teach_in);
   cmd->callback([opt] { RunCommand("sim grasp-survey", [&] { return RunSurvey(*opt); }); });
 }
 
@@ -191,7 +191,7 @@ void AddSimSkillCommand(CLI::App& sim_cmd) {
   cmd->add_option("--seed", opt->seed, "scenario seed")->capture_default_str();
   cmd->add_option("--skill", opt->skill, "grasp | push | boulder-push")->capture_default_str();
   cmd->add_flag("--no-transport", opt->no_transport, "grasp: stop after the lift");
-  cmd->add_option("--teach-in", opt->teach_in, kTeachInHelp);
+  AddTeachInOption(*cmd, &opt->teach_in);
   cmd->callback([opt] { RunCommand("sim skill", [&] { return RunSkill(*opt); }); });
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -70,15 +71,18 @@ TEST(SimGraspSurveyTest, ScenesWithoutStonesSaySoInsteadOfAnEmptyTable) {
   EXPECT_EQ(r.out.find("stands out by"), std::string::npos) << r.out;
 }
 
-// Rows of a survey CSV whose truth_lifted column is 1, and all rows.
+// Rows of a survey CSV whose truth_lifted column (the 7th) is 1, and all rows.
 std::pair<int, int> LiftedRows(const std::string& csv) {
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);
   int lifted = 0, rows = 0;
   while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string field;
+    for (int i = 0; i < 7; ++i) std::getline(fields, field, ',');
     ++rows;
-    lifted += line.find(",1,") != std::string::npos;
+    lifted += field == "1";
   }
   return {lifted, rows};
 }
