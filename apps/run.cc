@@ -24,6 +24,7 @@
 #include "pushgrasp/sim/robot_model.h"
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/sim_robot.h"
+#include "pushgrasp/sim/stone_watch.h"
 #include "pushgrasp/viz/overview.h"
 
 namespace pushgrasp::apps {
@@ -55,6 +56,7 @@ class RunRecorder final : public robot::CollectionObserver {
         sim_(sim),
         robot_(robot),
         quiet_(quiet),
+        watch_(sim.spec().params.bed.surface_z_m),
         log_(dir / "log.jsonl"),
         t0_(std::chrono::steady_clock::now()) {
     if (!log_) throw IoError((dir / "log.jsonl").string() + ": cannot open for writing");
@@ -96,8 +98,24 @@ class RunRecorder final : public robot::CollectionObserver {
              {"hypotheses", grasps.timing.total_ms}}}});
   }
 
+  // Scoring only: every kWatchSteps physics steps, the stones lost since the last look.
+  void OnStep(const sim::Simulation& sim) {
+    if (++steps_ % kWatchSteps) return;
+    for (const sim::StoneLoss& l : watch_.Update(sim.Truth(sim::Simulation::TruthDetail::kPlaces),
+                                                 robot_.StonesInContainer())) {
+      json j = {{"stone", l.stone},   {"from", sim::ToString(l.from)}, {"action", action_},
+                {"left_s", l.left_s}, {"sim_time_s", l.lost_s},        {"position_W", Vec(l.p_W)}};
+      lost_.push_back(j);
+      j["type"] = "stone_lost";
+      Write(j);
+    }
+  }
+  /// The stones lost so far (ground truth), one object per stone.
+  const json& Lost() const { return lost_; }
+
   void OnDecision(int index, const Decision& d, const PipelineState& state,
                   double planning_ms) override {
+    action_ = index;
     json j = {{"type", "decision"},
               {"action", index},
               {"decision", ToString(d.type)},
@@ -223,10 +241,16 @@ class RunRecorder final : public robot::CollectionObserver {
                  actions, collected_, frames_, sim_.time(), wall);
   }
 
+  static constexpr long kWatchSteps = 10;  // 20 ms at the 2 ms step
+
   fs::path dir_;
   sim::Simulation& sim_;
   const sim::SimRobot& robot_;
   bool quiet_;
+  sim::StoneWatch watch_;
+  long steps_ = 0;
+  int action_ = -1;  // the decision being carried out; -1 before the first
+  json lost_ = json::array();
   std::ofstream log_;
   std::chrono::steady_clock::time_point t0_;
   const robot::CameraFrame* frame_ = nullptr;
@@ -329,10 +353,12 @@ int RunTrial(const RunOptions& o) {
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
   RunRecorder recorder(dir, simulation, sim_robot, o.quiet);
+  sim_robot.set_step_callback([&recorder](sim::Simulation& s) { recorder.OnStep(s); });
   const robot::CollectionResult r =
       robot::RunCollection(sim_robot.robot(), *segmenter, p, &recorder);
   recorder.Finish();
   sim_robot.robot().hand->Wait(0.5);  // let the last stone settle in the container
+  sim_robot.set_step_callback({});
 
   const std::vector<int> in_container = sim_robot.StonesInContainer();
   const int collected = static_cast<int>(in_container.size());
@@ -378,7 +404,8 @@ int RunTrial(const RunOptions& o) {
       {"wall_time_s", wall},
       {"planning_ms_per_action", r.planning_ms.empty() ? 0.0 : planning / r.planning_ms.size()},
       {"decision_ms", recorder.DecisionMs()},
-      {"stones_left", stones_left}};
+      {"stones_left", stones_left},
+      {"stones_lost", recorder.Lost()}};
   WriteTextFile(dir / "summary.json", summary.dump(2) + "\n");
 
   std::printf(
@@ -386,6 +413,11 @@ int RunTrial(const RunOptions& o) {
       (scenario.name + " (seed " + std::to_string(scenario.seed) + ", camera " + o.camera + ")")
           .c_str());
   std::printf("%-26s %d / %d\n", "stones collected", collected, stones_total);
+  int lost_from_container = 0;
+  for (const json& l : recorder.Lost()) lost_from_container += l["from"] == "container";
+  std::printf("%-26s %d (%d off the bed, %d out of the container; ground truth)\n", "stones lost",
+              static_cast<int>(recorder.Lost().size()),
+              static_cast<int>(recorder.Lost().size()) - lost_from_container, lost_from_container);
   std::printf("%-26s %d (%d failed)\n", "grasps", r.counts.grasps, r.counts.grasp_failures);
   std::printf(
       "%-26s %d (%d failed: stopped on force or out of reach; %d segment%s marked too "

@@ -14,6 +14,7 @@ pushgrasp_add_library(sim
     src/sim_robot.cc
     src/skill_trial.cc
     src/grasp_survey.cc
+    src/stone_watch.cc
   PUBLIC_DEPS pushgrasp::core pushgrasp::robot
   PRIVATE_DEPS mujoco::mujoco pushgrasp_osmesa yaml-cpp)
 target_compile_definitions(pushgrasp_sim PRIVATE

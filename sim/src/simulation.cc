@@ -112,7 +112,7 @@ SettleReport Simulation::Settle(double settle_s, double max_s, double rest_speed
   return r;
 }
 
-GroundTruth Simulation::Truth() const {
+GroundTruth Simulation::Truth(TruthDetail detail) const {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();
   GroundTruth gt;
@@ -131,16 +131,18 @@ GroundTruth Simulation::Truth() const {
     const int dof = m->jnt_dofadr[m->body_jntadr[b]];
     s.speed_mps = Eigen::Vector3d(d->qvel + dof).norm();
     s.angular_speed_rps = Eigen::Vector3d(d->qvel + dof + 3).norm();
-    s.size_m = MaxExtent(spec_.stones[i].vertices);
-    double clearance = 1e9, top = -1e9;
-    for (const auto& v : spec_.stones[i].vertices) {
-      const Eigen::Vector3d p = s.X_WS * v;
-      const double above = p.z() - spec_.bed.HeightAt(bed, p.x(), p.y());
-      clearance = std::min(clearance, above);
-      top = std::max(top, above);
+    if (detail == TruthDetail::kFull) {
+      s.size_m = MaxExtent(spec_.stones[i].vertices);
+      double clearance = 1e9, top = -1e9;
+      for (const auto& v : spec_.stones[i].vertices) {
+        const Eigen::Vector3d p = s.X_WS * v;
+        const double above = p.z() - spec_.bed.HeightAt(bed, p.x(), p.y());
+        clearance = std::min(clearance, above);
+        top = std::max(top, above);
+      }
+      s.clearance_above_bed_m = clearance;
+      s.top_above_bed_m = top;
     }
-    s.clearance_above_bed_m = clearance;
-    s.top_above_bed_m = top;
     const Eigen::Vector3d& t = s.X_WS.translation();
     s.in_container = std::abs(t.x() - c.center_x_m) <= 0.5 * c.inner_x_m &&
                      std::abs(t.y() - c.center_y_m) <= 0.5 * c.inner_y_m && t.z() >= c.floor_z_m &&
@@ -150,6 +152,7 @@ GroundTruth Simulation::Truth() const {
                      t.z() > spec_.bed.z0_m - 0.05 && t.z() < bed.surface_z_m + 0.3;
     gt.stones.push_back(s);
   }
+  if (detail == TruthDetail::kPlaces) return gt;
   for (int k = 0; k < d->ncon; ++k) {
     const mjContact& con = d->contact[k];
     if (con.dist > 0.001) continue;

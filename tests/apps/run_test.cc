@@ -83,6 +83,13 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   ASSERT_TRUE(summary.contains("stones_left"));
   EXPECT_EQ(summary["stones_left"].size(),
             summary["stones_total"].get<std::size_t>() - summary["stones_collected"].get<int>());
+  // So is every stone that fell off the bed or out of the container: none in this trial.
+  ASSERT_TRUE(summary.contains("stones_lost"));
+  EXPECT_TRUE(summary["stones_lost"].is_array());
+  EXPECT_TRUE(summary["stones_lost"].empty()) << summary["stones_lost"].dump();
+  EXPECT_NE(out.find("stones lost                0 (0 off the bed, 0 out of the container"),
+            std::string::npos)
+      << out;
 }
 
 TEST(RunTest, ThePipelineSectionOfTheConfigSetsTheLoop) {

@@ -44,6 +44,29 @@ TEST(SimulationTest, EveryPresetSettles) {
   }
 }
 
+// The cheap truth (for per-step watching) agrees with the full one on poses and places.
+TEST(SimulationTest, ThePlacesTruthMatchesTheFullTruthOnPosesAndPlaces) {
+  const ScenarioParams p = ScenarioPreset("pile");
+  Simulation sim(BuildScenarioWorld(p));
+  sim.Settle(p);
+  const GroundTruth full = sim.Truth();
+  const GroundTruth places = sim.Truth(Simulation::TruthDetail::kPlaces);
+  ASSERT_EQ(places.stones.size(), full.stones.size());
+  EXPECT_EQ(places.time_s, full.time_s);
+  EXPECT_TRUE(places.touching.empty());
+  EXPECT_FALSE(full.touching.empty());  // the pile's stones lean on each other
+  for (std::size_t i = 0; i < full.stones.size(); ++i) {
+    const StoneTruth &a = full.stones[i], &b = places.stones[i];
+    EXPECT_TRUE(b.X_WS.isApprox(a.X_WS)) << a.name;
+    EXPECT_EQ(b.speed_mps, a.speed_mps);
+    EXPECT_EQ(b.in_workspace, a.in_workspace);
+    EXPECT_EQ(b.in_container, a.in_container);
+    EXPECT_GT(a.size_m, 0.0);
+    EXPECT_EQ(b.size_m, 0.0);
+    EXPECT_EQ(b.top_above_bed_m, 0.0);
+  }
+}
+
 // The contact buffer grows with the stones: 50 nearly touching stones (the bench's crowded
 // scene) overflowed a fixed 400 contacts and the physics diverged.
 TEST(SimulationTest, FiftyCrowdedStonesSettleWithoutFillingTheContactBuffer) {

@@ -92,7 +92,14 @@ class Simulation {
     return Settle(p.settle_time_s, p.max_settle_time_s, p.rest_speed_mps);
   }
 
-  GroundTruth Truth() const;
+  /// How much of the ground truth Truth computes.
+  enum class TruthDetail {
+    kFull,    ///< everything
+    kPlaces,  ///< poses, speeds and the in_workspace / in_container flags only: size_m,
+              ///< clearance_above_bed_m and top_above_bed_m stay 0 and `touching` empty (cheap
+              ///< enough to call every few steps; the scanned stone has thousands of vertices)
+  };
+  GroundTruth Truth(TruthDetail detail = TruthDetail::kFull) const;
   double MaxStoneSpeed() const;
   /// Label of every geom id (index = geom id), see Label.
   const std::vector<std::uint16_t>& GeomLabels() const { return geom_labels_; }
