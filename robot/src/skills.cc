@@ -332,7 +332,10 @@ TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& 
         heading = Eigen::Vector3d(h.x(), h.y(), 0.0).normalized();
         found = true;
       }
-      if (!found) return res;
+      if (!found) {
+        r.hand->FollowClosureTrajectory({0.0, p.release_s}, {1.0, 0.0}, p.carry.tick_s);
+        return res;
+      }
       plan.push_back(q);
       arc.push_back(arc.back() + d.norm() / n);
     }

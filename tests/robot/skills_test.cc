@@ -151,12 +151,18 @@ TEST(TransportTest, TheCarryComesToRestAtEveryCornerOfItsPath) {
   EXPECT_LT((p[at_corner + 1] - p[at_corner]).norm(), 0.05 * peak_step);
 }
 
-TEST(TransportTest, UnreachablePathIsAnOutcome) {
+TEST(TransportTest, AnUnreachablePathIsAnOutcomeAndPutsTheStoneBackWhereItWas) {
   FakeRobot f;
   f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.4});
+  EXPECT_CALL(f.hand, CommandClosure(_)).Times(AnyNumber());
+  EXPECT_CALL(f.hand, CommandClosure(0.0)).Times(::testing::AtLeast(1));
   const TransportResult r =
       Transport(f.robot, Eigen::Isometry3d(Eigen::Translation3d(2.0, 0, 0.5)));
   EXPECT_EQ(r.outcome, TransportOutcome::kUnreachable);
+  EXPECT_NEAR(
+      (MeasuredToolPose(f.robot, ArmSide::kRight).translation() - Eigen::Vector3d(0.5, 0, 0.4))
+          .norm(),
+      0.0, 1e-6);
 }
 
 TEST(PushTest, DoneWhenNothingResists) {

@@ -142,7 +142,9 @@ struct TransportResult {
 /// container rides on the base, so callers build the path from the base pose, e.g.
 /// sim::SimRobot::ContainerPath) watching the finger angles, then opens the hand. The whole carry
 /// is planned before moving, the hand kept pointing down with its heading free; kUnreachable when
-/// no continuous IK solution follows the path. A load drop alone is not used during the carry: the
+/// no continuous IK solution follows the path: the arm has not moved, and the hand opens where it
+/// is, so the stone falls back where it was lifted from (kept in the hand, the caller's next move
+/// to a safe pose threw it off the bed). A load drop alone is not used during the carry: the
 /// hand's own inertial forces are as large as a small stone's weight.
 TransportResult Transport(const Robot& robot, const std::vector<Eigen::Isometry3d>& path_W,
                           const TransportParams& params = {});
