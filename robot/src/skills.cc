@@ -350,8 +350,8 @@ TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& 
   std::size_t seg = 0;
   for (std::size_t c = 1; c < corner_arc.size(); ++c) {
     const double a0 = corner_arc[c - 1], length = corner_arc[c] - a0;
-    const int n = std::max(
-        1, static_cast<int>(std::ceil(0.5 * M_PI * length / (p.carry.speed_mps * tick))));
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(0.5 * M_PI * length / (p.carry.speed_mps * tick))));
     for (int k = 1; k <= n; ++k, ++ticks) {
       const double s = a0 + length * 0.5 * (1.0 - std::cos(M_PI * k / n));
       while (seg + 1 < arc.size() - 1 && arc[seg + 1] < s) ++seg;
