@@ -42,6 +42,11 @@ bool ServoTool(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT, doub
 
 double FingerSum(const Robot& r) { return r.hand->FingerAngles().sum(); }
 
+// Opens the hand from closed over duration_s: snapping stiff fingers open can fling the stone.
+void OpenSlowly(const Robot& r, double duration_s, double tick_s) {
+  r.hand->FollowClosureTrajectory({0.0, duration_s}, {1.0, 0.0}, tick_s);
+}
+
 }  // namespace
 
 Eigen::Isometry3d MeasuredToolPose(const Robot& r, ArmSide side) {
@@ -268,7 +273,7 @@ GraspSkillResult SweepGrasp(const Robot& r, const Eigen::Isometry3d& X_WG,
                     ? GraspOutcome::kGrasped
                     : GraspOutcome::kNotLifted;
   if (res.outcome == GraspOutcome::kNotLifted) {
-    r.hand->FollowClosureTrajectory({0.0, p.release_s}, {1.0, 0.0}, p.tick_s);
+    OpenSlowly(r, p.release_s, p.tick_s);
   }
   return res;
 }
@@ -333,7 +338,7 @@ TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& 
         found = true;
       }
       if (!found) {
-        r.hand->FollowClosureTrajectory({0.0, p.release_s}, {1.0, 0.0}, p.carry.tick_s);
+        OpenSlowly(r, p.release_s, p.carry.tick_s);
         return res;
       }
       plan.push_back(q);
@@ -367,8 +372,7 @@ TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& 
       }
     }
   }
-  // Open slowly: snapping stiff fingers open can fling the stone out of the container.
-  r.hand->FollowClosureTrajectory({0.0, p.release_s}, {1.0, 0.0}, tick);
+  OpenSlowly(r, p.release_s, tick);
   r.hand->Wait(0.2);
   res.outcome = TransportOutcome::kDelivered;
   return res;

@@ -39,7 +39,8 @@ std::vector<StoneLoss> StoneWatch::Update(const GroundTruth& truth,
   std::vector<StoneLoss> lost;
   for (const StoneTruth& s : truth.stones) {
     if (s.index < 0) throw std::invalid_argument("StoneWatch::Update: negative stone index");
-    if (static_cast<std::size_t>(s.index) >= tracks_.size()) tracks_.resize(s.index + 1);
+    if (static_cast<std::size_t>(s.index) >= tracks_.size())
+      tracks_.resize(s.index + 1, Track{StonePlace::kBed, truth.time_s, false});
     Track& t = tracks_[s.index];
     const bool robot = std::find(in_robot_container.begin(), in_robot_container.end(), s.index) !=
                        in_robot_container.end();
@@ -50,10 +51,8 @@ std::vector<StoneLoss> StoneWatch::Update(const GroundTruth& truth,
       t.lost = false;
     } else if (place == StonePlace::kLost && !t.lost) {
       t.lost = true;
-      lost.push_back({s.index, t.settled, t.seen ? t.left_s : truth.time_s, truth.time_s,
-                      s.X_WS.translation()});
+      lost.push_back({s.index, t.settled, t.left_s, truth.time_s, s.X_WS.translation()});
     }
-    t.seen = true;
   }
   return lost;
 }

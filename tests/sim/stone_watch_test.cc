@@ -58,6 +58,15 @@ TEST(StoneWatchTest, ReportsEachLossOnceWithTheLastPlaceAndWhenItLeftIt) {
           .empty());
 }
 
+TEST(StoneWatchTest, AStoneFirstSeenOnTheFloorIsLostAtOnce) {
+  StoneWatch w(0.75);
+  const auto lost = w.Update(Scene(5.0, {At(2, {0.3, -0.5, 0.02}, false)}), {});
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].stone, 2);
+  EXPECT_DOUBLE_EQ(lost[0].left_s, 5.0);
+  EXPECT_DOUBLE_EQ(lost[0].lost_s, 5.0);
+}
+
 TEST(StoneWatchTest, RejectsNonsense) {
   StoneWatchParams p;
   p.lost_below_bed_m = 0.0;

@@ -51,9 +51,8 @@ class StoneWatch {
  private:
   struct Track {
     StonePlace settled = StonePlace::kBed;  // last kBed or kContainer
-    double left_s = 0.0;
+    double left_s = 0.0;                    // last time there, or when first seen
     bool lost = false;
-    bool seen = false;
   };
   double lost_below_z_m_;
   std::vector<Track> tracks_;
