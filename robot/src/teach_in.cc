@@ -47,12 +47,13 @@ void SweepTrajectory::Sample(double t, double* rotation_rad, double* distance_m,
 
 SweepTrajectory DefaultSweepTrajectory() {
   // Recorded by hand-guiding the simulated hand over stones of 3-8 cm: the fingertips first
-  // scrape along the gravel under the stone while the hand sinks a little to keep them low, then
-  // the hand backs off as the fingers wrap around it.
+  // scrape along the gravel under the stone while the hand presses them into it (up to 3.75 cm
+  // past the contact: the gravel gives under the fingers), then the hand backs off as the fingers
+  // wrap around it.
   SweepTrajectory s;
   s.t_s = {0.0, 0.3, 0.6, 0.8, 1.0};
   s.wrist_rotation_rad = {0.0, 0.0, 0.0, 0.0, 0.0};
-  s.hand_distance_m = {0.0, -0.005, -0.015, -0.015, -0.01};
+  s.hand_distance_m = {0.0, -0.0125, -0.0375, -0.0375, -0.025};
   s.closure = {0.0, 0.3, 0.6, 0.85, 1.0};
   return s;
 }

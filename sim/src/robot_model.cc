@@ -72,13 +72,15 @@ std::string Hand() {
       << " 0.045\">\n"
       << "            <joint name=\"r_" << f.name << "_a\" axis=\"" << ax
       << "\" range=\"-0.6 1.6\" springref=\"-0.5\" class=\"finger\"/>\n"
-      << "            <geom type=\"box\" pos=\"0 0 0.025\" size=\"0.008 " << F(f.half_width)
-      << " 0.025\" " << kCollide << " class=\"finger\"/>\n"
+      << "            <geom name=\"r_" << f.name
+      << "_prox\" type=\"box\" pos=\"0 0 0.025\" size=\"0.008 " << F(f.half_width) << " 0.025\" "
+      << kCollide << " class=\"finger\"/>\n"
       << "            <body name=\"r_" << f.name << "_dist\" pos=\"0 0 0.05\">\n"
       << "              <joint name=\"r_" << f.name << "_b\" axis=\"" << ax
       << "\" range=\"-0.3 1.6\" springref=\"0.3\" class=\"finger\"/>\n"
-      << "              <geom type=\"box\" pos=\"0 0 0.02\" size=\"0.008 " << F(f.half_width)
-      << " 0.02\" " << kCollide << " class=\"finger\"/>\n"
+      << "              <geom name=\"r_" << f.name
+      << "_dist\" type=\"box\" pos=\"0 0 0.02\" size=\"0.008 " << F(f.half_width) << " 0.02\" "
+      << kCollide << " class=\"finger\"/>\n"
       << "            </body>\n"
       << "          </body>\n";
   }
@@ -102,20 +104,29 @@ std::string Rod(double friction) {
 }  // namespace
 
 void RobotModelParams::Validate() const {
-  auto req = [](bool ok, const char* f) {
-    if (!ok) throw std::invalid_argument(std::string("RobotModelParams.") + f + ": must be > 0");
+  auto req = [](bool ok, const char* f, const char* what = "must be > 0") {
+    if (!ok) throw std::invalid_argument(std::string("RobotModelParams.") + f + ": " + what);
   };
   req(arm_kp > 0, "arm_kp");
-  req(arm_damping >= 0, "arm_damping");
+  req(arm_damping >= 0, "arm_damping", "must be >= 0");
   req(arm_force_limit > 0, "arm_force_limit");
   req(base_kp > 0, "base_kp");
   req(base_force_limit > 0, "base_force_limit");
   req(grip_force_limit > 0, "grip_force_limit");
   req(finger_friction > 0, "finger_friction");
   req(rod_friction > 0, "rod_friction");
+  req(finger_gravel_sink_m >= 0 && finger_gravel_sink_m < 0.1, "finger_gravel_sink_m",
+      "must be in [0, 0.1)");
   req(container_inner_m > 0, "container_inner_m");
   req(container_depth_m > 0, "container_depth_m");
   req(container_floor_z_m > 0, "container_floor_z_m");
+}
+
+std::vector<std::string> RobotNames::FingerGeoms() {
+  std::vector<std::string> v;
+  for (const char* f : {"f0", "f1", "f2"})
+    for (const char* link : {"_prox", "_dist"}) v.push_back(std::string("r_") + f + link);
+  return v;
 }
 
 std::vector<std::string> RobotNames::ArmJoints(char side) {
@@ -155,13 +166,16 @@ RobotMjcf MakeRobotMjcf(const RobotModelParams& p) {
     << "          <site name=\"head_camera\" xyaxes=\"0 -1 0 0 0 -1\" size=\"0.01\"/>\n"
     << "        </body>\n"
     << "      </body>\n";
-  // The container on the robot's back: an open bin whose walls collide with stones.
-  const double a = 0.5 * p.container_inner_m, t = 0.01, h = 0.5 * p.container_depth_m;
+  // The container on the robot's back: an open bin whose walls collide with stones. Its floor and
+  // walls are thicker than a real bin's: a stone dropped in lands at about 2 m/s, and the soft
+  // stone contact lets it sink centimetres into what it hits before stopping it; through a 1 cm
+  // floor it came out underneath.
+  const double a = 0.5 * p.container_inner_m, t = 0.03, tf = 0.05, h = 0.5 * p.container_depth_m;
   const double fz = p.container_floor_z_m;
   x << "      <body name=\"robot_container\" pos=\"" << F(p.container_x_m) << " "
     << F(p.container_y_m) << " " << F(fz) << "\">\n"
-    << "        <geom type=\"box\" pos=\"0 0 " << F(-0.5 * t) << "\" size=\"" << F(a + t) << " "
-    << F(a + t) << " " << F(0.5 * t) << "\" " << kCollide << " mass=\"1\"/>\n";
+    << "        <geom type=\"box\" pos=\"0 0 " << F(-0.5 * tf) << "\" size=\"" << F(a + t) << " "
+    << F(a + t) << " " << F(0.5 * tf) << "\" " << kCollide << " mass=\"1\"/>\n";
   const double wx[4][6] = {{a + 0.5 * t, 0, h, 0.5 * t, a + t, h},
                            {-a - 0.5 * t, 0, h, 0.5 * t, a + t, h},
                            {0, a + 0.5 * t, h, a, 0.5 * t, h},
@@ -219,6 +233,17 @@ void AddRobot(WorldSpec* spec, const RobotModelParams& params) {
   spec->extra_assets += m.assets;
   spec->extra_worldbody += m.worldbody;
   spec->extra_sections += m.sections;
+  if (params.finger_gravel_sink_m == 0) return;
+  // Explicit pairs replace MuJoCo's own finger-gravel contacts.
+  const std::string mu = F(params.finger_friction);
+  std::ostringstream c;
+  c << "  <contact>\n";
+  for (const std::string& g : RobotNames::FingerGeoms())
+    c << "    <pair geom1=\"" << kBedGeomName << "\" geom2=\"" << g << "\" condim=\"4\" friction=\""
+      << mu << " " << mu << " 0.01 0.001 0.001\" solref=\"0.02 1\" solimp=\"0.01 0.95 "
+      << F(params.finger_gravel_sink_m) << " 0.5 2\"/>\n";
+  c << "  </contact>\n";
+  spec->extra_sections += c.str();
 }
 
 }  // namespace pushgrasp::sim

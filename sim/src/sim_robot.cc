@@ -328,6 +328,9 @@ SimRobot::SimRobot(Simulation& sim, const SimRobotParams& params) : sim_(sim), p
     is_robot_geom_[static_cast<std::size_t>(g)] = m->body_rootid[m->geom_bodyid[g]] == root;
     is_world_static_geom_[static_cast<std::size_t>(g)] = m->geom_bodyid[g] == 0;
   }
+  for (int i = 0; i < m->npair; ++i) {
+    pair_geoms_.push_back(std::minmax(m->pair_geom1[i], m->pair_geom2[i]));
+  }
   UseNoslip(params_.noslip_iterations);
   SetArmPose(ArmSide::kLeft, SafePose(ArmSide::kLeft));
   SetArmPose(ArmSide::kRight, SafePose(ArmSide::kRight));
@@ -373,7 +376,9 @@ void SimRobot::Step(int n) {
       const auto g1 = static_cast<std::size_t>(con.geom1), g2 = static_cast<std::size_t>(con.geom2);
       const bool hit = (is_robot_geom_[g1] && is_world_static_geom_[g2]) ||
                        (is_robot_geom_[g2] && is_world_static_geom_[g1]);
-      if (hit && -con.dist > max_penetration_m_) {
+      if (hit && -con.dist > max_penetration_m_ &&
+          std::find(pair_geoms_.begin(), pair_geoms_.end(),
+                    std::pair<int, int>(std::minmax(con.geom1, con.geom2))) == pair_geoms_.end()) {
         max_penetration_m_ = -con.dist;
         const int w = static_cast<int>(is_world_static_geom_[g1] ? g1 : g2);
         const char* name = mj_id2name(m, mjOBJ_GEOM, w);

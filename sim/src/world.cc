@@ -215,8 +215,9 @@ std::string WorldToMjcf(const WorldSpec& spec) {
   const double cx = bed.center_x_m, cy = bed.center_y_m, hl = 0.5 * bed.length_m,
                hw = 0.5 * bed.width_m, t = bed.wall_thickness_m;
   // Priority 1: the gravel's contacts take its friction and the stones' contact time constant.
-  x << "    <geom name=\"bed\" type=\"hfield\" hfield=\"bed\" priority=\"1\" solref=\""
-    << Num(ph.stone_solref_s) << " 1\" pos=\"" << Vec({cx, cy, z0}) << "\"/>\n";
+  x << "    <geom name=\"" << kBedGeomName
+    << "\" type=\"hfield\" hfield=\"bed\" priority=\"1\" solref=\"" << Num(ph.stone_solref_s)
+    << " 1\" pos=\"" << Vec({cx, cy, z0}) << "\"/>\n";
   // The floor catches stones that leave the bed (dropped on the way to the container, knocked
   // over a wall): a free-falling stone spins up without bound under the explicit integrator and
   // makes the physics diverge. Stones only (contype 2), and hidden from the cameras, which see

@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/simulation.h"
 
@@ -69,6 +74,74 @@ TEST_F(RobotModelTest, BaseIsHolonomicAndHeadPansAndTilts) {
   EXPECT_GE(Id(mjOBJ_JOINT, "head_tilt"), 0);
   EXPECT_GE(Id(mjOBJ_SITE, RobotNames::kCameraSite), 0);
   EXPECT_GE(Id(mjOBJ_BODY, RobotNames::kContainerBody), 0);
+}
+
+TEST_F(RobotModelTest, TheFingersMeetSoftGravelAndEverythingElseRigidGravel) {
+  const mjModel* m = sim_.model();
+  const RobotModelParams defaults;
+  const int bed = Id(mjOBJ_GEOM, kBedGeomName);
+  ASSERT_GE(bed, 0);
+  ASSERT_EQ(m->npair, 6);
+  for (int i = 0; i < m->npair; ++i) {
+    EXPECT_EQ(m->pair_geom1[i], bed);
+    EXPECT_EQ(m->pair_geom2[i], Id(mjOBJ_GEOM, RobotNames::FingerGeoms()[i]));
+    EXPECT_DOUBLE_EQ(m->pair_solimp[mjNIMP * i + 2], defaults.finger_gravel_sink_m);
+    EXPECT_DOUBLE_EQ(m->pair_friction[5 * i], defaults.finger_friction);
+  }
+  RobotModelParams rigid;
+  rigid.finger_gravel_sink_m = 0;
+  WorldSpec spec = BuildScenarioWorld(ScenarioPreset("single"));
+  AddRobot(&spec, rigid);
+  EXPECT_EQ(Simulation(spec).model()->npair, 0);
+}
+
+// The stones of a pile released one after the other where the carry releases them (their centres
+// 25 cm above the bin's floor), onto those already in: each lands at about 2 m/s, and the soft
+// stone contact lets it sink centimetres into what it hits. With a 1 cm floor, pile seed 7's
+// stones came out underneath in both of these cases.
+TEST(RobotModelContainerTest, StonesDroppedIntoTheBinOneByOneStayInIt) {
+  struct Case {
+    const char* name;
+    Eigen::Quaterniond q_WS;
+    double stagger_m;  // stone i is released (i % 3 - 1) times this off the centre in x and -y
+  };
+  const Case cases[] = {
+      {"flat, staggered", Eigen::Quaterniond::Identity(), 0.01},
+      {"on edge, centred",
+       Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX())), 0.0}};
+  for (const Case& c : cases) {
+    ScenarioParams sp = ScenarioPreset("pile");
+    sp.seed = 7;
+    WorldSpec spec = BuildScenarioWorld(sp);
+    spec.pour_box.reset();
+    AddRobot(&spec);
+    Simulation sim(spec);
+    const mjModel* m = sim.model();
+    mjData* d = sim.data();
+    const RobotModelParams p;
+    const Eigen::Vector3d floor_W(p.container_x_m, p.container_y_m, p.container_floor_z_m);
+    const double a = 0.5 * p.container_inner_m;
+    ASSERT_EQ(spec.stones.size(), 5u);
+    std::vector<int> bodies;
+    for (const BodySpec& s : spec.stones)
+      bodies.push_back(mj_name2id(m, mjOBJ_BODY, s.name.c_str()));
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const int j = m->body_jntadr[bodies[i]];
+      const double dx = c.stagger_m * (static_cast<double>(i % 3) - 1.0);
+      const double pose[7] = {floor_W.x() + dx, floor_W.y() - dx, floor_W.z() + 0.25, c.q_WS.w(),
+                              c.q_WS.x(),       c.q_WS.y(),       c.q_WS.z()};
+      std::copy(pose, pose + 7, d->qpos + m->jnt_qposadr[j]);
+      std::fill(d->qvel + m->jnt_dofadr[j], d->qvel + m->jnt_dofadr[j] + 6, 0.0);
+      sim.Step(500);
+      for (std::size_t k = 0; k <= i; ++k) {
+        const Eigen::Vector3d s_K =
+            Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * bodies[k]) - floor_W;
+        EXPECT_TRUE(std::abs(s_K.x()) < a && std::abs(s_K.y()) < a && s_K.z() > 0)
+            << c.name << ": stone " << k << " after dropping stone " << i << " is at "
+            << s_K.transpose() << " from the floor's centre";
+      }
+    }
+  }
 }
 
 TEST(RobotModelParamsTest, ValidateNamesTheField) {

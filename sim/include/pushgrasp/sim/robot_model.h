@@ -11,7 +11,8 @@
 //             forearm, real joint limits, position servos with kp and force limits
 //   wrists    a site "<r|l>_ft" with <force> and <torque> sensors between arm and tool
 //   right     underactuated 3-finger hand: 2 hinges per finger, one fixed tendon over the 6 finger
-//             joints, one force-limited servo on it, return springs; stiff finger contacts
+//             joints, one force-limited servo on it, return springs; stiff finger contacts,
+//             except on the gravel, which gives under the fingers (finger_gravel_sink_m)
 //   left      a pushing rod (capsule) with a tip site
 //
 // Tool sites "r_tool" / "l_tool" are the frames T of robot/interfaces.h. The robot does not
@@ -33,6 +34,15 @@ struct RobotModelParams {
   double base_force_limit = 800.0;  ///< N, > 0
   double grip_force_limit = 0.6;    ///< tendon force limit (torque per finger joint), N·m, > 0
   double finger_friction = 1.0;     ///< sliding friction of fingers, > 0
+  /// How far the fingers sink into the gravel under load, metres, in [0, 0.1); 0: the gravel is
+  /// as rigid for them as for everything else. Real gravel gives under a fingertip, the rigid
+  /// heightfield does not: on it the sweeping grasp's fingertips ride on the bumps' tops and meet
+  /// a stone lying in a dip above its widest section. The finger-gravel contacts are explicit
+  /// pairs whose impedance (MuJoCo solimp) rises from 0.01 to 0.95 over this depth, with the
+  /// fingers' friction (digging in, they do not slide on the pebbles' tops as a stone does; pile
+  /// seeds 1-8 collected 39 of 40 stones with it, 37 with the gravel's 0.5). Stones, rod, arm and
+  /// palm still meet rigid gravel.
+  double finger_gravel_sink_m = 0.04;
   /// Sliding friction of the rod, > 0; its contacts take this value (contact priority 2).
   double rod_friction = 0.5;
   /// The back container: floor centre in the base frame and inner size, metres.
@@ -48,6 +58,7 @@ struct RobotModelParams {
 struct RobotNames {
   static std::vector<std::string> ArmJoints(char side);  ///< "r_j1".."r_j7" or "l_j1".."l_j7"
   static std::vector<std::string> FingerJoints();        ///< proximal/distal of 3 fingers
+  static std::vector<std::string> FingerGeoms();         ///< their links' geoms, same order
   static constexpr const char* kBaseJoints[3] = {"base_x", "base_y", "base_yaw"};
   static constexpr const char* kHeadJoints[2] = {"head_pan", "head_tilt"};
   static constexpr const char* kCameraSite = "head_camera";

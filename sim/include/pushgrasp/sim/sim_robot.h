@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "pushgrasp/robot/interfaces.h"
@@ -79,7 +80,8 @@ class SimRobot {
   /// Indices of the stones whose centre is inside the back container.
   std::vector<int> StonesInContainer() const;
   /// Largest penetration (m) of a robot geom into the bed, table, walls or static container since
-  /// the last reset, and the world geom's name.
+  /// the last reset, and the world geom's name. Explicit contact pairs are left out: the fingers
+  /// sink into the gravel by design (RobotModelParams::finger_gravel_sink_m).
   double max_world_penetration_m() const { return max_penetration_m_; }
   const std::string& max_penetration_geom() const { return max_penetration_geom_; }
   void ResetPenetration() { max_penetration_m_ = 0, max_penetration_geom_.clear(); }
@@ -115,6 +117,7 @@ class SimRobot {
   std::function<void(Simulation&)> callback_;
   std::vector<int> robot_dofs_;
   std::vector<char> is_world_static_geom_, is_robot_geom_;
+  std::vector<std::pair<int, int>> pair_geoms_;  ///< explicit contact pairs, (lower, higher) id
   double max_penetration_m_ = 0.0;
   std::string max_penetration_geom_;
   std::optional<SimFrame> last_frame_;

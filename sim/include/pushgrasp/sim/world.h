@@ -156,6 +156,9 @@ ModelPtr LoadWorld(const WorldSpec& spec);
 /// Compiles arbitrary MJCF text (tests, probes). Throws std::runtime_error with MuJoCo's message.
 ModelPtr LoadMjcf(const std::string& xml);
 
+/// Name of the gravel bed's heightfield geom.
+inline constexpr const char* kBedGeomName = "bed";
+
 /// Geom groups: the renderer and the labels use them. Everything is in group 0 except the pour box.
 inline constexpr int kHiddenGeomGroup = 3;
 

@@ -21,9 +21,11 @@ struct HandParams {
   double max_opening_m = 0.10;
   /// Narrower extents are not graspable (noise or flat debris), metres, >= 0. The box spans the
   /// centres of the points above the ground margin, so it is narrower than the stone: at S_M from
-  /// 1.05 m the visible tops of 3-4.7 cm stones lying 2 cm proud of the gravel measure 12-15 mm
-  /// (pile seeds 1-8: 35 of 40 stones collected with 12 mm, 30 with 15 mm).
-  double min_width_m = 0.012;
+  /// 1.05 m the visible tops of 3-4.7 cm stones lying 2 cm proud of the gravel measure 12-15 mm,
+  /// and a flat 3.6 cm stone standing on edge 8-12 mm (pile seed 4). Pile seeds 1-8 collected
+  /// 39 of 40 stones with 8 mm, 36 with 12 mm (30 with 15 mm before the gravel gave under the
+  /// fingers).
+  double min_width_m = 0.008;
   /// Objects lower than this above the plane cannot be swept up, metres, >= 0.
   double min_height_m = 0.012;
   /// Objects taller than this do not fit the hand, metres, > min_height_m.
