@@ -148,9 +148,10 @@ TEST(RunTest, BoulderNearSideCollectsItsStone) {
   EXPECT_EQ(summary["stones_collected"], 1);
 }
 
-// The paper's E1 ablation: on the same five pile seeds, the robot collects fewer stones with
-// pushing forbidden (measured 4.2 against 1.6, docs/RESULTS.md). Ten pile trials, two at a time.
-TEST(RunTest, ThePileWithoutPushingCollectsFewerStonesOnTheSameSeeds) {
+// The paper's E1 and its ablation, ten pile trials, two at a time: within the 40-action budget the
+// robot collects all five stones in at least 4 of 5 seeds (measured: 4 of 5, 24 stones), and on
+// the same seeds fewer with pushing forbidden (measured: 15, docs/RESULTS.md).
+TEST(RunTest, ThePileIsCollectedInFourOfFiveSeedsAndLessWithoutPushing) {
   const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_pile_e1";
   fs::remove_all(dir);
   const pushgrasp::testing::CliRun r =
@@ -163,16 +164,14 @@ TEST(RunTest, ThePileWithoutPushingCollectsFewerStonesOnTheSameSeeds) {
     const json push = ReadSummary(dir / "trials" / ("e1-push" + s));
     const json no_push = ReadSummary(dir / "trials" / ("e1-no_push" + s));
     EXPECT_EQ(push["stones_total"], 5) << s;
+    EXPECT_LE(push["actions"], 40) << s;
     EXPECT_EQ(no_push["pushes"], 0) << s;
     with_push += push["stones_collected"].get<int>();
     without_push += no_push["stones_collected"].get<int>();
     all_five += push["stones_collected"] == 5;
   }
   EXPECT_GT(with_push, without_push);
-  // Measured on this machine: 23 stones, all five in 3 of the 5 trials (the goal is 4 of 5); the
-  // bounds leave room for another machine's floating point to send a trial another way.
-  EXPECT_GE(with_push, 18);
-  EXPECT_GE(all_five, 2);
+  EXPECT_GE(all_five, 4);
 }
 
 TEST(RunTest, AKilledRunLeavesALogWhoseLinesAllParse) {

@@ -23,8 +23,7 @@ struct HandParams {
   /// centres of the points above the ground margin, so it is narrower than the stone: at S_M from
   /// 1.05 m the visible tops of 3-4.7 cm stones lying 2 cm proud of the gravel measure 12-15 mm,
   /// and a flat 3.6 cm stone standing on edge 8-12 mm (pile seed 4). Pile seeds 1-8 collected
-  /// 39 of 40 stones with 8 mm, 36 with 12 mm (30 with 15 mm before the gravel gave under the
-  /// fingers).
+  /// 39 of 40 stones with 8 mm (all five in 7 of 8), 38 with 12 mm (6 of 8).
   double min_width_m = 0.008;
   /// Objects lower than this above the plane cannot be swept up, metres, >= 0.
   double min_height_m = 0.012;
