@@ -305,17 +305,18 @@ std::string RenderReport(const ReportInput& in) {
   }
   if (!in.results.empty()) {
     out << "## Every trial\n\n";
-    out << Header({"trial", "status", "stones (robot's count)", "grasps (failed)",
+    out << Header({"trial", "status", "stones (robot's count)", "lost", "grasps (failed)",
                    "pushes (segments too heavy)", "border pushes", "actions", "stop", "sim s",
                    "wall s", "planning ms/action"});
     for (const TrialResult& r : in.results) {
       if (!r.ok) {
-        out << Row({r.id, "failed: " + r.reason, "–", "–", "–", "–", "–", "–", "–", "–", "–"});
+        out << Row({r.id, "failed: " + r.reason, "–", "–", "–", "–", "–", "–", "–", "–", "–", "–"});
         continue;
       }
       out << Row({r.id, "ok",
                   std::to_string(r.stones_collected) + "/" + std::to_string(r.stones_total) + " (" +
                       std::to_string(r.stones_sensed) + ")",
+                  std::to_string(r.stones_lost),
                   std::to_string(r.grasps) + " (" + std::to_string(r.grasp_failures) + ")",
                   std::to_string(r.pushes) + " (" + std::to_string(r.too_heavy) + ")",
                   std::to_string(r.border_pushes), std::to_string(r.actions), r.stop_reason,

@@ -81,6 +81,7 @@ const std::vector<Column>& Columns() {
       PUSHGRASP_INT(stones_total),
       PUSHGRASP_INT(stones_collected),
       PUSHGRASP_INT(stones_sensed),
+      PUSHGRASP_INT(stones_lost),
       PUSHGRASP_INT(grasps),
       PUSHGRASP_INT(grasp_failures),
       PUSHGRASP_INT(pushes),
@@ -223,6 +224,12 @@ TrialResult ResultFromSummary(const std::string& id, const std::string& summary_
   r.stones_total = Get<int>(j, "stones_total", source);
   r.stones_collected = Get<int>(j, "stones_collected", source);
   r.stones_sensed = Get<int>(j, "stones_collected_sensed", source);
+  if (!j.contains("stones_lost"))
+    throw std::invalid_argument(source + ": missing field 'stones_lost'");
+  if (!j["stones_lost"].is_array()) {
+    throw std::invalid_argument(source + ": field 'stones_lost' has the wrong type (not a list)");
+  }
+  r.stones_lost = static_cast<int>(j["stones_lost"].size());
   r.grasps = Get<int>(j, "grasps", source);
   r.grasp_failures = Get<int>(j, "grasp_failures", source);
   r.pushes = Get<int>(j, "pushes", source);

@@ -61,9 +61,10 @@ int main(int argc, char** argv) {
   std::ofstream f(out + "/summary.json.tmp");
   f << "{\"scenario\": \"" << scenario << "\", \"seed\": " << seed << ", \"camera\": \"" << camera
     << "\", \"stones_total\": 5, \"stones_collected\": " << collected
-    << ", \"stones_collected_sensed\": " << collected << ", \"grasps\": " << grasps
-    << ", \"grasp_failures\": " << grasps - collected << ", \"pushes\": " << pushes
-    << ", \"push_failures\": 0, \"border_pushes\": " << (pushes > 1) << ", \"too_heavy\": 0"
+    << ", \"stones_collected_sensed\": " << collected << ", \"stones_lost\": []"
+    << ", \"grasps\": " << grasps << ", \"grasp_failures\": " << grasps - collected
+    << ", \"pushes\": " << pushes << ", \"push_failures\": 0, \"border_pushes\": " << (pushes > 1)
+    << ", \"too_heavy\": 0"
     << ", \"actions\": " << grasps + pushes << ", \"frames\": " << 10 * seed
     << ", \"stop_reason\": \"workspace_empty\", \"sim_time_s\": " << 1.5 * seed
     << ", \"wall_time_s\": 0.1, \"planning_ms_per_action\": 0.5, \"decision_ms\": "

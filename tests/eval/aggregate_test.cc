@@ -13,22 +13,22 @@ namespace {
 // Four E1 trials with pushing (one crashed) and two without; values chosen so the statistics
 // are easy by hand (see the comments at the expectations).
 constexpr const char* kCsv =
-    "id,experiment,variant,scenario,seed,camera,status,reason,stones_total,stones_collected,"
-    "stones_sensed,grasps,grasp_failures,pushes,push_failures,border_pushes,too_heavy,actions,"
-    "frames,"
-    "stop_reason,sim_time_s,wall_time_s,planning_ms_per_action,action_selection_ms,"
-    "grasp_selection_ms,push_generation_ms\n"
-    "e1-push-s001,e1,push,pile,1,S_M,ok,,5,5,0,10,5,2,1,1,1,12,300,workspace_empty,100,30,2,1.5,0."
-    "01,0.2\n"
-    "e1-push-s002,e1,push,pile,2,S_M,ok,,5,4,0,6,2,0,0,0,0,6,200,action_budget,80,20,4,3.5,0.03,0\n"
-    "e1-push-s003,e1,push,pile,3,S_M,ok,,5,3,0,8,4,1,0,0,0,9,250,nothing_to_do,90,25,6,5.5,0.02,0."
-    "4\n"
-    "e1-push-s004,e1,push,pile,4,S_M,failed,\"timeout after 10 s, killed\",0,0,0,0,0,0,0,0,0,0,0,"
-    ",0,0,0,0,0,0\n"
-    "e1-no_push-s001,e1,no_push,pile,1,S_M,ok,,5,1,0,4,3,0,0,0,0,4,100,nothing_to_do,40,10,1,0.5,0."
-    "01,0\n"
-    "e1-no_push-s002,e1,no_push,pile,2,S_M,ok,,5,2,0,4,2,0,0,0,0,4,100,nothing_to_do,40,10,3,2.5,0."
-    "01,0\n";
+    "id,experiment,variant,scenario,seed,camera,status,reason,stones_total,stones_collected,stones_"
+    "sensed,stones_lost,grasps,grasp_failures,pushes,push_failures,border_pushes,too_heavy,actions,"
+    "frames,stop_reason,sim_time_s,wall_time_s,planning_ms_per_action,action_selection_ms,grasp_"
+    "selection_ms,push_generation_ms\n"
+    "e1-push-s001,e1,push,pile,1,S_M,ok,,5,5,0,0,10,5,2,1,1,1,12,300,workspace_empty,100,30,2,1.5,"
+    "0.01,0.2\n"
+    "e1-push-s002,e1,push,pile,2,S_M,ok,,5,4,0,0,6,2,0,0,0,0,6,200,action_budget,80,20,4,3.5,0.03,"
+    "0\n"
+    "e1-push-s003,e1,push,pile,3,S_M,ok,,5,3,0,0,8,4,1,0,0,0,9,250,nothing_to_do,90,25,6,5.5,0.02,"
+    "0.4\n"
+    "e1-push-s004,e1,push,pile,4,S_M,failed,\"timeout after 10 s, "
+    "killed\",0,0,0,0,0,0,0,0,0,0,0,0,,0,0,0,0,0,0\n"
+    "e1-no_push-s001,e1,no_push,pile,1,S_M,ok,,5,1,0,0,4,3,0,0,0,0,4,100,nothing_to_do,40,10,1,0.5,"
+    "0.01,0\n"
+    "e1-no_push-s002,e1,no_push,pile,2,S_M,ok,,5,2,0,0,4,2,0,0,0,0,4,100,nothing_to_do,40,10,3,2.5,"
+    "0.01,0\n";
 
 TEST(AggregateTest, MatchesHandComputedValuesOnAFixedCsv) {
   const std::vector<GroupSummary> groups = Aggregate(ReadResultsCsv(kCsv, "fixed.csv"));

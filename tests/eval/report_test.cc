@@ -32,6 +32,7 @@ TEST(ReportTest, E1TableBesideThePaper) {
   in.results = {Ok("e1-push-s001", 5, 10, 2), Ok("e1-push-s002", 3, 6, 0),
                 Ok("e1-no_push-s001", 1, 4, 0),
                 FailedResult("e1-no_push-s002", "timeout after 9 s")};
+  in.results[1].stones_lost = 1;
   in.machine = "Test CPU";
   in.version = "abc123";
   in.commands = {"pushgrasp eval --experiment e1"};
@@ -45,7 +46,7 @@ TEST(ReportTest, E1TableBesideThePaper) {
   EXPECT_THAT(md, HasSubstr("8.0 (CV 35 %, 6–10)"));  // grasps 10, 6: sd 2.83
   EXPECT_THAT(md, HasSubstr("2 (1 failed)"));
   EXPECT_THAT(md, HasSubstr("failed: timeout after 9 s"));
-  EXPECT_THAT(md, HasSubstr("| e1-push-s002 | ok | 3/5 (2) |"));  // truth (robot's count)
+  EXPECT_THAT(md, HasSubstr("| e1-push-s002 | ok | 3/5 (2) | 1 |"));  // truth (robot's), lost
   EXPECT_THAT(md, Not(HasSubstr("## E2")));
   EXPECT_THAT(md, Not(HasSubstr("## E3")));
   EXPECT_EQ(RenderReport(in), md);  // deterministic

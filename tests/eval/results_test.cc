@@ -14,6 +14,7 @@ using ::testing::HasSubstr;
 constexpr const char* kSummary = R"({
   "scenario": "pile", "seed": 3, "camera": "S_M", "backend": "organized", "push": true,
   "stones_total": 5, "stones_collected": 4, "stones_collected_sensed": 4, "grasps": 7,
+  "stones_lost": [{"stone": 2, "from": "container", "action": 6}],
   "grasp_failures": 3, "pushes": 2, "push_failures": 1, "border_pushes": 1, "too_heavy": 1,
   "scans": 0, "actions": 9, "frames": 123, "stop_reason": "workspace_empty", "stop_detail": "",
   "sim_time_s": 81.25, "wall_time_s": 33.5, "planning_ms_per_action": 1.75,
@@ -37,6 +38,7 @@ TEST(ResultsTest, ReadsASummary) {
   EXPECT_EQ(r.seed, 3u);
   EXPECT_EQ(r.stones_collected, 4);
   EXPECT_EQ(r.stones_sensed, 4);
+  EXPECT_EQ(r.stones_lost, 1);
   EXPECT_EQ(r.grasp_failures, 3);
   EXPECT_EQ(r.border_pushes, 1);
   EXPECT_EQ(r.too_heavy, 1);
@@ -56,6 +58,15 @@ TEST(ResultsTest, BadSummariesNameTheField) {
   missing.replace(missing.find("\"grasps\""), 8, "\"grosps\"");
   EXPECT_THAT(ErrorOf([&] { ResultFromSummary("e1-push-s003", missing, "x.json"); }),
               AllOf(HasSubstr("x.json"), HasSubstr("missing field 'grasps'")));
+  std::string no_lost = kSummary;
+  no_lost.replace(no_lost.find("\"stones_lost\""), 13, "\"stones_left\"");
+  EXPECT_THAT(ErrorOf([&] { ResultFromSummary("e1-push-s003", no_lost, "x.json"); }),
+              HasSubstr("missing field 'stones_lost'"));
+  std::string lost_count = kSummary;
+  lost_count.replace(lost_count.find("[{\"stone\": 2, \"from\": \"container\", \"action\": 6}]"),
+                     48, "1");
+  EXPECT_THAT(ErrorOf([&] { ResultFromSummary("e1-push-s003", lost_count, "x.json"); }),
+              HasSubstr("field 'stones_lost' has the wrong type"));
   std::string typed = kSummary;
   typed.replace(typed.find("\"actions\": 9"), 12, "\"actions\": \"9\"");
   EXPECT_THAT(ErrorOf([&] { ResultFromSummary("e1-push-s003", typed, "x.json"); }),
@@ -92,7 +103,7 @@ TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
   std::string short_row = good.substr(0, good.size() - 1);
   short_row = short_row.substr(0, short_row.rfind(',')) + "\n";
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(short_row, "r.csv"); }),
-              AllOf(HasSubstr("r.csv:2"), HasSubstr("25 fields, the header has 26")));
+              AllOf(HasSubstr("r.csv:2"), HasSubstr("26 fields, the header has 27")));
   std::string no_column = good;
   no_column.replace(no_column.find("too_heavy"), 9, "too_light");
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(no_column, "r.csv"); }),

@@ -21,7 +21,9 @@ struct TrialResult {
   int stones_total = 0;
   int stones_collected = 0;  ///< stones in the container at the end (simulation truth)
   int stones_sensed = 0;     ///< grasps the robot judged successful (its own count, by force)
-  int grasps = 0;            ///< grasp attempts
+  /// Stones that fell off the bed or out of the hand or container (simulation truth).
+  int stones_lost = 0;
+  int grasps = 0;  ///< grasp attempts
   int grasp_failures = 0;
   int pushes = 0;
   int push_failures = 0;
