@@ -153,6 +153,19 @@ TEST(RobotModelParamsTest, ValidateNamesTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("arm_kp"), std::string::npos);
   }
+  for (const double sink_m : {-0.01, 0.1, std::nan("")}) {
+    RobotModelParams q;
+    q.finger_gravel_sink_m = sink_m;
+    WorldSpec spec;
+    try {
+      AddRobot(&spec, q);
+      FAIL() << sink_m;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("finger_gravel_sink_m: must be in [0, 0.1)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(RobotModelParamsTest, AddRobotAppendsToTheSplicePoints) {
