@@ -305,12 +305,18 @@ std::string RenderReport(const ReportInput& in) {
   }
   if (!in.results.empty()) {
     out << "## Every trial\n\n";
-    out << Header({"trial", "status", "stones (robot's count)", "lost", "grasps (failed)",
-                   "pushes (segments too heavy)", "border pushes", "actions", "stop", "sim s",
-                   "wall s", "planning ms/action"});
+    const std::vector<std::string> header = {
+        "trial",         "status",          "stones (robot's count)",
+        "lost",          "grasps (failed)", "pushes (segments too heavy)",
+        "border pushes", "actions",         "stop",
+        "sim s",         "wall s",          "planning ms/action"};
+    out << Header(header);
     for (const TrialResult& r : in.results) {
       if (!r.ok) {
-        out << Row({r.id, "failed: " + r.reason, "–", "–", "–", "–", "–", "–", "–", "–", "–", "–"});
+        std::vector<std::string> cells(header.size(), "–");
+        cells[0] = r.id;
+        cells[1] = "failed: " + r.reason;
+        out << Row(cells);
         continue;
       }
       out << Row({r.id, "ok",

@@ -183,6 +183,8 @@ T Get(const json& j, const char* key, const std::string& source) {
     ok = v.is_string();
   } else if constexpr (std::is_same_v<T, bool>) {
     ok = v.is_boolean();
+  } else if constexpr (std::is_same_v<T, json::array_t>) {
+    ok = v.is_array();
   } else if constexpr (std::is_integral_v<T>) {
     ok = v.is_number_integer() &&
          (std::is_signed_v<T> || v.is_number_unsigned() || v.get<std::int64_t>() >= 0);
@@ -224,12 +226,7 @@ TrialResult ResultFromSummary(const std::string& id, const std::string& summary_
   r.stones_total = Get<int>(j, "stones_total", source);
   r.stones_collected = Get<int>(j, "stones_collected", source);
   r.stones_sensed = Get<int>(j, "stones_collected_sensed", source);
-  if (!j.contains("stones_lost"))
-    throw std::invalid_argument(source + ": missing field 'stones_lost'");
-  if (!j["stones_lost"].is_array()) {
-    throw std::invalid_argument(source + ": field 'stones_lost' has the wrong type (not a list)");
-  }
-  r.stones_lost = static_cast<int>(j["stones_lost"].size());
+  r.stones_lost = static_cast<int>(Get<json::array_t>(j, "stones_lost", source).size());
   r.grasps = Get<int>(j, "grasps", source);
   r.grasp_failures = Get<int>(j, "grasp_failures", source);
   r.pushes = Get<int>(j, "pushes", source);

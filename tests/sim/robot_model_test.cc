@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pushgrasp/sim/scenario.h"
+#include "pushgrasp/sim/sim_robot.h"
 #include "pushgrasp/sim/simulation.h"
 
 namespace pushgrasp::sim {
@@ -97,8 +98,9 @@ TEST_F(RobotModelTest, TheFingersMeetSoftGravelAndEverythingElseRigidGravel) {
 
 // The stones of a pile released one after the other where the carry releases them (their centres
 // 25 cm above the bin's floor), onto those already in: each lands at about 2 m/s, and the soft
-// stone contact lets it sink centimetres into what it hits. With a 1 cm floor, pile seed 7's
-// stones came out underneath in both of these cases.
+// stone contact lets it sink centimetres into what it hits. Counted by the same rule as a trial's
+// collected stones (SimRobot::StonesInContainer). With a 1 cm floor, pile seed 7's third stone
+// came out underneath in the on-edge case.
 TEST(RobotModelContainerTest, StonesDroppedIntoTheBinOneByOneStayInIt) {
   struct Case {
     const char* name;
@@ -116,11 +118,11 @@ TEST(RobotModelContainerTest, StonesDroppedIntoTheBinOneByOneStayInIt) {
     spec.pour_box.reset();
     AddRobot(&spec);
     Simulation sim(spec);
+    SimRobot robot(sim);  // holds the arms in their safe poses, out of the way
     const mjModel* m = sim.model();
     mjData* d = sim.data();
     const RobotModelParams p;
     const Eigen::Vector3d floor_W(p.container_x_m, p.container_y_m, p.container_floor_z_m);
-    const double a = 0.5 * p.container_inner_m;
     ASSERT_EQ(spec.stones.size(), 5u);
     std::vector<int> bodies;
     for (const BodySpec& s : spec.stones)
@@ -132,13 +134,13 @@ TEST(RobotModelContainerTest, StonesDroppedIntoTheBinOneByOneStayInIt) {
                               c.q_WS.x(),       c.q_WS.y(),       c.q_WS.z()};
       std::copy(pose, pose + 7, d->qpos + m->jnt_qposadr[j]);
       std::fill(d->qvel + m->jnt_dofadr[j], d->qvel + m->jnt_dofadr[j] + 6, 0.0);
-      sim.Step(500);
+      robot.Step(500);
+      const std::vector<int> in = robot.StonesInContainer();
       for (std::size_t k = 0; k <= i; ++k) {
-        const Eigen::Vector3d s_K =
-            Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * bodies[k]) - floor_W;
-        EXPECT_TRUE(std::abs(s_K.x()) < a && std::abs(s_K.y()) < a && s_K.z() > 0)
+        EXPECT_NE(std::find(in.begin(), in.end(), static_cast<int>(k)), in.end())
             << c.name << ": stone " << k << " after dropping stone " << i << " is at "
-            << s_K.transpose() << " from the floor's centre";
+            << (Eigen::Map<const Eigen::Vector3d>(d->xpos + 3 * bodies[k]) - floor_W).transpose()
+            << " from the floor's centre";
       }
     }
   }
