@@ -4,6 +4,16 @@ project(pushgrasp VERSION 0.1.0 LANGUAGES C CXX)
 option(PUSHGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PUSHGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(PUSHGRASP_BUILD_SIM "Build the MuJoCo simulation" ON)
+option(PUSHGRASP_CCACHE "Compile through ccache when it is installed" ON)
+
+# Paths relative to the source tree in the cache key, so clones and worktrees share their objects.
+find_program(PUSHGRASP_CCACHE_PROGRAM ccache)
+if(PUSHGRASP_CCACHE AND PUSHGRASP_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(launcher ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1
+      ${PUSHGRASP_CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${launcher})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${launcher})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PushgraspTargets)

@@ -1,12 +1,8 @@
 # Helpers shared by every layer: warnings and C++20 per target, never as global flags.
 
 set(PUSHGRASP_SOURCE_DIR ${CMAKE_CURRENT_LIST_DIR}/..)
-set(PUSHGRASP_REAL_DATA_DIR "${PUSHGRASP_SOURCE_DIR}/../shared/data/real"
-    CACHE PATH "Folder with the real captured clouds (shared/data/real)")
-if(PUSHGRASP_BUILD_TESTS AND NOT EXISTS "${PUSHGRASP_REAL_DATA_DIR}/SOURCES.md")
-  message(FATAL_ERROR "The tests need the real data of shared/data/real; not found at "
-                      "${PUSHGRASP_REAL_DATA_DIR}. Set PUSHGRASP_REAL_DATA_DIR.")
-endif()
+# The real captures the tests and examples use, vendored with their licences (data/real/SOURCES.md).
+set(PUSHGRASP_REAL_DATA_DIR "${PUSHGRASP_SOURCE_DIR}/data/real")
 
 function(pushgrasp_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)

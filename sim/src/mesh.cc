@@ -65,6 +65,10 @@ double ReadBinary(std::istream& in, const std::string& type, bool swap,
 Vertices ReadPlyVertices(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, "cannot open");
+  return ReadPlyVertices(in, path);
+}
+
+Vertices ReadPlyVertices(std::istream& in, const std::filesystem::path& path) {
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) Fail(path, "not a PLY file");
   std::string format;

@@ -10,10 +10,7 @@
 #include <sstream>
 
 #include "pushgrasp/sim/vpg.h"
-
-#ifndef PUSHGRASP_REAL_DATA_DIR
-#define PUSHGRASP_REAL_DATA_DIR ""
-#endif
+#include "scanned_stone_ply.h"
 
 namespace pushgrasp::sim {
 namespace {
@@ -434,9 +431,11 @@ ScenarioParams ResolveScenario(const std::string& s) {
   return ScenarioPreset(s);
 }
 
-std::filesystem::path ScannedStonePath() {
-  if (const char* env = std::getenv("PUSHGRASP_STONE_PLY"); env && *env) return env;
-  return std::filesystem::path(PUSHGRASP_REAL_DATA_DIR) / "augmented_stacking" / "stone_0.ply";
+Vertices ScannedStoneVertices() {
+  if (const char* env = std::getenv("PUSHGRASP_STONE_PLY"); env && *env)
+    return ReadPlyVertices(env);
+  std::istringstream in(std::string(kScannedStonePly, kScannedStonePlySize), std::ios::binary);
+  return ReadPlyVertices(in, "the built-in stone_0.ply");
 }
 
 WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world,
@@ -465,7 +464,7 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
   Vertices scanned;
   if (params.stones.num_scanned > 0) {
     try {
-      scanned = ReadPlyVertices(ScannedStonePath());
+      scanned = ScannedStoneVertices();
     } catch (const std::runtime_error& e) {
       throw ScenarioError(std::string("stones.num_scanned: the scanned stone cannot be read (set "
                                       "PUSHGRASP_STONE_PLY or num_scanned: 0): ") +

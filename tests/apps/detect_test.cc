@@ -1,4 +1,4 @@
-// End-to-end tests of `pushgrasp detect` on the real captures of shared/data/real: the binary is
+// End-to-end tests of `pushgrasp detect` on the real captures of data/real: the binary is
 // run as a user would run it, and its JSON report and exit code are checked.
 
 #include <gtest/gtest.h>

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <istream>
 #include <vector>
 
 #include "pushgrasp/core/random.h"
@@ -16,6 +17,8 @@ using Vertices = std::vector<Eigen::Vector3d>;
 /// x, y, z; other vertex properties and elements are skipped). Throws std::runtime_error naming the
 /// file when it is missing or malformed.
 Vertices ReadPlyVertices(const std::filesystem::path& path);
+/// The same from a stream; `name` stands for the source in the errors.
+Vertices ReadPlyVertices(std::istream& in, const std::filesystem::path& name);
 
 /// Reads the `v x y z` lines of a Wavefront OBJ file. Throws std::runtime_error naming the file.
 Vertices ReadObjVertices(const std::filesystem::path& path);

@@ -133,7 +133,9 @@ struct ScenarioReport {
 WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world = {},
                              ScenarioReport* report = nullptr);
 
-/// Path of the scanned stone (PUSHGRASP_STONE_PLY or the build's real-data folder).
-std::filesystem::path ScannedStonePath();
+/// Vertices of the scanned stone (augmented_stacking/stone_0.ply, built into the library), or of the
+/// PLY file named by the environment variable PUSHGRASP_STONE_PLY when it is set. Throws
+/// std::runtime_error naming that file when it cannot be read.
+Vertices ScannedStoneVertices();
 
 }  // namespace pushgrasp::sim
