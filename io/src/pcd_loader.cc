@@ -1,14 +1,13 @@
 // pcd.h: the PCL work is done by the shared module pushgrasp_io_pcl (pcd.cc), loaded on the first
 // call; see pcd_module.h.
 
-#include <dlfcn.h>
-
 #include <cctype>
 #include <stdexcept>
 #include <string>
 
 #include "pcd_module.h"
 #include "pushgrasp/io/error.h"
+#include "pushgrasp/io/module_loader.h"
 #include "pushgrasp/io/pcd.h"
 
 namespace pushgrasp {
@@ -16,22 +15,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Loaded once per process (by its path in the build tree) and never unloaded.
+// Loaded once per process (ModuleSearchPath: installed beside this library, or the build tree's)
+// and never unloaded.
 const pcd_module::Table& Module() {
   static const pcd_module::Table& table = []() -> const pcd_module::Table& {
-    void* lib = dlopen(PUSHGRASP_IO_PCL_MODULE, RTLD_NOW | RTLD_LOCAL);
-    if (!lib) {
-      const char* e = dlerror();
-      throw std::runtime_error(
-          std::string("cannot load the PCD module " PUSHGRASP_IO_PCL_MODULE ": ") +
-          (e ? e : "unknown error"));
-    }
-    const auto entry =
-        reinterpret_cast<decltype(&pushgrasp_io_pcl_module)>(dlsym(lib, "pushgrasp_io_pcl_module"));
-    const pcd_module::Table* t = entry ? entry() : nullptr;
+    const LoadedModule lib = LoadModule(PUSHGRASP_IO_PCL_MODULE, "pushgrasp_io_pcl_module");
+    const pcd_module::Table* t = reinterpret_cast<decltype(&pushgrasp_io_pcl_module)>(lib.entry)();
     if (!t || t->abi_version != pcd_module::kAbiVersion) {
-      throw std::runtime_error("the PCD module " PUSHGRASP_IO_PCL_MODULE
-                               " is not this build's (rebuild it)");
+      throw std::runtime_error("the PCD module " + lib.path.string() +
+                               " is not this build's (rebuild or reinstall it)");
     }
     return *t;
   }();

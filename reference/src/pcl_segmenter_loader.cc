@@ -1,34 +1,28 @@
 // PclSegmenter: the PCL work is done by the shared module pushgrasp_reference_pcl
 // (pcl_segmenter.cc), loaded when the first one is made; see pcl_segmenter_module.h.
 
-#include <dlfcn.h>
-
 #include <stdexcept>
 #include <string>
 
 #include "pcl_segmenter_module.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pushgrasp/io/module_loader.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
 
 namespace pushgrasp {
 namespace {
 
-// Loaded once per process (by its path in the build tree) and never unloaded.
+// Loaded once per process (ModuleSearchPath: installed beside the libraries, or the build tree's)
+// and never unloaded.
 const pcl_module::Table& Module() {
   static const pcl_module::Table& table = []() -> const pcl_module::Table& {
-    void* lib = dlopen(PUSHGRASP_REFERENCE_PCL_MODULE, RTLD_NOW | RTLD_LOCAL);
-    if (!lib) {
-      const char* e = dlerror();
-      throw std::runtime_error(
-          std::string("cannot load the PCL module " PUSHGRASP_REFERENCE_PCL_MODULE ": ") +
-          (e ? e : "unknown error"));
-    }
-    const auto entry = reinterpret_cast<decltype(&pushgrasp_reference_pcl_module)>(
-        dlsym(lib, "pushgrasp_reference_pcl_module"));
-    const pcl_module::Table* t = entry ? entry() : nullptr;
+    const LoadedModule lib =
+        LoadModule(PUSHGRASP_REFERENCE_PCL_MODULE, "pushgrasp_reference_pcl_module");
+    const pcl_module::Table* t =
+        reinterpret_cast<decltype(&pushgrasp_reference_pcl_module)>(lib.entry)();
     if (!t || t->abi_version != pcl_module::kAbiVersion) {
-      throw std::runtime_error("the PCL module " PUSHGRASP_REFERENCE_PCL_MODULE
-                               " is not this build's (rebuild it)");
+      throw std::runtime_error("the PCL module " + lib.path.string() +
+                               " is not this build's (rebuild or reinstall it)");
     }
     return *t;
   }();

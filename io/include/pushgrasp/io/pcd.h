@@ -4,8 +4,9 @@
 // the VIEWPOINT is not applied (points stay in the frame they were stored in).
 //
 // PCL is not linked into the programs: the first call of any function here loads the shared module
-// pushgrasp_io_pcl (built beside this library) with dlopen, so programs that never touch a point
-// cloud file do not map PCL and VTK. A missing module is a std::runtime_error naming it.
+// pushgrasp_io_pcl with dlopen (from where ModuleSearchPath in module_loader.h says), so programs
+// that never touch a point cloud file do not map PCL and VTK. A missing module is a
+// std::runtime_error naming every place tried.
 
 #include <filesystem>
 

@@ -18,8 +18,9 @@
 // on them).
 //
 // PCL is not linked into the programs: the first PclSegmenter loads the shared module
-// pushgrasp_reference_pcl (built beside this library) with dlopen, so programs that only use the
-// organized backend do not map PCL and VTK. A missing module is a std::runtime_error naming it.
+// pushgrasp_reference_pcl with dlopen (from where ModuleSearchPath in pushgrasp/io/module_loader.h
+// says), so programs that only use the organized backend do not map PCL and VTK. A missing module
+// is a std::runtime_error naming every place tried.
 
 #include <memory>
 #include <string_view>
