@@ -5,6 +5,14 @@ option(PUSHGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PUSHGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(PUSHGRASP_BUILD_SIM "Build the MuJoCo simulation" ON)
 option(PUSHGRASP_CCACHE "Compile through ccache when it is installed" ON)
+# Shared libraries by default. Core's speed does not depend on it: its hot loops run inside its own
+# functions, and -fno-semantic-interposition keeps the calls within the library direct and
+# inlinable, as in a static build (a call into core from another library goes through the PLT,
+# once per frame stage). Shared, the installed libpushgrasp_io.so and libpushgrasp_reference.so
+# find the PCL modules beside themselves in any moved prefix, whatever program links them (static,
+# io would be inside the program, which may be anywhere), the PCL modules use the one core instead
+# of a copy each, and a Python extension can link the libraries.
+option(BUILD_SHARED_LIBS "Build the pushgrasp libraries shared" ON)
 
 # Paths relative to the source tree in the cache key, so clones and worktrees share their objects.
 find_program(PUSHGRASP_CCACHE_PROGRAM ccache)
@@ -43,3 +51,8 @@ endif()
 if(PUSHGRASP_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# `cmake --install`: the data, the licences and the CMake package (the targets install themselves),
+# and `cpack -G DEB`.
+include(PushgraspInstall)
+include(PushgraspPackaging)

@@ -6,9 +6,11 @@ if(PUSHGRASP_BUILD_SIM)
   target_sources(pushgrasp PRIVATE sim.cc run.cc)
   target_sources(pushgrasp PRIVATE sim_skill.cc eval.cc)
   target_link_libraries(pushgrasp PRIVATE pushgrasp::sim pushgrasp::robot pushgrasp::eval)
-  # eval states the source tree's commit in its report.
-  set_source_files_properties(eval.cc PROPERTIES COMPILE_DEFINITIONS
-    "PUSHGRASP_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  # eval states the source tree's commit in its report when it runs from the build tree, and the
+  # version only when installed (the tree may be gone, or moved on).
+  set_property(SOURCE eval.cc APPEND PROPERTY COMPILE_DEFINITIONS
+    PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PUSHGRASP_BUILD_EXE="$<TARGET_FILE:pushgrasp>"
+    PUSHGRASP_VERSION="${PROJECT_VERSION}")
   target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_WITH_SIM)
   # bench replaces the global operator new/delete (malloc/free) to count allocations.
   target_sources(pushgrasp PRIVATE bench.cc)
@@ -16,3 +18,8 @@ if(PUSHGRASP_BUILD_SIM)
   set_source_files_properties(bench.cc PROPERTIES COMPILE_OPTIONS
     "$<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>")
 endif()
+
+# Installed in <bindir>, finding the libraries in <libdir> relative to itself.
+file(RELATIVE_PATH libdir_from_bindir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(pushgrasp PROPERTIES INSTALL_RPATH "$ORIGIN/${libdir_from_bindir}")
+install(TARGETS pushgrasp)

@@ -22,6 +22,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -99,10 +100,15 @@ std::string Machine() {
          std::to_string(std::thread::hardware_concurrency()) + " available to this process)";
 }
 
-// The source tree's commit at the time of the eval, "-dirty" with uncommitted changes; empty
-// when git or the tree is not there.
+// The source tree's commit at the time of the eval, "-dirty" with uncommitted changes, when this
+// is the build tree's executable; empty when git or the tree is not there. An installed copy
+// states its version only: its source tree may be gone or moved on.
 std::string SourceVersion() {
 #ifdef PUSHGRASP_SOURCE_DIR
+  std::error_code ec;
+  if (!fs::equivalent("/proc/self/exe", PUSHGRASP_BUILD_EXE, ec)) {
+    return "pushgrasp " PUSHGRASP_VERSION " (installed)";
+  }
   const std::string dir = PUSHGRASP_SOURCE_DIR;
   const auto run = [](const std::string& cmd) {
     std::string out;

@@ -22,9 +22,14 @@ set_source_files_properties(src/perception/pixel_outliers.cc src/perception/orga
 set_property(SOURCE src/perception/pixel_outliers.cc src/perception/organized_segmenter.cc
   src/grasp/box_fit.cc APPEND PROPERTY COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")
-# The PCL modules that are loaded on demand (io's PCD module, reference's pipeline) link core into
-# a shared object: position-independent code, optimised as in an executable (none of core's symbols
-# is ever interposed, so calls still inline).
+# Core is position-independent (a shared library by default, and linked by the PCL modules),
+# optimised as in an executable: none of its symbols is ever interposed, so calls inline within a
+# file (-fno-semantic-interposition) and go straight to their target across files instead of
+# through the PLT (-Bsymbolic-functions, shared builds).
 set_target_properties(pushgrasp_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(pushgrasp_core PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-semantic-interposition>)
+if(BUILD_SHARED_LIBS)
+  target_link_options(pushgrasp_core PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:LINKER:-Bsymbolic-functions>)
+endif()

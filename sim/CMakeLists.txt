@@ -1,3 +1,4 @@
+# pushgrasp_osmesa (the header and the library's path, for dlopen) is for the build only.
 pushgrasp_add_library(sim
   SOURCES
     src/mesh.cc
@@ -16,7 +17,7 @@ pushgrasp_add_library(sim
     src/grasp_survey.cc
     src/stone_watch.cc
   PUBLIC_DEPS pushgrasp::core pushgrasp::robot
-  PRIVATE_DEPS mujoco::mujoco pushgrasp_osmesa yaml-cpp)
+  PRIVATE_DEPS mujoco::mujoco $<BUILD_INTERFACE:pushgrasp_osmesa> ${CMAKE_DL_LIBS} yaml-cpp)
 
 # The scanned stone of the scenarios, built into the library (src/scanned_stone_ply.h).
 set(stone_ply ${PUSHGRASP_REAL_DATA_DIR}/augmented_stacking/stone_0.ply)

@@ -1,6 +1,7 @@
 # Shared fixtures for tests and benchmarks: synthetic scenes built in code and their scoring, the
-# CLI runner, and the measuring helpers (also used by `pushgrasp bench`).
-add_library(pushgrasp_testing synthetic_scene.cc cli.cc segmentation_score.cc measure.cc)
+# CLI runner, and the measuring helpers (also used by `pushgrasp bench`). Static: the installed CLI
+# carries what it uses.
+add_library(pushgrasp_testing STATIC synthetic_scene.cc cli.cc segmentation_score.cc measure.cc)
 add_library(pushgrasp::testing ALIAS pushgrasp_testing)
 target_include_directories(pushgrasp_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pushgrasp_testing PUBLIC pushgrasp::core)
