@@ -55,6 +55,12 @@ Eigen::Isometry3f PlaneFrame(const Plane& plane_F) {
 
 void DepthToCloud(const DepthImage& depth, const CameraIntrinsics& intrinsics,
                   PointCloud* cloud_C) {
+  const DepthImageView view{depth.width, depth.height, depth.depth_m};
+  DepthToCloud(view, intrinsics, cloud_C);
+}
+
+void DepthToCloud(const DepthImageView& depth, const CameraIntrinsics& intrinsics,
+                  PointCloud* cloud_C) {
   intrinsics.Validate();
   if (depth.width != intrinsics.width || depth.height != intrinsics.height) {
     throw std::invalid_argument("depth image is " + std::to_string(depth.width) + "x" +

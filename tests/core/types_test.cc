@@ -53,6 +53,26 @@ TEST(DepthToCloudTest, RejectsMismatchedSizes) {
   EXPECT_THROW(DepthToCloud(depth, Vga(), &cloud), std::invalid_argument);
 }
 
+TEST(DepthToCloudTest, AViewGivesTheSameCloudAsTheImage) {
+  DepthImage depth{640, 480, std::vector<float>(640 * 480, 0.0f)};
+  for (std::size_t i = 0; i < depth.depth_m.size(); i += 7) depth.depth_m[i] = 0.5f + 1e-5f * i;
+  depth.depth_m[3] = std::nanf("");
+  PointCloud from_image, from_view;
+  DepthToCloud(depth, Vga(), &from_image);
+  DepthToCloud(DepthImageView{640, 480, depth.depth_m}, Vga(), &from_view);
+  ASSERT_EQ(from_view.width, 640);
+  ASSERT_EQ(from_view.height, 480);
+  ASSERT_EQ(from_view.size(), from_image.size());
+  for (std::size_t i = 0; i < from_view.size(); ++i) {
+    ASSERT_TRUE(from_view.points[i].cwiseEqual(from_image.points[i]).all() ||
+                (std::isnan(from_view.points[i].z()) && std::isnan(from_image.points[i].z())))
+        << "pixel " << i;
+  }
+  const std::vector<float> short_buffer(640 * 479, 1.0f);
+  EXPECT_THROW(DepthToCloud(DepthImageView{640, 480, short_buffer}, Vga(), &from_view),
+               std::invalid_argument);
+}
+
 TEST(PointCloudTest, ValidateChecksSize) {
   PointCloud cloud{2, 2, std::vector<Eigen::Vector3f>(3)};
   EXPECT_THROW(cloud.Validate(), std::invalid_argument);

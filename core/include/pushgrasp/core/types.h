@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace pushgrasp {
@@ -31,6 +32,14 @@ struct DepthImage {
   int width = 0;
   int height = 0;
   std::vector<float> depth_m;  ///< width * height values
+};
+
+/// A depth image in metres held by someone else (a DepthImage, a numpy array, a driver's frame
+/// buffer), read in place: row-major, width * height values, valid as long as that storage is.
+struct DepthImageView {
+  int width = 0;
+  int height = 0;
+  std::span<const float> depth_m;
 };
 
 /// A point cloud. Organized when height > 1: points[v * width + u] is pixel (u, v), and invalid
@@ -70,6 +79,9 @@ inline bool IsValidDepth(float z) { return z > 0.0f && z < 1e30f; }
 /// Reuses cloud_C's storage. Throws std::invalid_argument if the sizes of depth and intrinsics
 /// differ or the intrinsics are invalid.
 void DepthToCloud(const DepthImage& depth, const CameraIntrinsics& intrinsics, PointCloud* cloud_C);
+/// The same on a view, reading the depth where it lies (no copy of it).
+void DepthToCloud(const DepthImageView& depth, const CameraIntrinsics& intrinsics,
+                  PointCloud* cloud_C);
 
 /// Fits pinhole intrinsics to an organized cloud from its pixel grid: least squares on
 /// u = fx * x / z + cx and v = fy * y / z + cy over the valid points. Returns nullopt for an
