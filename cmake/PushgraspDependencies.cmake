@@ -34,6 +34,15 @@ if(PUSHGRASP_BUILD_SIM)
   target_compile_definitions(pushgrasp_osmesa INTERFACE
     PUSHGRASP_OSMESA_LIBRARY="${OSMESA_LIBRARY_REAL}")
 endif()
+if(PUSHGRASP_BUILD_PYTHON)
+  # Debian's interpreter, whose lib/python3/dist-packages the module installs into, ahead of any
+  # other python3 on the PATH (pyenv, a venv); -DPython3_EXECUTABLE=... picks another.
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 REQUIRED CONFIG)
+endif()
 
 # PCL's exported targets drag in VTK/MPI; wrap only the parts we use in one interface target.
 add_library(pushgrasp_pcl INTERFACE)
