@@ -22,6 +22,7 @@ if(PUSHGRASP_BUILD_TESTS)
   add_test(NAME python_tests
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
       ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_tests PROPERTIES LABELS python TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:pushgrasp_python>;PYTHONDONTWRITEBYTECODE=1;PUSHGRASP_CLI=$<TARGET_FILE:pushgrasp>;PUSHGRASP_REAL_DATA_DIR=${PUSHGRASP_REAL_DATA_DIR}")
+  set(env PYTHONPATH=$<TARGET_FILE_DIR:pushgrasp_python> PYTHONDONTWRITEBYTECODE=1
+    PUSHGRASP_CLI=$<TARGET_FILE:pushgrasp> PUSHGRASP_REAL_DATA_DIR=${PUSHGRASP_REAL_DATA_DIR})
+  set_tests_properties(python_tests PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${env}")
 endif()
