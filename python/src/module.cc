@@ -32,6 +32,27 @@
 #include "pushgrasp/reference/pcl_segmenter.h"
 
 namespace pushgrasp::python {
+
+/// The depth_m argument, taken as it comes (DepthView checks it), shown in signatures as an array.
+struct DepthArgument {
+  pybind11::object array;
+};
+
+}  // namespace pushgrasp::python
+
+namespace pybind11::detail {
+template <>
+struct type_caster<pushgrasp::python::DepthArgument> {
+  PYBIND11_TYPE_CASTER(pushgrasp::python::DepthArgument,
+                       const_name("numpy.ndarray[float32[H, W]]"));
+  bool load(handle src, bool) {
+    value.array = reinterpret_borrow<object>(src);
+    return true;
+  }
+};
+}  // namespace pybind11::detail
+
+namespace pushgrasp::python {
 namespace {
 
 namespace py = pybind11;
@@ -93,7 +114,8 @@ std::string Shape(const py::array& a) {
 
 // The view S1 reads: the numpy buffer itself. Anything that would need a copy is refused rather
 // than converted behind the caller's back.
-DepthImageView DepthView(const py::handle& obj) {
+DepthImageView DepthView(const DepthArgument& arg) {
+  const py::handle obj = arg.array;
   if (!py::isinstance<py::array>(obj)) {
     throw py::type_error("depth_m must be a numpy.ndarray of float32, got " +
                          std::string(py::str(py::type::handle_of(obj).attr("__name__"))));
@@ -332,7 +354,7 @@ DetectResult ToPython(Detection&& d) {
   return r;
 }
 
-DetectResult RunDetector(Detector& detector, const py::handle& depth_m, double fx, double fy,
+DetectResult RunDetector(Detector& detector, const DepthArgument& depth_m, double fx, double fy,
                          double cx, double cy, const py::object& plane) {
   const DepthImageView view = DepthView(depth_m);
   const std::optional<Plane> plane_C = PlaneArgument(plane);
@@ -633,7 +655,7 @@ void Bind(py::module_& m) {
 
   m.def(
       "detect",
-      [](const py::handle& depth_m, double fx, double fy, double cx, double cy,
+      [](const DepthArgument& depth_m, double fx, double fy, double cx, double cy,
          const Config* config, std::string backend, const py::object& plane) {
         Detector detector(OrDefault(config), std::move(backend));
         return RunDetector(detector, depth_m, fx, fy, cx, cy, plane);
@@ -676,7 +698,7 @@ void Bind(py::module_& m) {
         "the file does not give them), fx, fy, cx, cy, depth_scale, X_WC (4x4 float64 or None).");
   m.def(
       "_depth_view",
-      [](const py::handle& depth_m) {
+      [](const DepthArgument& depth_m) {
         const DepthImageView v = DepthView(depth_m);
         return py::make_tuple(reinterpret_cast<std::uintptr_t>(v.depth_m.data()), v.height,
                               v.width);

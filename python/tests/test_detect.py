@@ -223,3 +223,17 @@ def test_result_arrays_have_the_documented_shapes():
         "total",
     }
     assert "29 segments" in repr(r)
+
+
+def test_one_detector_shared_by_threads_gives_each_the_same_result():
+    from concurrent.futures import ThreadPoolExecutor
+
+    depths = [pushgrasp.read_depth_image(grabber_files(f)[0]) for f in FRAMES]
+    expected = [pushgrasp.detect(d, **VGA) for d in depths]
+    detector = pushgrasp.Detector()
+    with ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(lambda i: detector.detect(depths[i % 3], **VGA), range(12)))
+    for i, r in enumerate(results):
+        want = expected[i % 3]
+        np.testing.assert_array_equal(r.labels, want.labels)
+        np.testing.assert_array_equal(r.hypotheses["position"], want.hypotheses["position"])
