@@ -438,39 +438,19 @@ Vertices ScannedStoneVertices() {
   return ReadPlyVertices(in, "the built-in stone_0.ply");
 }
 
-WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world,
-                             ScenarioReport* report) {
-  world.Validate();
-  params.Validate(world);
-  WorldSpec spec;
-  spec.params = world;
-  spec.bed = MakeGravelBed(world.bed, params.seed);
-  Rng rng(DeriveSeed(params.seed, 0x5701e));
+namespace {
+
+// A random draw of stones that cannot be placed: BuildScenarioWorld draws again.
+struct PlacementFailed {
+  std::string what;
+};
+
+// The stones (and boulder, pour box) of one random draw from rng, added to spec (which holds the
+// bed). Throws PlacementFailed when this draw does not fit.
+void PlaceStones(const ScenarioParams& params, const WorldParams& world, const Vertices& scanned,
+                 Rng& rng, WorldSpec& spec) {
   const Eigen::Vector2d centre(world.bed.center_x_m, world.bed.center_y_m);
   const double hl = 0.5 * world.bed.length_m, hw = 0.5 * world.bed.width_m;
-
-  if (params.type == ScenarioType::kVpg) {
-    const std::filesystem::path file(params.vpg.file);
-    const std::filesystem::path mesh_dir = params.vpg.mesh_dir.empty()
-                                               ? file.parent_path() / ".." / "blocks"
-                                               : std::filesystem::path(params.vpg.mesh_dir);
-    VpgPlacement placed = PlaceVpgObjects(ReadVpgTestCase(file), mesh_dir, world, spec.bed,
-                                          params.stones.density_kg_m3);
-    spec.stones = std::move(placed.bodies);
-    if (report) report->dropped = std::move(placed.dropped);
-    return spec;
-  }
-
-  Vertices scanned;
-  if (params.stones.num_scanned > 0) {
-    try {
-      scanned = ScannedStoneVertices();
-    } catch (const std::runtime_error& e) {
-      throw ScenarioError(std::string("stones.num_scanned: the scanned stone cannot be read (set "
-                                      "PUSHGRASP_STONE_PLY or num_scanned: 0): ") +
-                          e.what());
-    }
-  }
   const bool tumble = params.type == ScenarioType::kPile;
   for (int i = 0; i < params.stones.count; ++i) {
     BodySpec b;
@@ -498,9 +478,8 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
         return;
       }
     }
-    throw ScenarioError("scenario '" + params.name + "': cannot place " +
-                        std::to_string(params.stones.count) +
-                        " separated stones; lower stones.count, sizes or scatter.min_gap_m");
+    throw PlacementFailed{"cannot place " + std::to_string(params.stones.count) +
+                          " separated stones; lower stones.count, sizes or scatter.min_gap_m"};
   };
 
   switch (params.type) {
@@ -533,9 +512,8 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
       if (params.boulder.side == BoulderSide::kLine) dir = (bxy - centre).normalized();
       const Eigen::Vector2d sxy = bxy + d * dir;
       if (std::abs(sxy.x() - centre.x()) > hl - sr || std::abs(sxy.y() - centre.y()) > hw - sr)
-        throw ScenarioError("scenario '" + params.name +
-                            "': the stone beside the boulder would lie outside the bed; move "
-                            "boulder.offset_m");
+        throw PlacementFailed{
+            "the stone beside the boulder would lie outside the bed; move boulder.offset_m"};
       placed.push_back({sxy, sr});
       RestOnBed(world, spec.bed, sxy, 0.003, &s);
       for (std::size_t i = 1; i < spec.stones.size(); ++i)
@@ -578,10 +556,9 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
           }
         }
         if (!ok)
-          throw ScenarioError("scenario '" + params.name +
-                              "': " + std::to_string(params.stones.count) +
-                              " stones do not fit the pour box; raise pile.box_height_m or "
-                              "lower stones.count");
+          throw PlacementFailed{std::to_string(params.stones.count) +
+                                " stones do not fit the pour box; raise pile.box_height_m or "
+                                "lower stones.count"};
       }
       spec.pour_box = box;
       break;
@@ -589,7 +566,59 @@ WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& wo
     case ScenarioType::kVpg:
       break;
   }
-  return spec;
+}
+
+}  // namespace
+
+WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world,
+                             ScenarioReport* report) {
+  world.Validate();
+  params.Validate(world);
+  WorldSpec spec;
+  spec.params = world;
+  spec.bed = MakeGravelBed(world.bed, params.seed);
+
+  if (params.type == ScenarioType::kVpg) {
+    const std::filesystem::path file(params.vpg.file);
+    const std::filesystem::path mesh_dir = params.vpg.mesh_dir.empty()
+                                               ? file.parent_path() / ".." / "blocks"
+                                               : std::filesystem::path(params.vpg.mesh_dir);
+    VpgPlacement placed = PlaceVpgObjects(ReadVpgTestCase(file), mesh_dir, world, spec.bed,
+                                          params.stones.density_kg_m3);
+    spec.stones = std::move(placed.bodies);
+    if (report) report->dropped = std::move(placed.dropped);
+    return spec;
+  }
+
+  Vertices scanned;
+  if (params.stones.num_scanned > 0) {
+    try {
+      scanned = ScannedStoneVertices();
+    } catch (const std::runtime_error& e) {
+      throw ScenarioError(std::string("stones.num_scanned: the scanned stone cannot be read (set "
+                                      "PUSHGRASP_STONE_PLY or num_scanned: 0): ") +
+                          e.what());
+    }
+  }
+  // Draw k = 0 is the seed's own stream; a draw that does not fit is followed by draws from
+  // streams derived from it, so every seed is a scene and the same seed the same scene. Only
+  // parameters no draw satisfies are an error.
+  const std::uint64_t stream = DeriveSeed(params.seed, 0x5701e);
+  std::string why;
+  for (int k = 0; k < kScenarioDraws; ++k) {
+    Rng rng(k == 0 ? stream : DeriveSeed(stream, k));
+    WorldSpec draw = spec;
+    try {
+      PlaceStones(params, world, scanned, rng, draw);
+    } catch (const PlacementFailed& e) {
+      why = e.what;
+      continue;
+    }
+    if (report) report->draw = k;
+    return draw;
+  }
+  throw ScenarioError("scenario '" + params.name + "': " + why + " (in each of " +
+                      std::to_string(kScenarioDraws) + " random draws)");
 }
 
 }  // namespace pushgrasp::sim

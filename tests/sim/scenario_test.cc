@@ -89,7 +89,40 @@ TEST(ScenarioTest, TooManyScatteredStonesCannotBePlaced) {
   p.stones.count = 50;
   p.stones.min_size_m = 0.07;
   p.scatter.min_gap_m = 0.05;
-  EXPECT_THROW(BuildScenarioWorld(p), ScenarioError);
+  try {
+    BuildScenarioWorld(p);
+    ADD_FAILURE() << "50 large separated stones were placed";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot place 50 separated stones"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(kScenarioDraws) + " random draws"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ScenarioTest, EverySeedOfEveryPresetIsASceneRedrawnDeterministically) {
+  // A seed whose first draw does not fit the pour box draws again from derived streams: every
+  // seed builds, and a redrawn seed gives the same scene twice.
+  constexpr int kSeeds = 300;
+  int redrawn_seed = 0;
+  for (const std::string& name : ScenarioPresetNames()) {
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      ScenarioParams p = ScenarioPreset(name);
+      p.seed = seed;
+      ScenarioReport report;
+      ASSERT_NO_THROW(BuildScenarioWorld(p, {}, &report)) << name << " seed " << seed;
+      ASSERT_LT(report.draw, kScenarioDraws);
+      if (report.draw > 0 && redrawn_seed == 0 && name == "pile") redrawn_seed = seed;
+    }
+  }
+  // About one pile seed in eight does not fit at its first draw.
+  ASSERT_GT(redrawn_seed, 0) << "no pile seed in 1.." << kSeeds << " needed a second draw";
+  ScenarioParams p = ScenarioPreset("pile");
+  p.seed = redrawn_seed;
+  const WorldSpec a = BuildScenarioWorld(p), b = BuildScenarioWorld(p);
+  EXPECT_EQ(WorldToMjcf(a), WorldToMjcf(b));
+  ASSERT_EQ(a.stones.size(), 5u);
 }
 
 TEST(ScenarioTest, WorldsAreDeterministicAndFollowTheirType) {

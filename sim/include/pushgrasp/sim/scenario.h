@@ -125,16 +125,21 @@ std::string ToString(BoulderSide side);
 /// What building a scenario did beyond the params: objects dropped (VPG), notes.
 struct ScenarioReport {
   std::vector<std::string> dropped;  ///< one line per dropped object, with the reason
+  int draw = 0;  ///< the random draw of stones that fit (0: the seed's own; see kScenarioDraws)
 };
 
+/// Random draws of stones BuildScenarioWorld tries before it calls the parameters impossible.
+inline constexpr int kScenarioDraws = 32;
+
 /// The world of a scenario, before any simulation: bed, stones at their initial poses, boulder,
-/// pour box. Deterministic in (params, world). Throws ScenarioError (bad params, stones that cannot
-/// be placed, malformed VPG files).
+/// pour box. Deterministic in (params, world). When the seed's draw of stones does not fit (the
+/// pour box, the bed, the boulder's side), draws again from streams derived from the seed. Throws
+/// ScenarioError (bad params, stones that fit in no draw, malformed VPG files).
 WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world = {},
                              ScenarioReport* report = nullptr);
 
-/// Vertices of the scanned stone (augmented_stacking/stone_0.ply, built into the library), or of the
-/// PLY file named by the environment variable PUSHGRASP_STONE_PLY when it is set. Throws
+/// Vertices of the scanned stone (augmented_stacking/stone_0.ply, built into the library), or of
+/// the PLY file named by the environment variable PUSHGRASP_STONE_PLY when it is set. Throws
 /// std::runtime_error naming that file when it cannot be read.
 Vertices ScannedStoneVertices();
 
