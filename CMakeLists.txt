@@ -4,6 +4,7 @@ project(pushgrasp VERSION 0.1.0 LANGUAGES C CXX)
 option(PUSHGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PUSHGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(PUSHGRASP_BUILD_SIM "Build the MuJoCo simulation" ON)
+option(PUSHGRASP_BUILD_EXAMPLES "Build the examples (examples/custom_robot)" ON)
 option(PUSHGRASP_CCACHE "Compile through ccache when it is installed" ON)
 
 # Paths relative to the source tree in the cache key, so clones and worktrees share their objects.
@@ -36,6 +37,9 @@ endif()
 # Fixtures and measuring helpers for the tests, the benchmarks and `pushgrasp bench`.
 add_subdirectory(tests/testing)
 add_subdirectory(apps)
+if(PUSHGRASP_BUILD_EXAMPLES)
+  add_subdirectory(examples/custom_robot)
+endif()
 
 if(PUSHGRASP_BUILD_TESTS)
   add_subdirectory(tests)
