@@ -187,16 +187,17 @@ pushgrasp::robot::IkResult CartesianKinematics::SolveIk(ArmSide side, const Eige
   ik.q.resize(6);
   ik.q.head<3>() = X_BT.translation();
   for (int j = 0; j < 3; ++j) {
-    // Of the angle's turns, the one nearest the seed within the limits (or nearest at all).
+    // Of the angle's turns, the nearest the seed within the limits: no jump of a full turn
+    // between two control ticks.
     const int i = 3 + j;
-    double best = angles[j] + kTwoPi * std::round((seed[i] - angles[j]) / kTwoPi);
-    for (const double turn : {-kTwoPi, 0.0, kTwoPi}) {
-      const double a = best + turn;
-      const bool inside = a >= limits.lower[i] && a <= limits.upper[i];
-      const bool best_inside = best >= limits.lower[i] && best <= limits.upper[i];
-      if (inside && (!best_inside || std::abs(a - seed[i]) < std::abs(best - seed[i]))) best = a;
+    const double nearest = angles[j] + kTwoPi * std::round((seed[i] - angles[j]) / kTwoPi);
+    ik.q[i] = nearest;
+    for (const double a : {nearest, nearest - kTwoPi, nearest + kTwoPi}) {
+      if (a >= limits.lower[i] && a <= limits.upper[i]) {
+        ik.q[i] = a;
+        break;
+      }
     }
-    ik.q[i] = best;
   }
   const Eigen::Isometry3d X_reached = ToolPose(side, ik.q);
   ik.position_error_m = pushgrasp::robot::PositionError(X_reached, X_BT);
