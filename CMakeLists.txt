@@ -4,6 +4,8 @@ project(pushgrasp VERSION 0.1.0 LANGUAGES C CXX)
 option(PUSHGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PUSHGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(PUSHGRASP_BUILD_SIM "Build the MuJoCo simulation" ON)
+option(PUSHGRASP_BUILD_EXAMPLES "Build the examples (examples/custom_robot)" ON)
+option(PUSHGRASP_BUILD_PYTHON "Build the Python module pushgrasp (pybind11)" ON)
 option(PUSHGRASP_CCACHE "Compile through ccache when it is installed" ON)
 # Shared libraries by default. Core's speed does not depend on it: its hot loops run inside its own
 # functions, and -fno-semantic-interposition keeps the calls within the library direct and
@@ -44,6 +46,12 @@ endif()
 # Fixtures and measuring helpers for the tests, the benchmarks and `pushgrasp bench`.
 add_subdirectory(tests/testing)
 add_subdirectory(apps)
+if(PUSHGRASP_BUILD_EXAMPLES)
+  add_subdirectory(examples/custom_robot)
+endif()
+if(PUSHGRASP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(PUSHGRASP_BUILD_TESTS)
   add_subdirectory(tests)
