@@ -7,13 +7,14 @@ option(PUSHGRASP_BUILD_SIM "Build the MuJoCo simulation" ON)
 option(PUSHGRASP_BUILD_EXAMPLES "Build the examples (examples/custom_robot)" ON)
 option(PUSHGRASP_BUILD_PYTHON "Build the Python module pushgrasp (pybind11)" ON)
 option(PUSHGRASP_CCACHE "Compile through ccache when it is installed" ON)
-# Shared libraries by default. Core's speed does not depend on it: its hot loops run inside its own
-# functions, and -fno-semantic-interposition keeps the calls within the library direct and
-# inlinable, as in a static build (a call into core from another library goes through the PLT,
-# once per frame stage). Shared, the installed libpushgrasp_io.so and libpushgrasp_reference.so
-# find the PCL modules beside themselves in any moved prefix, whatever program links them (static,
-# io would be inside the program, which may be anywhere), the PCL modules use the one core instead
-# of a copy each, and a Python extension can link the libraries.
+# Shared libraries by default. Core keeps the speed of a static build: its hot loops run inside its
+# own functions, and -fno-semantic-interposition with -Bsymbolic-functions keeps its internal calls
+# inlinable and direct (core/CMakeLists.txt); a call into core from another library or a program
+# goes through the PLT, a few times per frame. `pushgrasp bench` measured the same S1 and S2 times
+# both ways. Shared, libpushgrasp_io.so and libpushgrasp_reference.so find the PCL modules beside
+# themselves in a moved prefix whatever program links them (static, io would be inside that
+# program, which may be anywhere), the modules use the one core instead of a copy each, and the
+# Python module links the libraries instead of carrying them.
 option(BUILD_SHARED_LIBS "Build the pushgrasp libraries shared" ON)
 
 # Paths relative to the source tree in the cache key, so clones and worktrees share their objects.

@@ -8,7 +8,8 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/scenarios
   DESTINATION ${PUSHGRASP_INSTALL_DATADIR}/config FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/teach_in DESTINATION ${PUSHGRASP_INSTALL_DATADIR}/data)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/real/vpg DESTINATION ${PUSHGRASP_INSTALL_DATADIR}/data/real)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/real/vpg
+  DESTINATION ${PUSHGRASP_INSTALL_DATADIR}/data/real)
 
 # Licences: ours, and those of the vendored captures (data/real/SOURCES.md says what came from
 # where) in the same folders as in the source tree.
@@ -33,5 +34,13 @@ configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/pushgrasp-config.cmake.i
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/pushgrasp-config-version.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/pushgrasp-config.cmake
-  ${PROJECT_BINARY_DIR}/pushgrasp-config-version.cmake ${CMAKE_CURRENT_LIST_DIR}/PushgraspMujoco.cmake
-  DESTINATION ${PUSHGRASP_INSTALL_CMAKEDIR})
+  ${PROJECT_BINARY_DIR}/pushgrasp-config-version.cmake
+  ${CMAKE_CURRENT_LIST_DIR}/PushgraspMujoco.cmake DESTINATION ${PUSHGRASP_INSTALL_CMAKEDIR})
+
+# The Python module (python/CMakeLists.txt) links the shared libraries when BUILD_SHARED_LIBS is
+# on: installed in PUSHGRASP_PYTHON_INSTALL_DIR, it finds them in <libdir> relative to itself.
+if(TARGET pushgrasp_python)
+  file(RELATIVE_PATH libdir_from_python ${CMAKE_INSTALL_PREFIX}/${PUSHGRASP_PYTHON_INSTALL_DIR}
+    ${CMAKE_INSTALL_FULL_LIBDIR})
+  set_target_properties(pushgrasp_python PROPERTIES INSTALL_RPATH "$ORIGIN/${libdir_from_python}")
+endif()

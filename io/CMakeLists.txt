@@ -14,8 +14,9 @@ file(RELATIVE_PATH modules_from_bindir ${CMAKE_INSTALL_FULL_BINDIR}
   ${CMAKE_INSTALL_PREFIX}/${PUSHGRASP_INSTALL_MODULEDIR})
 file(RELATIVE_PATH modules_from_libdir ${CMAKE_INSTALL_FULL_LIBDIR}
   ${CMAKE_INSTALL_PREFIX}/${PUSHGRASP_INSTALL_MODULEDIR})
-set_source_files_properties(src/module_loader.cc PROPERTIES COMPILE_DEFINITIONS
-  "PUSHGRASP_MODULES_FROM_BINDIR=\"${modules_from_bindir}\";PUSHGRASP_MODULES_FROM_LIBDIR=\"${modules_from_libdir}\"")
+set_property(SOURCE src/module_loader.cc APPEND PROPERTY COMPILE_DEFINITIONS
+  PUSHGRASP_MODULES_FROM_BINDIR="${modules_from_bindir}"
+  PUSHGRASP_MODULES_FROM_LIBDIR="${modules_from_libdir}")
 
 # PCD and PLY through PCL: a shared module loaded on first use (src/pcd_module.h), so that only
 # the programs that read or write point cloud files map PCL.

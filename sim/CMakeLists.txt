@@ -1,4 +1,5 @@
-# pushgrasp_osmesa (the header and the library's path, for dlopen) is for the build only.
+# MuJoCo is public: the headers hand out mjModel and mjData. pushgrasp_osmesa (the header and the
+# library's path, for dlopen) is for the build only.
 pushgrasp_add_library(sim
   SOURCES
     src/mesh.cc
@@ -16,8 +17,8 @@ pushgrasp_add_library(sim
     src/skill_trial.cc
     src/grasp_survey.cc
     src/stone_watch.cc
-  PUBLIC_DEPS pushgrasp::core pushgrasp::robot
-  PRIVATE_DEPS mujoco::mujoco $<BUILD_INTERFACE:pushgrasp_osmesa> ${CMAKE_DL_LIBS} yaml-cpp)
+  PUBLIC_DEPS pushgrasp::core pushgrasp::robot mujoco::mujoco
+  PRIVATE_DEPS $<BUILD_INTERFACE:pushgrasp_osmesa> ${CMAKE_DL_LIBS} yaml-cpp)
 
 # The scanned stone of the scenarios, built into the library (src/scanned_stone_ply.h).
 set(stone_ply ${PUSHGRASP_REAL_DATA_DIR}/augmented_stacking/stone_0.ply)
