@@ -36,11 +36,3 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/pushgrasp-config-version.
 install(FILES ${PROJECT_BINARY_DIR}/pushgrasp-config.cmake
   ${PROJECT_BINARY_DIR}/pushgrasp-config-version.cmake
   ${CMAKE_CURRENT_LIST_DIR}/PushgraspMujoco.cmake DESTINATION ${PUSHGRASP_INSTALL_CMAKEDIR})
-
-# The Python module (python/CMakeLists.txt) links the shared libraries when BUILD_SHARED_LIBS is
-# on: installed in PUSHGRASP_PYTHON_INSTALL_DIR, it finds them in <libdir> relative to itself.
-if(TARGET pushgrasp_python)
-  file(RELATIVE_PATH libdir_from_python ${CMAKE_INSTALL_PREFIX}/${PUSHGRASP_PYTHON_INSTALL_DIR}
-    ${CMAKE_INSTALL_FULL_LIBDIR})
-  set_target_properties(pushgrasp_python PROPERTIES INSTALL_RPATH "$ORIGIN/${libdir_from_python}")
-endif()
