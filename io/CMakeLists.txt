@@ -1,6 +1,7 @@
 pushgrasp_add_library(io
   SOURCES
     src/atomic_file.cc
+    src/text_file.cc
     src/module_loader.cc
     src/pcd_loader.cc
     src/image.cc

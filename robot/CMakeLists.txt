@@ -6,4 +6,4 @@ pushgrasp_add_library(robot
     src/skills.cc
     src/collection.cc
   PUBLIC_DEPS pushgrasp::core
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS pushgrasp::io yaml-cpp)

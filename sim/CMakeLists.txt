@@ -18,7 +18,7 @@ pushgrasp_add_library(sim
     src/grasp_survey.cc
     src/stone_watch.cc
   PUBLIC_DEPS pushgrasp::core pushgrasp::robot mujoco::mujoco
-  PRIVATE_DEPS $<BUILD_INTERFACE:pushgrasp_osmesa> ${CMAKE_DL_LIBS} yaml-cpp)
+  PRIVATE_DEPS pushgrasp::io $<BUILD_INTERFACE:pushgrasp_osmesa> ${CMAKE_DL_LIBS} yaml-cpp)
 
 # The scanned stone of the scenarios, built into the library (src/scanned_stone_ply.h).
 set(stone_ply ${PUSHGRASP_REAL_DATA_DIR}/augmented_stacking/stone_0.ply)

@@ -10,6 +10,7 @@
 
 #include "pushgrasp/io/atomic_file.h"
 #include "pushgrasp/io/error.h"
+#include "pushgrasp/io/text_file.h"
 #include "yaml_util.h"
 
 namespace pushgrasp {
@@ -34,6 +35,7 @@ void CheckCamera(const fs::path& path, const CameraInfo& info, bool has_size) {
   positive("depth_scale", info.depth_scale);
   if (!std::isfinite(k.cx)) Bad(path, "cx", "must be finite");
   if (!std::isfinite(k.cy)) Bad(path, "cy", "must be finite");
+  if (info.X_WC && !info.X_WC->matrix().allFinite()) Bad(path, "X_WC", "must be finite");
   if (!has_size) return;
   if (k.width <= 0) Bad(path, "width", "must be > 0, got " + std::to_string(k.width));
   if (k.height <= 0) Bad(path, "height", "must be > 0, got " + std::to_string(k.height));
@@ -51,7 +53,7 @@ bool Take(const fs::path& path, const YAML::Node& map, const char* key, T* out) 
   if (!io_detail::ScalarAs(node, out)) {
     Bad(path, key,
         std::string("must be a ") + (std::is_integral_v<T> ? "whole number" : "number") + ", got " +
-            (node.IsScalar() ? "'" + node.Scalar() + "'" : io_detail::KindName(node)));
+            (node.IsScalar() ? QuoteForMessage(node.Scalar()) : io_detail::KindName(node)));
   }
   return true;
 }
@@ -77,12 +79,12 @@ void RejectUnknown(const fs::path& path, const YAML::Node& map,
     const std::string key = kv.first.as<std::string>();
     bool ok = false;
     for (const char* k : known) ok = ok || key == k;
-    if (!ok) throw ConfigError(path.string() + ": unknown key '" + prefix + key + "'");
+    if (!ok) throw ConfigError(path.string() + ": unknown key " + QuoteForMessage(prefix + key));
   }
 }
 
 CameraInfo ReadYaml(const fs::path& path) {
-  const YAML::Node root = io_detail::LoadYaml(io_detail::ReadTextFile(path), path.string());
+  const YAML::Node root = io_detail::LoadYaml(ReadTextFile(path), path.string());
   if (!root.IsMap()) throw IoError(path.string() + ": expected a YAML map of camera fields");
   RejectUnknown(path, root, {"width", "height", "fx", "fy", "cx", "cy", "depth_scale", "X_WC"}, "");
   CameraInfo info;
@@ -138,13 +140,13 @@ double XmlNumber(const fs::path& path, std::string_view block, const char* tag) 
   double v = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || end != s.data() + s.size()) {
-    Bad(path, field, "is not a number: '" + std::string(s) + "'");
+    Bad(path, field, "is not a number: " + QuoteForMessage(s));
   }
   return v;
 }
 
 CameraInfo ReadXml(const fs::path& path) {
-  const std::string text = io_detail::ReadTextFile(path);
+  const std::string text = ReadTextFile(path);
   if (text.find('<') == std::string::npos) throw IoError(path.string() + ": not an XML file");
   const std::string_view block = Element(text, "depth");
   if (block.data() == nullptr) Bad(path, "depth", "block is missing");

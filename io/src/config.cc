@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pushgrasp/io/error.h"
+#include "pushgrasp/io/text_file.h"
 #include "yaml_util.h"
 
 namespace pushgrasp {
@@ -133,7 +134,8 @@ std::set<std::string_view> NamesBelow(std::string_view prefix) {
 
 std::string UnknownKey(const std::string& source, const std::string& prefix,
                        const std::string& key) {
-  std::string message = source + ": unknown key '" + prefix + key + "'";
+  std::string message = source + ": unknown key " + QuoteForMessage(prefix + key);
+  if (key.size() > 64) return message;  // no name is that long
   std::string_view best;
   std::size_t best_distance = std::max<std::size_t>(2, key.size() / 3) + 1;
   for (std::string_view name : NamesBelow(prefix)) {
@@ -172,7 +174,7 @@ void Apply(const YAML::Node& map, const std::string& prefix, const std::string& 
       if (!ok) {
         throw ConfigError(
             source + ": '" + path + "' must be " + TypeName(ref) + ", got " +
-            (value.IsScalar() ? "'" + value.Scalar() + "'" : io_detail::KindName(value)));
+            (value.IsScalar() ? QuoteForMessage(value.Scalar()) : io_detail::KindName(value)));
       }
     } else if (IsSection(path)) {
       if (value.IsNull()) continue;
@@ -276,7 +278,7 @@ Config ParseConfig(const std::string& yaml_text, const std::string& source_name)
 }
 
 Config LoadConfig(const std::filesystem::path& path) {
-  return ParseConfig(io_detail::ReadTextFile(path), path.string());
+  return ParseConfig(ReadTextFile(path), path.string());
 }
 
 std::string ConfigToYaml(const Config& config) {

@@ -4,14 +4,18 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <string>
 
 #include "pcd_module.h"
+#include "pushgrasp/core/point_range.h"
 #include "pushgrasp/io/atomic_file.h"
 #include "pushgrasp/io/error.h"
 
@@ -76,6 +80,13 @@ std::size_t ScalarSize(std::uint8_t datatype) {
     default:
       return 0;
   }
+}
+
+// True for a whole decimal number as PCL writes them (also nan and inf).
+bool IsNumber(const std::string& word) {
+  char* end = nullptr;
+  std::strtod(word.c_str(), &end);
+  return end != word.c_str() && *end == '\0';
 }
 
 // PCL crashes on some malformed headers and maps binary bodies without checking their length, so
@@ -177,7 +188,12 @@ void Preflight(const fs::path& path) {
     for (std::string row; std::getline(in, row);) {
       std::istringstream words(row);
       std::uint64_t n = 0;
-      for (std::string w; words >> w;) ++n;
+      for (std::string w; words >> w; ++n) {
+        if (!IsNumber(w)) {  // PCL would read it as 0
+          Fail(path, "corrupt ascii data at point " + std::to_string(rows + 1) + ": '" +
+                         w.substr(0, 40) + "' is not a number");
+        }
+      }
       if (n == 0) continue;
       if (n != values || ++rows > points) {
         Fail(path, "corrupt or truncated ascii data at point " + std::to_string(rows) + " (" +
@@ -231,9 +247,15 @@ PointCloud FromCloud2(const fs::path& path, const pcl::PCLPointCloud2& cloud) {
   out.width = static_cast<int>(cloud.width);
   out.height = static_cast<int>(cloud.height);
   out.points.resize(n);
+  const Eigen::Vector3f invalid =
+      Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   for (std::uint64_t i = 0; i < n; ++i) {
     const std::uint8_t* p = cloud.data.data() + i * cloud.point_step;
-    for (int k = 0; k < 3; ++k) out.points[i][k] = LoadScalar(p + xyz[k]->offset, xyz[k]->datatype);
+    Eigen::Vector3f& q = out.points[i];
+    for (int k = 0; k < 3; ++k) q[k] = LoadScalar(p + xyz[k]->offset, xyz[k]->datatype);
+    // An organized cloud is a camera's image: a point at or behind it (z <= 0, such as the
+    // (0, 0, 0) some drivers write for a hole) is no measurement.
+    if (!IsValidPoint(q) || (out.organized() && !(q.z() > 0.0f))) q = invalid;
   }
   return out;
 }
@@ -246,7 +268,7 @@ void PreflightPly(const fs::path& path) {
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) Fail(path, "not a PLY file");
   std::string format;
-  std::uint64_t vertices = 0, stride = 0;
+  std::uint64_t vertices = 0, stride = 0, props = 0;
   bool in_vertex = false, first_element = true, vertex_first = false, list_in_vertex = false;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -275,12 +297,21 @@ void PreflightPly(const fs::path& path) {
       for (const auto& [t, n] : kSizes) size = type == t ? n : size;
       if (type == "list") list_in_vertex = true;
       stride += static_cast<std::uint64_t>(size);
+      ++props;
     } else if (word == "end_header") {
       if (format.empty()) Fail(path, "PLY header without a format line");
       if (vertices == 0) Fail(path, "PLY file without vertices");
+      const auto body = static_cast<std::uint64_t>(in.tellg());
+      const std::uint64_t left = fs::file_size(path) - std::min(body, fs::file_size(path));
       if (format != "ascii" && vertex_first && !list_in_vertex) {
-        const auto body = static_cast<std::uint64_t>(in.tellg());
-        if (fs::file_size(path) < body + vertices * stride) Fail(path, "truncated PLY data");
+        if (vertices > left || left < vertices * stride) Fail(path, "truncated PLY data");
+      }
+      // At the least a byte a vertex (ascii: a value and a separator a property), before PCL
+      // allocates what the header announces.
+      const std::uint64_t min_row = format == "ascii" ? 2 * std::max<std::uint64_t>(props, 1) : 1;
+      if (vertices > left / min_row) {
+        Fail(path, "truncated: the header announces " + std::to_string(vertices) +
+                       " vertices, the file holds " + std::to_string(left) + " bytes of data");
       }
       return;
     }

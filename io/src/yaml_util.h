@@ -15,17 +15,6 @@
 
 namespace pushgrasp::io_detail {
 
-inline std::string ReadTextFile(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw IoError(path.string() + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw IoError(path.string() + ": cannot be read");
-  return text.str();
-}
-
 /// Parses YAML text; a syntax error becomes IoError "<source>:<line>:<column>: <message>".
 inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {
   try {

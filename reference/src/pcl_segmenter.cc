@@ -12,11 +12,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 
 #include "pcl_segmenter_module.h"
+#include "pushgrasp/core/point_range.h"
 
 namespace pushgrasp::pcl_module {
 namespace {
@@ -29,8 +31,6 @@ double MsSince(Clock::time_point start) {
 
 static_assert(std::is_same_v<pcl::index_t, std::int32_t>,
               "segment indices are int32 pixel indices");
-
-bool IsFinite(const Eigen::Vector3f& p) { return p.allFinite(); }
 
 // PclSegmenter's work (pushgrasp/reference/pcl_segmenter.h documents it).
 class PclPipeline final : public Segmenter {
@@ -72,12 +72,17 @@ void PclPipeline::Segment(const PointCloud& cloud_C, const std::optional<Plane>&
   cloud.height = static_cast<std::uint32_t>(cloud_C.height);
   cloud.is_dense = false;
   m.valid->clear();
+  // Points out of range (IsValidPoint) go to PCL as NaN: its filters skip NaN, but huge finite
+  // values overflow the k-d tree's bounding box and abort it.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i = 0; i < cloud_C.size(); ++i) {
     const Eigen::Vector3f& p = cloud_C.points[i];
-    cloud[i].getVector3fMap() = p;
-    if (IsFinite(p)) m.valid->push_back(static_cast<pcl::index_t>(i));
+    const bool valid = IsValidPoint(p);
+    cloud[i].getVector3fMap() = valid ? p : Eigen::Vector3f::Constant(nan);
+    if (valid) m.valid->push_back(static_cast<pcl::index_t>(i));
   }
   result->num_valid_points = static_cast<int>(m.valid->size());
+  if (cloud_C.organized()) result->labels.assign(cloud_C.size(), 0);  // whatever the status
   if (m.valid->empty()) {
     result->status = SegmentationStatus::kNoValidPoints;
     result->timing.total_ms = MsSince(start);
@@ -94,7 +99,7 @@ void PclPipeline::Segment(const PointCloud& cloud_C, const std::optional<Plane>&
     sor.setMeanK(params_.outlier.mean_k);
     sor.setStddevMulThresh(params_.outlier.stddev_mul);
     sor.filter(*m.kept);  // indices into the input cloud: pixel indices when organized
-    std::erase_if(*m.kept, [&](pcl::index_t i) { return !IsFinite(cloud_C.points[i]); });
+    std::erase_if(*m.kept, [&](pcl::index_t i) { return !IsValidPoint(cloud_C.points[i]); });
   } else {
     *m.kept = *m.valid;
   }
@@ -172,7 +177,6 @@ void PclPipeline::Segment(const PointCloud& cloud_C, const std::optional<Plane>&
             });
   for (const pcl::PointIndices& c : m.clusters) AppendSegment(cloud_C, c.indices, result);
   if (cloud_C.organized()) {
-    result->labels.assign(cloud_C.size(), 0);
     for (const pushgrasp::Segment& s : result->segments) {
       for (const std::int32_t i : result->SegmentIndices(s)) {
         result->labels[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(s.id);

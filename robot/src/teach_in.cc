@@ -7,6 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pushgrasp/io/error.h"
+#include "pushgrasp/io/text_file.h"
+
 namespace pushgrasp::robot {
 
 void SweepTrajectory::Validate() const {
@@ -88,11 +91,13 @@ SweepTrajectory ParseSweepTrajectory(const std::string& yaml_text, const std::st
 }
 
 SweepTrajectory LoadSweepTrajectory(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path.string() + ": cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseSweepTrajectory(ss.str(), path.string());
+  std::string text;
+  try {
+    text = ReadTextFile(path);
+  } catch (const IoError& e) {
+    throw std::invalid_argument(e.what());
+  }
+  return ParseSweepTrajectory(text, path.string());
 }
 
 }  // namespace pushgrasp::robot

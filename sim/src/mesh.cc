@@ -9,6 +9,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "pushgrasp/io/error.h"
+#include "pushgrasp/io/text_file.h"
+
 namespace pushgrasp::sim {
 namespace {
 
@@ -107,6 +110,26 @@ Vertices ReadPlyVertices(std::istream& in, const std::filesystem::path& path) {
   const bool swap = (little && std::endian::native == std::endian::big) ||
                     (big && std::endian::native == std::endian::little);
 
+  // Every count is checked against the bytes left before anything is allocated for it: a header
+  // may announce billions of vertices.
+  const std::istream::pos_type body = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::istream::pos_type end = in.tellg();
+  in.seekg(body);
+  if (body < 0 || end < body || !in) Fail(path, "cannot determine the size of the PLY data");
+  std::uint64_t min_bytes = 0;  // of all elements, at the least
+  for (const Element& e : elements) {
+    std::uint64_t row = 0;  // ascii: a character and a separator a value
+    for (const Property& p : e.props) {
+      row += ascii ? 2 : static_cast<std::uint64_t>(TypeSize(p.is_list ? p.count_type : p.type));
+    }
+    min_bytes += static_cast<std::uint64_t>(e.count) * std::max<std::uint64_t>(row, 1);
+    if (e.name == "vertex") break;
+  }
+  if (min_bytes > static_cast<std::uint64_t>(end - body)) {
+    Fail(path, "truncated: the header announces more data than the file holds");
+  }
+
   Vertices out;
   bool found = false;
   for (const Element& e : elements) {
@@ -161,8 +184,12 @@ Vertices ReadPlyVertices(std::istream& in, const std::filesystem::path& path) {
 }
 
 Vertices ReadObjVertices(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) Fail(path, "cannot open");
+  std::istringstream in;
+  try {
+    in.str(ReadTextFile(path, kMaxMeshFileBytes));
+  } catch (const IoError& e) {
+    throw std::runtime_error(e.what());
+  }
   Vertices out;
   std::string line;
   int line_no = 0;

@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "pushgrasp/io/error.h"
+#include "pushgrasp/io/text_file.h"
 #include "pushgrasp/sim/vpg.h"
 #include "scanned_stone_ply.h"
 
@@ -186,8 +188,11 @@ void ScenarioParams::Validate(const WorldParams& world) const {
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(std::string("stones.") + e.what());
   }
-  Require(std::isfinite(settle_time_s) && settle_time_s > 0, "settle_time_s", "must be > 0");
-  Require(max_settle_time_s >= settle_time_s, "max_settle_time_s", "must be >= settle_time_s");
+  const std::string max_time = std::to_string(static_cast<int>(kMaxScenarioTimeS));
+  Require(settle_time_s > 0 && settle_time_s <= kMaxScenarioTimeS, "settle_time_s",
+          "must be in (0, " + max_time + "] s");
+  Require(max_settle_time_s >= settle_time_s && max_settle_time_s <= kMaxScenarioTimeS,
+          "max_settle_time_s", "must be in [settle_time_s, " + max_time + "] s");
   Require(rest_speed_mps > 0, "rest_speed_mps", "must be > 0");
 
   // Sizes are checked against the parts of the scenario that its type uses.
@@ -198,8 +203,10 @@ void ScenarioParams::Validate(const WorldParams& world) const {
     Require(pile.box_inner_m + 0.02 < bed_min, "pile.box_inner_m", "the pour box must fit the bed");
     Require(pile.box_height_m > s.max_size_m, "pile.box_height_m", "must be > stones.max_size_m");
     Require(IsPair(pile.offset_m), "pile.offset_m", "must be two finite numbers [x, y]");
-    Require(pile.hold_s >= 0, "pile.hold_s", "must be >= 0");
-    Require(pile.lift_s > 0, "pile.lift_s", "must be > 0");
+    Require(pile.hold_s >= 0 && pile.hold_s <= kMaxScenarioTimeS, "pile.hold_s",
+            "must be in [0, " + max_time + "] s");
+    Require(pile.lift_s > 0 && pile.lift_s <= kMaxScenarioTimeS, "pile.lift_s",
+            "must be in (0, " + max_time + "] s");
     Require(pile.lift_height_m > 0, "pile.lift_height_m", "must be > 0");
   }
   Require(scatter.min_gap_m >= 0, "scatter.min_gap_m", "must be >= 0");
@@ -349,12 +356,13 @@ ScenarioParams ParseScenario(const std::string& yaml_text, const std::string& so
 }
 
 ScenarioParams LoadScenarioFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError(path.string() + ": cannot open the scenario file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  ScenarioParams p = ParseScenario(ss.str(), path.string(), path.parent_path());
-  return p;
+  std::string text;
+  try {
+    text = ReadTextFile(path);
+  } catch (const IoError& e) {
+    throw ScenarioError(std::string("cannot open the scenario file: ") + e.what());
+  }
+  return ParseScenario(text, path.string(), path.parent_path());
 }
 
 std::string ScenarioToYaml(const ScenarioParams& p) {

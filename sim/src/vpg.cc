@@ -1,10 +1,11 @@
 #include "pushgrasp/sim/vpg.h"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 
+#include "pushgrasp/io/error.h"
+#include "pushgrasp/io/text_file.h"
 #include "pushgrasp/sim/scenario.h"
 
 namespace pushgrasp::sim {
@@ -20,8 +21,12 @@ std::string Fmt(const Eigen::Vector3d& p) {
 }  // namespace
 
 std::vector<VpgObject> ReadVpgTestCase(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError(path.string() + ": cannot open the VPG test case");
+  std::istringstream in;
+  try {
+    in.str(ReadTextFile(path));
+  } catch (const IoError& e) {
+    throw ScenarioError(std::string("cannot open the VPG test case: ") + e.what());
+  }
   std::vector<VpgObject> out;
   std::string line;
   int line_no = 0;
@@ -44,8 +49,16 @@ std::vector<VpgObject> ReadVpgTestCase(const std::filesystem::path& path) {
         used = 0;
       }
       if (used != fields[i + 1].size() || !std::isfinite(v[i]))
-        throw ScenarioError(where + "field " + std::to_string(i + 2) + " ('" + fields[i + 1] +
-                            "') is not a finite number");
+        throw ScenarioError(where + "field " + std::to_string(i + 2) + " (" +
+                            QuoteForMessage(fields[i + 1]) + ") is not a finite number");
+    }
+    const std::filesystem::path mesh(fields[0]);
+    if (mesh != mesh.filename() || fields[0] == "." || fields[0] == "..") {
+      throw ScenarioError(where + "the mesh " + QuoteForMessage(fields[0]) +
+                          " must be a file name in the mesh folder, not a path");
+    }
+    if (out.size() == static_cast<std::size_t>(kMaxVpgObjects)) {
+      throw ScenarioError(where + "more than " + std::to_string(kMaxVpgObjects) + " objects");
     }
     VpgObject o;
     o.mesh = fields[0];

@@ -97,6 +97,9 @@ void WorldParams::Validate() const {
 
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
   const Eigen::Vector3d z = target - eye;
+  if (!eye.allFinite() || !target.allFinite()) {
+    throw std::invalid_argument("LookAt: eye and target must be finite");
+  }
   if (z.norm() < 1e-9) throw std::invalid_argument("LookAt: eye == target");
   const Eigen::Vector3d zc = z.normalized();
   Eigen::Vector3d xr = zc.cross(Eigen::Vector3d::UnitZ());

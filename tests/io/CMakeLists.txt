@@ -1,5 +1,6 @@
 # tests of io
 pushgrasp_add_test(atomic_file_test SOURCES atomic_file_test.cc DEPS pushgrasp::io)
+pushgrasp_add_test(text_file_test SOURCES text_file_test.cc DEPS pushgrasp::io)
 pushgrasp_add_test(pcd_test SOURCES pcd_test.cc DEPS pushgrasp::io)
 pushgrasp_add_test(image_test SOURCES image_test.cc DEPS pushgrasp::io TIFF::TIFF)
 pushgrasp_add_test(camera_info_test SOURCES camera_info_test.cc DEPS pushgrasp::io)

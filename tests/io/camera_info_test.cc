@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "pushgrasp/io/error.h"
@@ -187,6 +188,17 @@ TEST_F(CameraInfoTest, WritingAnInvalidCameraThrowsAndWritesNothing) {
   CameraInfo info;
   info.intrinsics = CameraIntrinsics{640, 480, 0.0, 525, 320, 240};
   EXPECT_THROW(WriteCameraInfoYaml(dir_ / "bad.yaml", info), ConfigError);
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(CameraInfoTest, WritingANonFinitePoseThrowsAndWritesNothing) {
+  // `sim render --eye nan nan nan` used to write a camera file that reading then rejected.
+  CameraInfo info;
+  info.intrinsics = CameraIntrinsics{640, 480, 525, 525, 320, 240};
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  info.X_WC = X;
+  EXPECT_THROW(WriteCameraInfoYaml(dir_ / "nan.yaml", info), ConfigError);
   EXPECT_TRUE(fs::is_empty(dir_));
 }
 

@@ -333,5 +333,26 @@ TEST(ConfigTest, LoadConfigReadsFilesAndNamesThem) {
   fs::remove_all(dir);
 }
 
+TEST(ConfigTest, HugeFilesAreRefusedAndHugeValuesQuotedShort) {
+  // --config on an endless or 50 MB file read until memory ran out, and echoed bad values whole.
+  EXPECT_THROW(LoadConfig("/dev/zero"), IoError);
+  const fs::path big = fs::temp_directory_path() / "pushgrasp_config_test_big.yaml";
+  std::ofstream(big) << "grasp:\n  trim_fraction: " << std::string(2 << 20, '7') << "\n";
+  try {
+    LoadConfig(big);
+    ADD_FAILURE();
+  } catch (const IoError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("larger than the limit"));
+  }
+  fs::remove(big);
+  try {
+    ParseConfig("grasp:\n  trim_fraction: " + std::string(100000, 'x') + "\n", "test.yaml");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u);
+    EXPECT_THAT(e.what(), HasSubstr("(100000 characters)"));
+  }
+}
+
 }  // namespace
 }  // namespace pushgrasp

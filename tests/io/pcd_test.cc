@@ -298,6 +298,41 @@ TEST_F(PcdTest, DoubleFieldsAreRead) {
   EXPECT_FALSE(cloud.points[1].allFinite());
 }
 
+TEST_F(PcdTest, HugeCoordinatesAndPointsBehindTheCameraAreInvalid) {
+  // Finite but absurd values (a mutated float) and, in an organized cloud, points at or behind
+  // the camera are read as NaN, like holes.
+  PointCloud cloud;
+  cloud.width = 6;
+  cloud.height = 1;
+  cloud.points = {{3e38f, 0, 1}, {0, -2e4f, 1}, {0, 0, 1e4f}, {1, 2, -3}, {0, 0, 0}, {1, 1, 1}};
+  WritePcd(dir_ / "huge.pcd", cloud);
+  PointCloud back = ReadPcd(dir_ / "huge.pcd");
+  ASSERT_EQ(back.size(), 6u);
+  EXPECT_FALSE(back.points[0].allFinite());
+  EXPECT_FALSE(back.points[1].allFinite());
+  for (int i = 2; i < 6; ++i) EXPECT_EQ(back.points[i], cloud.points[i]) << i;  // unorganized
+  cloud.width = 3;
+  cloud.height = 2;
+  WritePcd(dir_ / "organized.pcd", cloud);
+  back = ReadPcd(dir_ / "organized.pcd");
+  EXPECT_EQ(CountValid(back), 2);  // z = 1e4 and (1, 1, 1); not z = -3 or (0, 0, 0)
+  EXPECT_EQ(back.points[2], cloud.points[2]);
+  EXPECT_EQ(back.points[5], cloud.points[5]);
+}
+
+TEST_F(PcdTest, AsciiValuesThatAreNotNumbersAreIoErrors) {
+  // `abc` used to load as valid points at 0.
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+      "POINTS 2\nDATA ascii\n";
+  WriteBytes(dir_ / "abc.pcd", header + "1 2 3\nabc def ghi\n");
+  ExpectIoError(dir_ / "abc.pcd", "point 2: 'abc' is not a number");
+  WriteBytes(dir_ / "tail.pcd", header + "1 2 3x\n4 5 6\n");
+  ExpectIoError(dir_ / "tail.pcd", "'3x' is not a number");
+  WriteBytes(dir_ / "ok.pcd", header + "1 -2.5e-1 nan\n4 5 inf\n");
+  EXPECT_EQ(ReadPcd(dir_ / "ok.pcd").size(), 2u);
+}
+
 TEST_F(PcdTest, WriteFailuresLeaveNothingBehind) {
   PointCloud bad;
   bad.width = 3;
@@ -364,6 +399,22 @@ TEST_F(PlyTest, TruncatedAndForeignFilesAreIoErrors) {
   EXPECT_THROW(ReadPly(dir_ / "garbage.ply"), IoError);
   EXPECT_THROW(ReadPly(dir_ / "missing.ply"), IoError);
   EXPECT_THROW(ReadPointCloud(kData / "vpg/blocks/0.obj"), IoError);
+}
+
+TEST_F(PlyTest, HeaderCountsBeyondTheFileAreIoErrors) {
+  // A header announcing 4e9 vertices made PCL allocate what it announced.
+  for (const char* format : {"ascii", "binary_little_endian"}) {
+    const fs::path path = dir_ / (std::string(format) + ".ply");
+    WriteBytes(path, std::string("ply\nformat ") + format +
+                         " 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+                         "property float z\nend_header\n1 2 3\n");
+    try {
+      ReadPly(path);
+      ADD_FAILURE() << format;
+    } catch (const IoError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("truncated")) << format;
+    }
+  }
 }
 
 }  // namespace

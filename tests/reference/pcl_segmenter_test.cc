@@ -312,5 +312,37 @@ INSTANTIATE_TEST_SUITE_P(Resolutions, BackendsAgreeTest,
                                   std::to_string(param_info.param.second);
                          });
 
+TEST(PclSegmenterTest, HugeFiniteCoordinatesAreInvalidNotAnAbort) {
+  // 800 points with every coordinate uniform in +-3e38 aborted in FLANN's k-d tree (SIGABRT).
+  PointCloud cloud;
+  std::uint32_t state = 7;
+  auto uniform = [&] { return (state = state * 1664525u + 1013904223u) / 4294967296.0f; };
+  for (int i = 0; i < 800; ++i) {
+    cloud.points.emplace_back((2 * uniform() - 1) * 3e38f, (2 * uniform() - 1) * 3e38f,
+                              (2 * uniform() - 1) * 3e38f);
+  }
+  for (int i = 0; i < 100; ++i) cloud.points.emplace_back(0.01f * (i % 10), 0.01f * (i / 10), 1.0f);
+  cloud.width = static_cast<int>(cloud.points.size());
+  cloud.height = 1;
+  PclSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(cloud, std::nullopt, &result);
+  EXPECT_EQ(result.num_valid_points, 100);
+}
+
+TEST(PclSegmenterTest, OrganizedFrameWithoutAPlaneStillGetsItsLabels) {
+  PointCloud cloud;
+  cloud.width = 32;
+  cloud.height = 24;
+  cloud.points.assign(32 * 24, Eigen::Vector3f::Constant(kNaN));
+  cloud.points[5] = {0.0f, 0.0f, 1.0f};
+  cloud.points[40] = {0.1f, 0.0f, 1.0f};
+  PclSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(cloud, std::nullopt, &result);
+  EXPECT_EQ(result.status, SegmentationStatus::kNoPlane);
+  EXPECT_EQ(result.labels, std::vector<std::uint16_t>(32 * 24, 0));
+}
+
 }  // namespace
 }  // namespace pushgrasp

@@ -90,5 +90,23 @@ TEST(MeshTest, RandomStonesHaveTheirSizeAndAreSeeded) {
                std::invalid_argument);
 }
 
+TEST(MeshTest, HeaderCountsAreCheckedAgainstTheFileBeforeAllocating) {
+  // A header announcing 4e9 vertices used to reserve 96 GB.
+  for (const char* format : {"ascii", "binary_little_endian"}) {
+    const auto path = Temp(std::string("huge_") + format + ".ply");
+    std::ofstream(path) << "ply\nformat " << format << " 1.0\nelement vertex 4000000000\n"
+                        << "property float x\nproperty float y\nproperty float z\nend_header\n"
+                        << "1 2 3\n";
+    try {
+      ReadPlyVertices(path);
+      FAIL() << format;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("more data than the file holds"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(ReadObjVertices("/dev/zero"), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace pushgrasp::sim

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace pushgrasp::sim {
@@ -177,6 +178,30 @@ TEST(ScenarioTest, BoulderSidesPutTheStoneWhereTheyShould) {
       EXPECT_LT(off_line, 1e-9) << name;
     }
   }
+}
+
+TEST(ScenarioTest, PhaseTimesAreBounded) {
+  // settle_time_s: 1e9 used to simulate for ever; every phase time is at most kMaxScenarioTimeS.
+  EXPECT_NE(ErrorOf("settle_time_s: 1e9\nmax_settle_time_s: 1e9").find("settle_time_s: must be in"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("max_settle_time_s: 61").find("max_settle_time_s: must be in"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("pile: {hold_s: 1e9}").find("pile.hold_s"), std::string::npos);
+  EXPECT_NE(ErrorOf("pile: {lift_s: 1e9}").find("pile.lift_s"), std::string::npos);
+  EXPECT_EQ(ErrorOf("settle_time_s: 60\nmax_settle_time_s: 60"), "");
+}
+
+TEST(ScenarioTest, FilesLargerThanTheLimitAreRefusedBeforeReading) {
+  const auto path = std::filesystem::temp_directory_path() / "pushgrasp_scenario_big.yaml";
+  std::ofstream(path) << "name: " << std::string(2 << 20, 'x') << "\n";
+  try {
+    LoadScenarioFile(path);
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than the limit"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LoadScenarioFile("/dev/zero"), ScenarioError);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -100,5 +100,33 @@ TEST(VpgTest, MalformedCasesGiveClearErrors) {
   }
 }
 
+TEST(VpgTest, MeshNamesArePlainFileNamesInTheMeshFolder) {
+  for (const char* mesh : {"../../x.obj", "/etc/passwd", "blocks/0.obj", ".."}) {
+    const auto path = WriteTemp("path.txt", std::string(mesh) + " 1 0 0 -0.5 0 0.02 0 0 0\n");
+    try {
+      ReadVpgTestCase(path);
+      FAIL() << mesh;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find("must be a file name in the mesh folder"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(VpgTest, ObjectCountIsBounded) {
+  std::string text;
+  for (int i = 0; i < 1000; ++i) text += "0.obj 1 0 0 -0.5 0 0.02 0 0 0\n";
+  try {
+    ReadVpgTestCase(WriteTemp("many.txt", text));
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(":51: more than 50 objects"), std::string::npos)
+        << e.what();
+  }
+  text.resize(50 * text.size() / 1000);
+  EXPECT_EQ(ReadVpgTestCase(WriteTemp("fifty.txt", text)).size(), 50u);
+}
+
 }  // namespace
 }  // namespace pushgrasp::sim

@@ -104,5 +104,25 @@ TEST(OverviewTest, MissingInputsAreErrors) {
   EXPECT_THROW(RenderOverview(in), std::invalid_argument);  // organized without intrinsics
 }
 
+TEST(OverviewTest, PictureSizeIsBoundedForAnyCloudShape) {
+  // An 8x40000 frame used to be scaled to 640 x 3.2 million pixels (6 GB).
+  for (const auto [w, h] : {std::pair{8, 40000}, std::pair{40000, 8}, std::pair{3000, 3000}}) {
+    PointCloud cloud;
+    cloud.width = w;
+    cloud.height = h;
+    cloud.points.assign(static_cast<std::size_t>(w) * h, Eigen::Vector3f(0.0f, 0.0f, 1.0f));
+    SegmentationResult seg;
+    const CameraIntrinsics k{w, h, 500.0, 500.0, 0.5 * w, 0.5 * h};
+    OverviewInput in;
+    in.cloud_C = &cloud;
+    in.intrinsics = &k;
+    in.segmentation = &seg;
+    const RgbImage img = RenderOverview(in);
+    EXPECT_LE(img.width, kMaxOverviewSide) << w << "x" << h;
+    EXPECT_LE(img.height, kMaxOverviewSide + 22) << w << "x" << h;
+    EXPECT_GE(img.width, 1);
+  }
+}
+
 }  // namespace
 }  // namespace pushgrasp::viz

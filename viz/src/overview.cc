@@ -75,15 +75,24 @@ RgbImage RenderOverview(const OverviewInput& in) {
   if (cloud.organized()) {
     if (!in.intrinsics) throw std::invalid_argument("RenderOverview needs intrinsics for images");
     const CameraIntrinsics K = *in.intrinsics;
-    const int scale = std::max(1, static_cast<int>(std::lround(640.0 / cloud.width)));
-    img = MakeImage(cloud.width * scale, cloud.height * scale + kLegendHeight, {20, 20, 30});
+    // About 640 pixels wide, a whole number of picture pixels a cloud pixel, unless that makes a
+    // side longer than kMaxOverviewSide: then the cloud is sampled at the largest scale that fits.
+    double scale = std::max(1.0, std::round(640.0 / cloud.width));
+    scale = std::min(
+        {scale, double{kMaxOverviewSide} / cloud.width, double{kMaxOverviewSide} / cloud.height});
+    const int width = std::max(1, static_cast<int>(std::floor(cloud.width * scale)));
+    const int height = std::max(1, static_cast<int>(std::floor(cloud.height * scale)));
+    img = MakeImage(width, height + kLegendHeight, {20, 20, 30});
     project = [K, scale](const Eigen::Vector3f& p) -> Eigen::Vector2f {
       return {static_cast<float>(scale * (K.fx * p.x() / p.z() + K.cx) + 0.5 * (scale - 1)),
               static_cast<float>(scale * (K.fy * p.y() / p.z() + K.cy) + 0.5 * (scale - 1))};
     };
     const auto [z_lo, z_hi] = DepthRange(cloud);
-    for (int v = 0; v < cloud.height; ++v) {
-      for (int u = 0; u < cloud.width; ++u) {
+    // Each picture pixel shows the cloud pixel under its centre.
+    for (int y = 0; y < height; ++y) {
+      const int v = std::min(cloud.height - 1, static_cast<int>((y + 0.5) / scale));
+      for (int x = 0; x < width; ++x) {
+        const int u = std::min(cloud.width - 1, static_cast<int>((x + 0.5) / scale));
         const std::size_t i = static_cast<std::size_t>(v) * cloud.width + u;
         const float z = cloud.points[i].z();
         if (!std::isfinite(z)) continue;
@@ -93,7 +102,7 @@ RgbImage RenderOverview(const OverviewInput& in) {
           const Rgb lc = LabelColour(label);
           for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint8_t>((lc[k] * 3 + c[k]) / 4);
         }
-        FillRect(img, u * scale, v * scale, (u + 1) * scale, (v + 1) * scale, c);
+        SetPixel(img, x, y, c);
       }
     }
   } else {

@@ -246,6 +246,7 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
   const auto t1 = Clock::now();
   result->timing.outlier_ms = detail::MsSince(t0);
   if (valid == 0) {
+    result->labels.assign(n, 0);
     result->timing.total_ms = detail::MsSince(t0);
     return;
   }
@@ -272,6 +273,7 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
   }
   if (!plane) {
     result->status = SegmentationStatus::kNoPlane;
+    result->labels.assign(n, 0);
     result->num_outliers = valid - static_cast<int>(std::count_if(
                                        mean.begin(), mean.begin() + static_cast<std::ptrdiff_t>(n),
                                        [&](float m) { return m <= threshold; }));

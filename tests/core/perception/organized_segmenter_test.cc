@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "perception/pixel_outliers.h"
@@ -296,6 +297,26 @@ TEST(OrganizedSegmenterTest, RejectsBadInput) {
   SegmentationParams bad;
   bad.cluster.min_points = 0;
   EXPECT_THROW(OrganizedSegmenter{bad}, std::invalid_argument);
+}
+
+TEST(OrganizedSegmenterTest, FramesWithoutAPlaneOrValidPointsStillGetTheirLabels) {
+  // `detect --out` wrote no segments.png for such a frame ("cannot write 0 values").
+  PointCloud cloud;
+  cloud.width = 320;
+  cloud.height = 240;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  cloud.points.assign(320 * 240, Eigen::Vector3f::Constant(nan));
+  OrganizedSegmenter segmenter;
+  SegmentationResult result;
+  segmenter.Segment(cloud, std::nullopt, &result);
+  EXPECT_EQ(result.status, SegmentationStatus::kNoValidPoints);
+  EXPECT_EQ(result.labels, std::vector<std::uint16_t>(320 * 240, 0));
+  cloud.points[100] = {0.0f, 0.0f, 1.0f};
+  cloud.points[5000] = {0.1f, 0.0f, 1.0f};
+  cloud.points[9000] = {0.0f, 0.1f, 1.2f};
+  segmenter.Segment(cloud, std::nullopt, &result);
+  EXPECT_EQ(result.status, SegmentationStatus::kNoPlane);
+  EXPECT_EQ(result.labels, std::vector<std::uint16_t>(320 * 240, 0));
 }
 
 }  // namespace

@@ -3,6 +3,10 @@
 // binary_compressed, old headers (VERSION .7, integer rgb, no VIEWPOINT). Only x y z are read;
 // the VIEWPOINT is not applied (points stay in the frame they were stored in).
 //
+// Valid points: every coordinate finite and within ±kMaxCoordinateM (10 km, point_range.h); an
+// organized cloud's points also need z > 0 (in front of the camera). Any other point is read as
+// NaN, an invalid point like a hole, so no later stage sees it.
+//
 // PCL is not linked into the programs: the first call of any function here loads the shared module
 // pushgrasp_io_pcl with dlopen (from where ModuleSearchPath in module_loader.h says), so programs
 // that never touch a point cloud file do not map PCL and VTK. A missing module is a

@@ -84,12 +84,16 @@ struct VpgParams {
   bool operator==(const VpgParams&) const = default;
 };
 
+/// The longest simulated time a scenario's phases may take (settle_time_s, max_settle_time_s,
+/// pile.hold_s, pile.lift_s), in seconds: a minute of physics is minutes of wall time.
+inline constexpr double kMaxScenarioTimeS = 60.0;
+
 struct ScenarioParams {
   std::string name = "pile";
   ScenarioType type = ScenarioType::kPile;
   std::uint64_t seed = 1;
-  double settle_time_s = 1.5;      ///< simulated after the scripted phase, > 0
-  double max_settle_time_s = 4.0;  ///< keep settling until at rest, at most this long, >= settle
+  double settle_time_s = 1.5;      ///< simulated after the scripted phase, (0, kMaxScenarioTimeS]
+  double max_settle_time_s = 4.0;  ///< settle until at rest, at most this long, >= settle_time_s
   double rest_speed_mps = 0.005;   ///< at rest: every stone slower than this, > 0
   StoneSetParams stones;
   PileParams pile;
@@ -112,6 +116,7 @@ std::vector<std::string> ScenarioPresetNames();
 /// applied: defaults are those of ScenarioParams). `base_dir` resolves relative vpg.file paths.
 ScenarioParams ParseScenario(const std::string& yaml_text, const std::string& source_name,
                              const std::filesystem::path& base_dir = {});
+/// Reads a scenario file of at most kMaxTextFileBytes (text_file.h); ScenarioError otherwise.
 ScenarioParams LoadScenarioFile(const std::filesystem::path& path);
 /// Every value of the scenario as YAML that ParseScenario reads back to the same params (vpg paths
 /// as given; make them absolute first if the text is stored elsewhere).

@@ -19,16 +19,22 @@
 
 namespace pushgrasp::sim {
 
+/// The most objects a test case may hold (the scenarios' limit on stones; upstream cases have 10
+/// to 30). More would not fit the bed, and MuJoCo runs out of its preallocated memory.
+inline constexpr int kMaxVpgObjects = 50;
+
 struct VpgObject {
-  std::string mesh;           ///< mesh file name as written in the test case
+  std::string mesh;           ///< mesh file name as written in the test case, in mesh_dir
   Eigen::Vector3d rgb;        ///< colour (unused: depth only)
   Eigen::Vector3d position;   ///< upstream world, metres
   Eigen::Vector3d euler_rad;  ///< rx, ry, rz
   int line = 0;               ///< 1-based line in the file
 };
 
-/// Reads a test case. Throws ScenarioError naming the file and line for a missing file, a line
-/// without exactly 10 fields, non-numeric or non-finite values, or an empty case.
+/// Reads a test case (at most kMaxTextFileBytes of text_file.h). Throws ScenarioError naming the
+/// file and line for a missing or too large file, a line without exactly 10 fields, a mesh name
+/// that is not a plain file name (a path such as `../x` would be opened outside mesh_dir),
+/// non-numeric or non-finite values, an empty case or more than kMaxVpgObjects objects.
 std::vector<VpgObject> ReadVpgTestCase(const std::filesystem::path& path);
 
 struct VpgWorkspace {

@@ -85,7 +85,7 @@ struct WorldParams {
 Eigen::Isometry3d HeadCameraPose(const WorldParams& world = {});
 /// Camera pose at `eye` looking at `target`, image x horizontal (camera roll 0); for a vertical
 /// view image x is z_C x x_W (looking down: the robot's right, -y). Throws std::invalid_argument
-/// when eye == target.
+/// when eye == target or either is not finite.
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
 
 /// A heightfield: heights in metres above the bed's lowest point z0_m, row-major, row r at

@@ -30,6 +30,10 @@ struct OverviewInput {
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
 };
 
+/// The longest side of the overview's picture (without its legend), in pixels: a cloud larger
+/// than that, or narrow enough to be scaled up beyond it, is drawn sampled down to fit.
+inline constexpr int kMaxOverviewSide = 2048;
+
 /// Renders the overview. Throws std::invalid_argument for missing required inputs.
 RgbImage RenderOverview(const OverviewInput& input);
 

@@ -136,7 +136,8 @@ struct SegmentationResult {
   std::vector<Segment> segments;
   std::vector<std::int32_t> indices;      ///< point indices of all segments, grouped
   std::vector<Eigen::Vector3f> points_P;  ///< the same points in the plane frame P
-  /// Organized input: one label per pixel (0 = none, k = segment id k); empty otherwise.
+  /// Organized input: one label per pixel (0 = none, k = segment id k), whatever the status;
+  /// empty otherwise.
   std::vector<std::uint16_t> labels;
   int num_valid_points = 0;   ///< finite points in the input
   int num_outliers = 0;       ///< removed by the outlier test
