@@ -33,6 +33,7 @@
 #include "pushgrasp/robot/collection.h"
 #include "pushgrasp/sim/grasp_samples.h"
 #include "pushgrasp/sim/robot_model.h"
+#include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/sim_camera.h"
 #include "pushgrasp/sim/sim_robot.h"
 #include "pushgrasp/sim/simulation.h"
@@ -456,11 +457,19 @@ json ScaleStudy(const BenchOptions& o, const Config& config) {
 }
 
 int RunBench(const BenchOptions& o) {
-  const Config config = o.config.empty() ? Config{} : LoadConfig(o.config);
+  const Config config =
+      o.config.empty() ? Config{} : ReadConfiguration([&] { return LoadConfig(o.config); });
   config.segmentation.Validate();
   config.grasp.Validate();
-  if (o.frames < 1 || o.repeat < 1)
-    throw std::invalid_argument("--frames and --repeat must be >= 1");
+  if (o.frames < 1 || o.repeat < 1) throw ConfigError("--frames and --repeat must be >= 1");
+  if (o.inputs.empty()) {
+    try {
+      sim::ResolveScenario(o.scenario);
+    } catch (const sim::ScenarioError& e) {
+      throw ConfigError(e.what());
+    }
+  }
+  if (!o.scale_dir.empty()) CheckOutputDir("--scale-study", o.scale_dir);
   json report;
   report["command"] = "bench";
   json cameras = json::array();
@@ -468,7 +477,7 @@ int RunBench(const BenchOptions& o) {
     std::vector<BenchFrame> frames;
     for (const std::string& in : o.inputs) {
       BenchFrame f;
-      f.cloud_C = ReadPointCloud(in);
+      f.cloud_C = ReadInput([&] { return ReadPointCloud(in); });
       if (!f.cloud_C.organized())
         throw std::invalid_argument(in + ": bench needs organized clouds");
       frames.push_back(std::move(f));

@@ -15,7 +15,8 @@ void AddConfigCommand(CLI::App& app) {
   cmd->add_option("--config", *file, "YAML file to resolve and check");
   cmd->callback([file] {
     RunCommand("config", [&] {
-      const Config config = file->empty() ? Config{} : LoadConfig(*file);
+      const Config config =
+          file->empty() ? Config{} : ReadConfiguration([&] { return LoadConfig(*file); });
       std::cout << ConfigToYaml(config);
       return kExitOk;
     });

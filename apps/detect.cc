@@ -21,6 +21,7 @@
 #include "pushgrasp/io/error.h"
 #include "pushgrasp/io/image.h"
 #include "pushgrasp/io/pcd.h"
+#include "pushgrasp/io/text_file.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
 #include "pushgrasp/viz/overview.h"
 
@@ -67,21 +68,29 @@ Frame LoadFrame(const fs::path& input, const std::string& intrinsics_path) {
   }
   f.source = depth_path.string();
   if (!fs::exists(depth_path)) throw IoError(depth_path.string() + ": no such file");
+  const bool cloud = HasExtension(depth_path, {".pcd", ".ply"});
+  if (!cloud && !HasExtension(depth_path, {".png", ".tif", ".tiff"})) {
+    throw IoError(depth_path.string() + ": unknown input type (expected .pcd, .png, .tif, .tiff)");
+  }
+  if (!cloud && camera_path.empty()) {  // RunDetect checks this first
+    throw IoError(depth_path.string() + ": a depth image needs a camera file");
+  }
   std::optional<CameraInfo> camera;
   if (!camera_path.empty()) camera = ReadCameraInfo(camera_path);
   if (camera) f.X_WC = camera->X_WC;
-  if (HasExtension(depth_path, {".pcd", ".ply"})) {
+  if (cloud) {
     f.cloud_C = ReadPointCloud(depth_path);
-    if (camera && camera->intrinsics.width > 0) f.intrinsics = camera->intrinsics;
+    if (camera && camera->intrinsics.width > 0) {
+      const CameraIntrinsics& k = camera->intrinsics;
+      if (f.cloud_C.organized() && (k.width != f.cloud_C.width || k.height != f.cloud_C.height)) {
+        throw IoError(camera_path.string() + ": intrinsics for " + std::to_string(k.width) + "x" +
+                      std::to_string(k.height) + " images, but " + depth_path.string() + " is " +
+                      std::to_string(f.cloud_C.width) + "x" + std::to_string(f.cloud_C.height));
+      }
+      f.intrinsics = k;
+    }
     if (!f.intrinsics) f.intrinsics = FitIntrinsics(f.cloud_C);
     return f;
-  }
-  if (!HasExtension(depth_path, {".png", ".tif", ".tiff"})) {
-    throw IoError(depth_path.string() + ": unknown input type (expected .pcd, .png, .tif, .tiff)");
-  }
-  if (!camera) {
-    throw std::invalid_argument(depth_path.string() +
-                                ": a depth image needs --intrinsics FILE (YAML or grabber XML)");
   }
   const DepthImage depth = ReadDepthImage(depth_path, camera->depth_scale);
   CameraIntrinsics k = camera->intrinsics;
@@ -101,12 +110,12 @@ std::optional<Plane> ParsePlane(const std::string& text) {
   char sep;
   for (int i = 0; i < 4; ++i) {
     if (!(in >> v[i]) || (i < 3 && !(in >> sep && sep == ','))) {
-      throw std::invalid_argument("--plane: expected 'nx,ny,nz,d', got '" + text + "'");
+      throw ConfigError("--plane: expected 'nx,ny,nz,d', got " + QuoteForMessage(text));
     }
   }
   const Eigen::Vector3d n(v[0], v[1], v[2]);
   if (!(n.norm() > 1e-9) || !std::isfinite(v[3])) {
-    throw std::invalid_argument("--plane: the normal must be non-zero and finite");
+    throw ConfigError("--plane: the normal must be non-zero and finite");
   }
   Plane p;
   p.normal = (n / n.norm()).cast<float>();
@@ -208,15 +217,24 @@ void PrintSummary(const json& j) {
 }
 
 int RunDetect(const DetectOptions& opt) {
-  const Config config = opt.config.empty() ? Config{} : LoadConfig(opt.config);
+  const Config config =
+      opt.config.empty() ? Config{} : ReadConfiguration([&] { return LoadConfig(opt.config); });
   config.segmentation.Validate();
   config.grasp.Validate();
   config.filter.Validate();
   const std::optional<Plane> plane_arg = ParsePlane(opt.plane);
   if (opt.backend != "organized" && opt.backend != "pcl") {
-    throw std::invalid_argument("--backend must be 'organized' or 'pcl', got '" + opt.backend +
-                                "'");
+    throw ConfigError("--backend must be 'organized' or 'pcl', got " +
+                      QuoteForMessage(opt.backend));
   }
+  for (const std::string& input : opt.inputs) {
+    std::error_code ec;
+    if (opt.intrinsics.empty() && !fs::is_directory(input, ec) &&
+        HasExtension(input, {".png", ".tif", ".tiff"})) {
+      throw ConfigError(input + ": a depth image needs --intrinsics FILE (YAML or grabber XML)");
+    }
+  }
+  if (!opt.out.empty()) CheckOutputDir("--out", opt.out);
 
   std::unique_ptr<Segmenter> segmenter;
   std::string active_backend;
@@ -228,7 +246,7 @@ int RunDetect(const DetectOptions& opt) {
   double filter_ms = 0.0;
   Frame frame;
   for (const std::string& input : opt.inputs) {
-    frame = LoadFrame(input, opt.intrinsics);
+    frame = ReadInput([&] { return LoadFrame(input, opt.intrinsics); });
     const std::string backend(ChooseBackend(opt.backend, frame.cloud_C));
     if (backend != active_backend) {
       segmenter = MakeSegmenter(backend, config.segmentation);
@@ -260,24 +278,27 @@ int RunDetect(const DetectOptions& opt) {
                              static_cast<int>(opt.inputs.size()), filter_ms);
 
   if (!opt.out.empty()) {
+    // Everything is made before the first file is written, so a failure leaves no partial set.
     const fs::path out = opt.out;
-    fs::create_directories(out);
-    WriteTextFile(out / "detection.json", report.dump(2) + "\n");
-    if (frame.cloud_C.organized()) {
-      WritePng16(out / "segments.png", frame.cloud_C.width, frame.cloud_C.height, seg.labels);
-    }
     viz::OverviewInput in;
     in.cloud_C = &frame.cloud_C;
     in.intrinsics = frame.intrinsics ? &*frame.intrinsics : nullptr;
     in.segmentation = &seg;
     in.grasps = &grasps;
     if (opt.inputs.size() > 1) in.filtered = filtered;
+    std::optional<RgbImage> overview;
     if (frame.cloud_C.organized() && !in.intrinsics) {
       std::fprintf(stderr, "pushgrasp detect: no intrinsics for %s, overview.png not written\n",
                    frame.source.c_str());
     } else {
-      WritePngRgb(out / "overview.png", viz::RenderOverview(in));
+      overview = viz::RenderOverview(in);
     }
+    fs::create_directories(out);
+    if (frame.cloud_C.organized()) {
+      WritePng16(out / "segments.png", frame.cloud_C.width, frame.cloud_C.height, seg.labels);
+    }
+    if (overview) WritePngRgb(out / "overview.png", *overview);
+    WriteTextFile(out / "detection.json", report.dump(2) + "\n");
   }
   if (opt.json) {
     std::cout << report.dump() << "\n";
@@ -300,7 +321,8 @@ void AddDetectCommand(CLI::App& app) {
       "`pushgrasp sim render` folder. Several INPUTs form a stream: the temporal filter runs over\n"
       "them and the report adds `filtered_hypotheses`.\n"
       "Exit codes: 0 done (even if nothing was found), 1 unexpected failure, 2 bad command line\n"
-      "or config, 3 unreadable or malformed input, 4 input without any valid depth.");
+      "or config (an unusable --out too), 3 unreadable or malformed input, 4 input without any\n"
+      "valid depth.");
   cmd->add_option("INPUT", opt->inputs, "depth frame(s): .pcd, .ply, .png, .tif/.tiff or a folder")
       ->required();
   cmd->add_option("--intrinsics", opt->intrinsics,

@@ -35,6 +35,7 @@
 #include "pushgrasp/io/error.h"
 #include "pushgrasp/io/image.h"
 #include "pushgrasp/sim/camera_model.h"
+#include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/viz/plot.h"
 
 extern char** environ;
@@ -57,7 +58,7 @@ struct EvalOptions {
   std::string plan_file;
   std::vector<std::string> collect;
   std::uint64_t first_seed = 1;
-  int max_actions = 0;
+  std::optional<int> max_actions;  // unset: the run's
   std::string scenario;
   int bench_frames = 0;
   std::string run_command;
@@ -585,7 +586,7 @@ std::string EvalCommandLine(const EvalOptions& o) {
                      "--camera", o.camera});
   if (o.backend != "organized") w.insert(w.end(), {"--backend", o.backend});
   if (o.first_seed != 1) w.insert(w.end(), {"--first-seed", std::to_string(o.first_seed)});
-  if (o.max_actions > 0) w.insert(w.end(), {"--max-actions", std::to_string(o.max_actions)});
+  if (o.max_actions) w.insert(w.end(), {"--max-actions", std::to_string(*o.max_actions)});
   if (!o.scenario.empty()) w.insert(w.end(), {"--scenario", o.scenario});
   if (o.bench_frames > 0) w.insert(w.end(), {"--bench-frames", std::to_string(o.bench_frames)});
   char t[32];
@@ -630,7 +631,7 @@ eval::PlanParams ToPlanParams(const EvalOptions& o) {
   p.first_seed = o.first_seed;
   p.camera = o.camera;
   p.backend = o.backend;
-  p.max_actions = o.max_actions;
+  p.max_actions = o.max_actions.value_or(0);
   return p;
 }
 
@@ -638,6 +639,17 @@ eval::Plan MakeEvalPlan(const EvalOptions& o) {
   if (o.jobs < 1) throw std::invalid_argument("--jobs must be >= 1, got " + std::to_string(o.jobs));
   if (!(o.timeout_s >= 0)) throw std::invalid_argument("--timeout must be >= 0 (0: none)");
   if (o.bench_frames < 0) throw std::invalid_argument("--bench-frames must be >= 0 (0: 30 s)");
+  if (o.max_actions && *o.max_actions < 1) {
+    throw std::invalid_argument("--max-actions must be >= 1, got " +
+                                std::to_string(*o.max_actions));
+  }
+  if (!o.scenario.empty()) {  // refused now, not by every trial
+    try {
+      sim::ResolveScenario(o.scenario);
+    } catch (const sim::ScenarioError& e) {
+      throw std::invalid_argument(std::string("--scenario: ") + e.what());
+    }
+  }
   eval::Plan plan = eval::MakePlan(ToPlanParams(o));
   if (!o.scenario.empty()) {
     for (eval::Trial& t : plan.trials) {
@@ -720,6 +732,11 @@ void ValidateOptions(const EvalOptions& o) {
   }
   if (o.out.empty()) throw std::invalid_argument("--out is required (the eval's folder)");
   MakeEvalPlan(o);
+  CheckOutputDir("--out", o.out);
+  if (!o.plan_file.empty()) {
+    const fs::path plan = fs::absolute(o.plan_file);
+    CheckOutputDir("--plan's folder", plan.parent_path());
+  }
 }
 
 int RunEval(const EvalOptions& o) {
@@ -864,9 +881,11 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--timeout", o->timeout_s,
                   "seconds a trial may take before its process group is killed (0: no limit)")
       ->capture_default_str();
-  cmd->add_option("--first-seed", o->first_seed, "seed of trial index 0")->capture_default_str();
+  cmd->add_option("--first-seed", o->first_seed, "seed of trial index 0, >= 0")
+      ->check(kNonNegativeSeed)
+      ->capture_default_str();
   cmd->add_option("--max-actions", o->max_actions,
-                  "action budget of every trial (default: the run's)");
+                  "action budget of every trial, >= 1 (default: the run's)");
   cmd->add_option("--scenario", o->scenario,
                   "run every trial on this scenario instead of the experiment's (quick checks)");
   cmd->add_option("--bench-frames", o->bench_frames,

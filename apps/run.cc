@@ -35,7 +35,7 @@ using nlohmann::json;
 
 struct RunOptions {
   std::string scenario = "pile";
-  std::int64_t seed = -1;
+  std::optional<std::uint64_t> seed;  // unset: the scenario's
   std::string camera = "S_M";
   std::string config;
   std::string backend = "organized";
@@ -283,8 +283,9 @@ int RunTrial(const RunOptions& o) {
   } catch (const sim::ScenarioError& e) {
     throw ConfigError(e.what());
   }
-  if (o.seed >= 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
-  Config config = o.config.empty() ? Config{} : LoadConfig(o.config);
+  if (o.seed) scenario.seed = *o.seed;
+  Config config =
+      o.config.empty() ? Config{} : ReadConfiguration([&] { return LoadConfig(o.config); });
   if (o.max_actions) {  // the CLI overrides the config
     if (*o.max_actions < 1) throw ConfigError("--max-actions must be >= 1");
     config.pipeline.max_actions = *o.max_actions;
@@ -296,10 +297,16 @@ int RunTrial(const RunOptions& o) {
   const fs::path dir =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-seed" + std::to_string(scenario.seed))
                     : fs::path(o.out);
-  fs::create_directories(dir);
+  CheckOutputDir("--out", dir);
 
   sim::ScenarioReport report;
-  sim::WorldSpec spec = sim::BuildScenarioWorld(scenario, {}, &report);
+  sim::WorldSpec spec;
+  try {
+    spec = sim::BuildScenarioWorld(scenario, {}, &report);
+  } catch (const sim::ScenarioError& e) {  // the scenario's VPG case or meshes
+    throw ConfigError(e.what());
+  }
+  fs::create_directories(dir);
   sim::AddRobot(&spec);
   sim::Simulation simulation(spec);
   sim::SimRobotParams robot_params;
@@ -441,13 +448,14 @@ void AddRunCommand(CLI::App& app) {
       "Run one simulated stone-collection trial: the robot perceives, grasps and pushes until the\n"
       "workspace is empty, the action budget is spent or nothing more can be done. Writes a run\n"
       "folder (config.yaml, log.jsonl, steps/NNN.png, summary.json) and prints a summary.\n"
-      "Exit codes: 0 the trial ran (whatever it collected), 1 failure, 2 bad options or config,\n"
-      "3 unreadable input file.");
+      "Exit codes: 0 the trial ran (whatever it collected), 1 failure, 2 bad options, config,\n"
+      "scenario or teach-in file, or an unusable --out.");
   cmd->add_option("--scenario", o->scenario,
                   "scenario preset (pile, scatter, single, boulder_near, boulder_far, "
                   "boulder_line), a YAML file, or vpg:FILE")
       ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed of the trial (default: the scenario's)");
+  cmd->add_option("--seed", o->seed, "seed of the trial, >= 0 (default: the scenario's)")
+      ->check(kNonNegativeSeed);
   cmd->add_option("--camera", o->camera, "head camera: A, S_H, S_M or S_L")
       ->check(CLI::IsMember({"A", "S_H", "S_M", "S_L"}))
       ->capture_default_str();

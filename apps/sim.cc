@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,7 +30,7 @@ namespace fs = std::filesystem;
 struct RenderOptions {
   std::string scenario = "pile";
   std::string camera = "S_M";
-  std::int64_t seed = -1;
+  std::optional<std::uint64_t> seed;  // unset: the scenario's
   std::string out;
   std::vector<double> eye;     // camera position in W; empty: the head camera
   std::vector<double> target;  // point the camera looks at; empty: the bed centre
@@ -89,7 +90,8 @@ int RunRender(const RenderOptions& o) {
   } catch (const sim::ScenarioError& e) {
     throw ConfigError(e.what());
   }
-  if (o.seed >= 0) p.seed = static_cast<std::uint64_t>(o.seed);
+  if (o.seed) p.seed = *o.seed;
+  CheckOutputDir("--out", o.out);
   sim::CameraModelParams model;
   try {
     model = sim::CameraPreset(o.camera);
@@ -97,7 +99,13 @@ int RunRender(const RenderOptions& o) {
     throw ConfigError(e.what());
   }
   sim::ScenarioReport report;
-  sim::Simulation simulation(sim::BuildScenarioWorld(p, {}, &report));
+  sim::WorldSpec spec;
+  try {
+    spec = sim::BuildScenarioWorld(p, {}, &report);
+  } catch (const sim::ScenarioError& e) {  // the scenario's VPG case or meshes
+    throw ConfigError(e.what());
+  }
+  sim::Simulation simulation(spec);
   for (const auto& d : report.dropped) std::fprintf(stderr, "dropped VPG object: %s\n", d.c_str());
   const sim::SettleReport settle = simulation.Settle(p);
   Eigen::Isometry3d X_WC = sim::HeadCameraPose();
@@ -191,7 +199,8 @@ void AddSimCommand(CLI::App& app) {
       ->capture_default_str();
   render->add_option("--camera", opt->camera, "camera model: A, S_H, S_M or S_L")
       ->capture_default_str();
-  render->add_option("--seed", opt->seed, "seed (default: the scenario's)");
+  render->add_option("--seed", opt->seed, "seed, >= 0 (default: the scenario's)")
+      ->check(kNonNegativeSeed);
   render->add_option("--out", opt->out, "output folder (written atomically)")->required();
   render
       ->add_option("--eye", opt->eye,

@@ -157,7 +157,12 @@ void AddTeachInOption(CLI::App& cmd, std::string* file) {
 }
 
 robot::SweepTrajectory LoadTeachIn(const std::string& file) {
-  return file.empty() ? robot::DefaultSweepTrajectory() : robot::LoadSweepTrajectory(file);
+  if (file.empty()) return robot::DefaultSweepTrajectory();
+  try {
+    return robot::LoadSweepTrajectory(file);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());  // a configuration: exit code 2 like --config
+  }
 }
 
 void AddSimGraspSurveyCommand(CLI::App& sim_cmd) {
@@ -173,6 +178,7 @@ void AddSimGraspSurveyCommand(CLI::App& sim_cmd) {
   cmd->add_option("--seeds", opt->seeds, "scenes: seeds first-seed .. first-seed + seeds - 1")
       ->capture_default_str();
   cmd->add_option("--first-seed", opt->first_seed, "seed of the first scene")
+      ->check(kNonNegativeSeed)
       ->capture_default_str();
   cmd->add_option("--csv", opt->csv, "write one row per attempt to this CSV file");
   cmd->add_flag("--quiet", opt->quiet, "no progress line");
@@ -188,7 +194,9 @@ void AddSimSkillCommand(CLI::App& sim_cmd) {
       "detection, then the skill through the robot interfaces) and print its outcome beside the "
       "ground truth");
   cmd->add_option("--scenario", opt->scenario, "preset or scenario .yaml")->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "scenario seed")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "scenario seed")
+      ->check(kNonNegativeSeed)
+      ->capture_default_str();
   cmd->add_option("--skill", opt->skill, "grasp | push | boulder-push")->capture_default_str();
   cmd->add_flag("--no-transport", opt->no_transport, "grasp: stop after the lift");
   AddTeachInOption(*cmd, &opt->teach_in);

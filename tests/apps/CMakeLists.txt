@@ -1,4 +1,5 @@
-pushgrasp_add_test(detect_test SOURCES detect_test.cc DEPS pushgrasp::testing nlohmann_json::nlohmann_json)
+pushgrasp_add_test(detect_test SOURCES detect_test.cc DEPS pushgrasp::testing pushgrasp::io
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(detect_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
 add_dependencies(detect_test pushgrasp)
 if(PUSHGRASP_BUILD_SIM)

@@ -8,7 +8,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "pushgrasp/io/image.h"
+#include "pushgrasp/io/pcd.h"
 #include "testing/cli.h"
 
 namespace {
@@ -197,10 +200,10 @@ TEST(DetectTest, BadInputGivesDocumentedExitCodes) {
                    (dir / "small.yaml").string())
                 .code,
             3);
-  // A depth image without intrinsics.
+  // A depth image without intrinsics: a bad command line.
   EXPECT_EQ(
       Detect(kData + "/pcl/grabber_sequences/tiff/frame_20121214T142255.814212_depth.tiff").code,
-      3);
+      2);
   // A config with a negative epsilon, an unknown key.
   {
     std::ofstream(dir / "neg.yaml") << "filter:\n  eps_T_m: -0.01\n";
@@ -210,7 +213,8 @@ TEST(DetectTest, BadInputGivesDocumentedExitCodes) {
   EXPECT_EQ(Detect(mug + " --config " + (dir / "neg.yaml").string()).code, 2);
   EXPECT_EQ(Detect(mug + " --config " + (dir / "typo.yaml").string()).code, 2);
   EXPECT_EQ(Detect(mug + " --backend magic").code, 2);
-  EXPECT_EQ(Detect(mug + " --plane 0,0,0,1").code, 3);
+  EXPECT_EQ(Detect(mug + " --plane 0,0,0,1").code, 2);
+  EXPECT_EQ(Detect(mug + " --plane 1,2").code, 2);
   EXPECT_EQ(Detect("").code, 2);
 }
 
@@ -222,6 +226,117 @@ TEST(DetectTest, AllNanFrameExitsWithFour) {
   for (int i = 0; i < 8; ++i) f << "nan nan nan\n";
   f.close();
   EXPECT_EQ(Detect((dir / "nan.pcd").string()).code, 4);
+}
+
+// A 16-bit grey PNG of the given depths in millimetres, written with pushgrasp's own writer.
+void WriteDepth(const fs::path& path, int width, int height, const std::vector<int>& valid,
+                int mm) {
+  std::vector<std::uint16_t> v(static_cast<std::size_t>(width) * height, 0);
+  for (int i : valid) v[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(mm);
+  pushgrasp::WritePng16(path, width, height, v);
+}
+
+TEST(DetectTest, OutOnAFrameWithoutAPlaneWritesEveryFileAndItsStatus) {
+  // Three valid pixels: no support plane. `--out` exited 3 ("cannot write 0 values") with a
+  // partial folder.
+  const fs::path dir = TempDir("noplane");
+  WriteDepth(dir / "three.png", 320, 240, {100, 5000, 9000}, 1000);
+  std::ofstream(dir / "cam.yaml")
+      << "width: 320\nheight: 240\nfx: 300\nfy: 300\ncx: 160\ncy: 120\n";
+  const std::string args =
+      (dir / "three.png").string() + " --intrinsics " + (dir / "cam.yaml").string();
+  const CliRun r = Detect(args + " --json --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(json::parse(r.out)["status"], "no_plane");
+  for (const char* f : {"detection.json", "segments.png", "overview.png"}) {
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  }
+  int w = 0, h = 0;
+  const auto labels = pushgrasp::ReadPng16(dir / "out" / "segments.png", &w, &h);
+  EXPECT_EQ(w, 320);
+  EXPECT_EQ(labels, std::vector<std::uint16_t>(320 * 240, 0));
+}
+
+TEST(DetectTest, ATallNarrowFrameGetsABoundedOverview) {
+  // An 8x40000 depth PNG used to ask for a 6 GB overview.png.
+  const fs::path dir = TempDir("tall");
+  std::vector<int> all(8 * 40000);
+  for (int i = 0; i < 8 * 40000; ++i) all[i] = i;
+  WriteDepth(dir / "tall.png", 8, 40000, all, 1000);
+  std::ofstream(dir / "cam.yaml")
+      << "width: 8\nheight: 40000\nfx: 300\nfy: 300\ncx: 4\ncy: 20000\n";
+  const CliRun r = Detect((dir / "tall.png").string() + " --intrinsics " +
+                          (dir / "cam.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 0);
+  const pushgrasp::RgbImage img = pushgrasp::ReadPngRgb(dir / "out" / "overview.png");
+  EXPECT_LE(img.height, 2048 + 22);
+}
+
+TEST(DetectTest, HugeFiniteCoordinatesDoNotAbort) {
+  // An unorganized PCD with |x| near 3e38 aborted in FLANN's k-d tree (SIGABRT, exit 134).
+  const fs::path dir = TempDir("huge");
+  pushgrasp::PointCloud cloud;
+  std::uint32_t state = 7;
+  auto uniform = [&] { return (state = state * 1664525u + 1013904223u) / 4294967296.0f; };
+  for (int i = 0; i < 800; ++i) {
+    cloud.points.emplace_back((2 * uniform() - 1) * 3e38f, (2 * uniform() - 1) * 3e38f,
+                              (2 * uniform() - 1) * 3e38f);
+  }
+  cloud.width = 800;
+  cloud.height = 1;
+  pushgrasp::WritePcd(dir / "huge.pcd", cloud);
+  EXPECT_EQ(Detect((dir / "huge.pcd").string()).code, 4);  // no valid point left
+}
+
+TEST(DetectTest, SilentlyWrongInputsAreRefused) {
+  const fs::path dir = TempDir("wrong");
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 20\nHEIGHT 1\n"
+      "POINTS 20\nDATA ascii\n";
+  {
+    std::ofstream f(dir / "abc.pcd");
+    f << header;
+    for (int i = 0; i < 20; ++i) f << "abc def ghi\n";
+  }
+  EXPECT_EQ(Detect((dir / "abc.pcd").string()).code, 3);
+  // All-zero and negative-z organized points are no depth.
+  pushgrasp::PointCloud cloud;
+  cloud.width = 32;
+  cloud.height = 24;
+  cloud.points.assign(32 * 24, Eigen::Vector3f::Zero());
+  pushgrasp::WritePcd(dir / "zero.pcd", cloud);
+  EXPECT_EQ(Detect((dir / "zero.pcd").string()).code, 4);
+  for (auto& p : cloud.points) p = {0.1f, 0.1f, -1.0f};
+  pushgrasp::WritePcd(dir / "behind.pcd", cloud);
+  EXPECT_EQ(Detect((dir / "behind.pcd").string()).code, 4);
+  // Intrinsics for another image size than the organized cloud's.
+  std::ofstream(dir / "cam.yaml")
+      << "width: 320\nheight: 240\nfx: 300\nfy: 300\ncx: 160\ncy: 120\n";
+  EXPECT_EQ(Detect(kData + "/pcl/table_scene_mug_stereo_textured.pcd --intrinsics " +
+                   (dir / "cam.yaml").string())
+                .code,
+            3);
+}
+
+TEST(DetectTest, ExitCodesFollowTheReadmeTable) {
+  const fs::path dir = TempDir("codes");
+  const std::string mug = kData + "/pcl/table_scene_mug_stereo_textured.pcd";
+  // 2: an unusable --out (a file, under /proc), a config that cannot be read or parsed.
+  std::ofstream(dir / "file") << "x";
+  EXPECT_EQ(Detect(mug + " --out " + (dir / "file").string()).code, 2);
+  EXPECT_EQ(Detect(mug + " --out " + (dir / "file" / "sub").string()).code, 2);
+  EXPECT_EQ(Detect(mug + " --out /proc/pushgrasp_out").code, 2);
+  std::ofstream(dir / "syntax.yaml") << "grasp: {trim_fraction: [\n";
+  EXPECT_EQ(Detect(mug + " --config " + (dir / "syntax.yaml").string()).code, 2);
+  EXPECT_EQ(Detect(mug + " --config " + (dir / "missing.yaml").string()).code, 2);
+  EXPECT_EQ(Detect(mug + " --config /dev/zero").code, 2);
+  // 3: an input that cannot be resolved (a symlink loop, a name too long), a bad camera file.
+  fs::create_symlink(dir / "loop.pcd", dir / "loop.pcd");
+  EXPECT_EQ(Detect((dir / "loop.pcd").string()).code, 3);
+  EXPECT_EQ(Detect((dir / (std::string(300, 'x') + ".pcd")).string()).code, 3);
+  std::ofstream(dir / "bad_cam.yaml") << "fx: -1\nfy: 300\ncx: 160\ncy: 120\n";
+  EXPECT_EQ(Detect(mug + " --intrinsics " + (dir / "bad_cam.yaml").string()).code, 3);
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 }  // namespace

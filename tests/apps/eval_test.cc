@@ -256,7 +256,17 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
       {" eval --collect " + dir.string() + "/missing", 3, "no such directory"},
       {" eval --trials 1 --run-command /nonexistent --out " + dir.string(), 3, "/nonexistent"},
       {" eval --trials abc --out " + dir.string(), 2, "--trials"},
+      // --max-actions 0 meant 40, --first-seed -1 wrapped to 2^64-1, an unknown --scenario
+      // failed every trial: refused at once now.
+      {" eval --trials 1 --max-actions 0 --out " + dir.string(), 2, "--max-actions must be >= 1"},
+      {" eval --trials 1 --first-seed -1 --out " + dir.string(), 2, "--first-seed"},
+      {" eval --trials 1 --scenario nosuch --out " + dir.string(), 2, "--scenario"},
+      {" eval --trials 1 --out /proc/pushgrasp_eval", 2, "--out /proc/pushgrasp_eval"},
+      {" eval --trials 1 --out " + dir.string() + "/file/sub", 2, "is not a folder"},
+      {" eval --trials 1 --plan /proc/plan.txt --out " + dir.string(), 2, "--plan"},
   };
+  fs::create_directories(dir);
+  std::ofstream(dir / "file") << "x";
   for (const Case& c : cases) {
     const testing::CliRun r = RunAll(c.args);
     EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.out;

@@ -198,12 +198,35 @@ TEST(RunTest, BadOptionsAreUsageErrors) {
   EXPECT_EQ(RunTrial("--scenario no_such_scenario --quiet --out /tmp/pushgrasp_run_test_bad"), 2);
   EXPECT_EQ(RunTrial("--camera X --quiet"), 2);
   EXPECT_EQ(RunTrial("--max-actions 0 --quiet --out /tmp/pushgrasp_run_test_bad"), 2);
+  // --seed -5 quietly ran seed 1.
+  EXPECT_EQ(RunTrial("--seed -5 --quiet --out /tmp/pushgrasp_run_test_bad"), 2);
+}
+
+TEST(RunTest, ExitCodesFollowTheReadmeTable) {
+  // 2 for everything about the command line and the files it configures the run with, found
+  // before the simulation starts; an unusable --out (a file, under /proc) included.
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_codes";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "file") << "x";
+  EXPECT_EQ(RunTrial("--quiet --out " + (dir / "file").string()), 2);
+  EXPECT_EQ(RunTrial("--quiet --out /proc/pushgrasp_run"), 2);
+  std::ofstream(dir / "syntax.yaml") << "pipeline: {max_actions: [\n";
+  EXPECT_EQ(RunTrial("--quiet --config " + (dir / "syntax.yaml").string() + " --out " +
+                     (dir / "out").string()),
+            2);
+  EXPECT_EQ(RunTrial("--quiet --config /dev/zero --out " + (dir / "out").string()), 2);
+  std::ofstream(dir / "slow.yaml") << "settle_time_s: 1e9\nmax_settle_time_s: 1e9\n";
+  EXPECT_EQ(RunTrial("--quiet --scenario " + (dir / "slow.yaml").string() + " --out " +
+                     (dir / "out").string()),
+            2);
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 TEST(RunTest, AnUnreadableTeachInFailsBeforeTheRunFolderIsMade) {
   const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_bad_teach_in";
   fs::remove_all(dir);
-  EXPECT_EQ(RunTrial("--quiet --teach-in /nonexistent/sweep.yaml --out " + dir.string()), 3);
+  EXPECT_EQ(RunTrial("--quiet --teach-in /nonexistent/sweep.yaml --out " + dir.string()), 2);
   EXPECT_FALSE(fs::exists(dir));
 }
 

@@ -129,12 +129,23 @@ TEST(SimCliTest, BadInputGivesClearErrorsAndLeavesNothingBehind) {
   r = Cli("sim render --camera S_X --out " + out.string());
   EXPECT_EQ(r.exit_code, 2);
   r = Cli("sim render --scenario vpg:/nonexistent/case.txt --out " + out.string());
-  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.exit_code, 2);  // the scenario's files configure the run
   EXPECT_NE(r.out.find("cannot open the VPG test case"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(out));
   for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
     EXPECT_EQ(e.path().filename().string().find(".pushgrasp_sim_cli_bad.partial"),
               std::string::npos);
+  // A non-finite --eye used to write a camera file that detect then rejected.
+  r = Cli("sim render --scenario single --eye nan,nan,nan --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("must be finite"), std::string::npos) << r.out;
+  EXPECT_EQ(Cli("sim render --seed -1 --out " + out.string()).exit_code, 2);
+  EXPECT_FALSE(fs::exists(out));
+  // An unusable --out: a file, under /proc.
+  const fs::path file = fs::temp_directory_path() / "pushgrasp_sim_cli_file";
+  std::ofstream(file) << "x";
+  EXPECT_EQ(Cli("sim render --scenario single --out " + file.string()).exit_code, 2);
+  EXPECT_EQ(Cli("sim render --scenario single --out /proc/pushgrasp_render").exit_code, 2);
   r = Cli("sim render --help");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("--scenario"), std::string::npos);
