@@ -262,7 +262,7 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
       {" eval --trials 1 --first-seed -1 --out " + dir.string(), 2, "--first-seed"},
       {" eval --trials 1 --scenario nosuch --out " + dir.string(), 2, "--scenario"},
       {" eval --trials 1 --out /proc/pushgrasp_eval", 2, "--out /proc/pushgrasp_eval"},
-      {" eval --trials 1 --out " + dir.string() + "/file/sub", 2, "is not a folder"},
+      {" eval --trials 1 --out " + dir.string() + "/file/sub", 2, "Not a directory"},
       {" eval --trials 1 --plan /proc/plan.txt --out " + dir.string(), 2, "--plan"},
   };
   fs::create_directories(dir);
