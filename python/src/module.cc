@@ -1,6 +1,6 @@
 // The Python module `pushgrasp`: S1 + S2 on a numpy depth image read in place (the path of
 // `pushgrasp detect`), the temporal filter over a stream, the PCD and depth-image readers and the
-// YAML configuration, over the static core, io and reference libraries. README.md beside this
+// YAML configuration, over the core, io and reference libraries. README.md beside this
 // folder shows it in use; every function's docstring states shapes, dtypes, frames and errors.
 
 #include <pybind11/numpy.h>
