@@ -462,9 +462,9 @@ int RunBench(const BenchOptions& o) {
   config.segmentation.Validate();
   config.grasp.Validate();
   if (o.frames < 1 || o.repeat < 1) throw ConfigError("--frames and --repeat must be >= 1");
-  if (o.inputs.empty()) {
+  if (o.inputs.empty()) {  // --scenario and --stones are the command line's: checked first
     try {
-      sim::ResolveScenario(o.scenario);
+      BenchScenario(o, o.stones).Validate();
     } catch (const sim::ScenarioError& e) {
       throw ConfigError(e.what());
     }

@@ -36,11 +36,12 @@ TEST(BenchTest, CrowdedSceneGivesTheWholeJsonReport) {
 }
 
 TEST(BenchTest, BadInputNamesWhatIsWrong) {
+  // Bad options are a bad command line (2), a bad input file is bad input (3).
   auto r = BenchErr("--frames 0");
-  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("--frames and --repeat must be >= 1"), std::string::npos) << r.out;
   r = BenchErr("--stones -3");
-  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("stones.count"), std::string::npos) << r.out;
   const std::string pcd = ::testing::TempDir() + "bench_garbage.pcd";
   std::ofstream(pcd) << "garbage\n";

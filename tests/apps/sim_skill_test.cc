@@ -105,10 +105,10 @@ TEST(SimGraspSurveyTest, GraspsWithTheTeachInItIsGiven) {
   r = pushgrasp::testing::RunCli(cli + away + " --csv " + csv_away);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(LiftedRows(csv_away), std::make_pair(0, 4));
-  // A malformed file is bad input, named, before anything is simulated.
+  // A malformed --teach-in is a bad configuration (2), before anything is simulated.
   const std::string bad = ::testing::TempDir() + "bad_sweep.yaml";
   std::ofstream(bad) << "samples:\n  - [0.0, 0.0, 0.0, 2.0]\n";
-  EXPECT_EQ(pushgrasp::testing::RunCli(cli + bad).code, 3);
+  EXPECT_EQ(pushgrasp::testing::RunCli(cli + bad).code, 2);
 }
 
 TEST(SimGraspSurveyTest, BadArgumentsAreUsageErrors) {
