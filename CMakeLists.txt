@@ -7,14 +7,11 @@ option(PUSHGRASP_BUILD_SIM "Build the MuJoCo simulation" ON)
 option(PUSHGRASP_BUILD_EXAMPLES "Build the examples (examples/custom_robot)" ON)
 option(PUSHGRASP_BUILD_PYTHON "Build the Python module pushgrasp (pybind11)" ON)
 option(PUSHGRASP_CCACHE "Compile through ccache when it is installed" ON)
-# Shared libraries by default. Core keeps the speed of a static build: its hot loops run inside its
-# own functions, and -fno-semantic-interposition with -Bsymbolic-functions keeps its internal calls
-# inlinable and direct (core/CMakeLists.txt); a call into core from another library or a program
-# goes through the PLT, a few times per frame. `pushgrasp bench` measured the same S1 and S2 times
-# both ways. Shared, libpushgrasp_io.so and libpushgrasp_reference.so find the PCL modules beside
-# themselves in a moved prefix whatever program links them (static, io would be inside that
-# program, which may be anywhere), the modules use the one core instead of a copy each, and the
-# Python module links the libraries instead of carrying them.
+# Shared libraries by default: libpushgrasp_io.so and libpushgrasp_reference.so then find the PCL
+# modules beside themselves in a moved prefix whatever program links them (static, io would sit
+# inside that program, which may be anywhere), the modules share the one core, and the Python
+# module links the libraries instead of carrying them. Core keeps its static speed
+# (core/CMakeLists.txt; measured in docs/PERFORMANCE.md).
 option(BUILD_SHARED_LIBS "Build the pushgrasp libraries shared" ON)
 
 # Paths relative to the source tree in the cache key, so clones and worktrees share their objects.
