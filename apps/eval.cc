@@ -20,7 +20,6 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -34,6 +33,7 @@
 #include "pushgrasp/io/atomic_file.h"
 #include "pushgrasp/io/error.h"
 #include "pushgrasp/io/image.h"
+#include "pushgrasp/io/text_file.h"
 #include "pushgrasp/sim/camera_model.h"
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/viz/plot.h"
@@ -70,13 +70,8 @@ constexpr const char* kFailureFile = "eval_failure.txt";  // a failed trial's re
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnSignal(int) { g_interrupted = true; }
 
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path.string() + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// A trial's summary, a bench report or a results.csv to collect (64 MiB: some 200,000 rows).
+std::string ReadFile(const fs::path& path) { return ReadTextFile(path, std::uintmax_t{64} << 20); }
 
 std::string SelfExe() {
   std::error_code ec;
