@@ -5,7 +5,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -38,7 +38,6 @@
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/viz/plot.h"
 
-extern char** environ;
 
 namespace pushgrasp::apps {
 namespace {
@@ -137,39 +136,89 @@ std::string LastLine(const fs::path& path) {
   return last.size() > 300 ? last.substr(0, 300) + "..." : last;
 }
 
-// A child process in its own process group with stdout/stderr to files.
+// A child process in its own process group (so a timeout can kill all it started) with
+// stdout/stderr to files. It dies with this process even when this one is SIGKILLed
+// (PR_SET_PDEATHSIG), so a killed eval leaves no trial or bench running behind it.
 pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const fs::path& out,
             const fs::path& err) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr,
-                           POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  posix_spawnattr_setpgroup(&attr, 0);
-  sigset_t none, defaults;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  sigemptyset(&defaults);
-  for (int s : {SIGINT, SIGTERM, SIGPIPE, SIGHUP}) sigaddset(&defaults, s);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
   std::vector<std::string> words = {exe};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& w : words) argv.push_back(w.data());
   argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw std::runtime_error("cannot start " + exe + ": " + std::strerror(rc));
+  const std::string out_s = out.string(), err_s = err.string();
+  int report[2];  // the child writes errno here when it cannot start; closed on exec
+  if (pipe2(report, O_CLOEXEC) != 0) {
+    throw std::runtime_error(std::string("cannot start ") + exe + ": pipe: " +
+                             std::strerror(errno));
+  }
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    const int e = errno;
+    close(report[0]);
+    close(report[1]);
+    throw std::runtime_error("cannot start " + exe + ": fork: " + std::strerror(e));
+  }
+  if (pid == 0) {  // only async-signal-safe calls from here on
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);  // the parent died before prctl
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    for (int s : {SIGINT, SIGTERM, SIGPIPE, SIGHUP}) sigaction(s, &dfl, nullptr);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int in = open("/dev/null", O_RDONLY);
+    const int o = open(out_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = open(err_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (in >= 0 && o >= 0 && e >= 0 && dup2(in, STDIN_FILENO) >= 0 &&
+        dup2(o, STDOUT_FILENO) >= 0 && dup2(e, STDERR_FILENO) >= 0) {
+      execv(exe.c_str(), argv.data());
+    }
+    const int code = errno;
+    (void)!write(report[1], &code, sizeof code);
+    _exit(127);
+  }
+  setpgid(pid, pid);  // also here, so that a kill(-pid) right after this cannot miss the group
+  close(report[1]);
+  int code = 0;
+  ssize_t n;
+  while ((n = read(report[0], &code, sizeof code)) < 0 && errno == EINTR) {
+  }
+  close(report[0]);
+  if (n > 0) {
+    while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    throw std::runtime_error("cannot start " + exe + ": " + std::strerror(code));
+  }
   return pid;
 }
+
+// ^C and SIGTERM set g_interrupted while it lives; the waits below poll it.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    struct sigaction sa {};
+    sa.sa_handler = OnSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~InterruptGuard() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_{};
+};
+
+constexpr const char* kInterrupted =
+    "interrupted; the finished trials are kept: run the same command again to resume";
 
 std::string Duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
@@ -286,25 +335,14 @@ std::vector<eval::TrialResult> RunTrials(const EvalOptions& o, const eval::Plan&
   };
   progress.Show(done, total, 0, stats->reused, 0, eta(), todo.empty() ? "" : "starting");
 
-  struct sigaction sa {
-  }, old_int{}, old_term{};
-  sa.sa_handler = OnSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  const auto restore = [&] {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-  };
+  const InterruptGuard interrupts;
 
   while (next < todo.size() || !running.empty()) {
     if (g_interrupted) {
       for (const Running& r : running) kill(-r.pid, SIGKILL);
       for (const Running& r : running) waitpid(r.pid, nullptr, 0);
       progress.End();
-      restore();
-      throw std::runtime_error(
-          "interrupted; the finished trials are kept: run the same command again to resume");
+      throw std::runtime_error(kInterrupted);
     }
     while (static_cast<int>(running.size()) < o.jobs && next < todo.size()) {
       const std::size_t i = todo[next++];
@@ -378,7 +416,6 @@ std::vector<eval::TrialResult> RunTrials(const EvalOptions& o, const eval::Plan&
                   eta(), last);
   }
   progress.End();
-  restore();
   std::vector<eval::TrialResult> out_results;
   for (auto& r : results) out_results.push_back(*r);
   return out_results;
@@ -397,6 +434,7 @@ std::vector<std::string> BenchArgs(const EvalOptions& o, const std::string& came
 // E3: one `pushgrasp bench --json` per camera, alone (no trial running), bench/<camera>.json.
 void RunBench(const EvalOptions& o, const fs::path& out, const std::string& exe,
               std::vector<std::string>* notes) {
+  const InterruptGuard interrupts;
   const fs::path dir = out / "bench";
   fs::create_directories(dir);
   for (const std::string& camera : sim::CameraPresetNames()) {
@@ -415,8 +453,17 @@ void RunBench(const EvalOptions& o, const fs::path& out, const std::string& exe,
     const fs::path tmp = dir / (camera + ".json.tmp");
     const pid_t pid = Spawn(exe, BenchArgs(o, camera), tmp, dir / (camera + ".stderr.txt"));
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+      if (g_interrupted) {
+        kill(-pid, SIGKILL);
+        while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+        }
+        fs::remove(tmp);
+        throw std::runtime_error(kInterrupted);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    kill(-pid, SIGKILL);  // anything the bench left behind in its group
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       fs::rename(tmp, file);
     } else {

@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -190,6 +191,55 @@ TEST(EvalFailureTest, CrashedHungAndFailingTrialsAreRecordedAndTheEvalGoesOn) {
   }
   EXPECT_THAT(Read(dir / "report.md"), HasSubstr("failed: timeout after 2 s"));
   EXPECT_THAT(Read(dir / "trials/e1-push-s002/eval_failure.txt"), HasSubstr("signal 6"));
+}
+
+// The pids the fake bench wrote (itself and its child), after up to five seconds for it to start.
+std::vector<int> FakeBenchPids(const fs::path& file) {
+  for (int i = 0; i < 250; ++i) {
+    std::ifstream in(file);
+    int bench = 0, child = 0;
+    if (in >> bench >> child) return {bench, child};
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return {};
+}
+
+TEST(EvalInterruptTest, CtrlCDuringTheE3BenchStopsTheBenchAndItsGroup) {
+  const fs::path dir = Fresh("bench_interrupt");
+  const fs::path pids = Fresh("bench_interrupt_pids");
+  // SIGINT to the eval alone, as ^C does (the bench runs in its own process group); SIGKILL ten
+  // seconds later if it went on waiting.
+  const auto start = std::chrono::steady_clock::now();
+  const testing::CliRun interrupted = testing::RunCli(
+      "(PUSHGRASP_FAKE_BENCH_PIDS=" + pids.string() + " timeout --preserve-status -k 10 -s INT 3 " +
+      kCli + " eval --experiment e3 --trials 1 --quiet --run-command " + kFake + " --out " +
+      dir.string() + " 2>&1)");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 10.0) << "the eval did not stop on SIGINT";
+  EXPECT_NE(interrupted.code, 0);
+  EXPECT_THAT(interrupted.out, HasSubstr("interrupted"));
+  const std::vector<int> p = FakeBenchPids(pids);
+  ASSERT_EQ(p.size(), 2u) << "the fake bench never started";
+  EXPECT_FALSE(AliveAfterASecond(p[0])) << "bench " << p[0] << " still alive";
+  EXPECT_FALSE(AliveAfterASecond(p[1])) << "the bench's child " << p[1] << " still alive";
+  for (const auto& e : fs::directory_iterator(dir / "bench")) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path() << " left behind";
+  }
+}
+
+TEST(EvalInterruptTest, AKilledEvalTakesItsBenchWithIt) {
+  const fs::path dir = Fresh("bench_killed");
+  const fs::path pids = Fresh("bench_killed_pids");
+  testing::RunCli("PUSHGRASP_FAKE_BENCH_PIDS=" + pids.string() + " timeout -s KILL 3 " + kCli +
+                  " eval --experiment e3 --trials 1 --quiet --run-command " + kFake + " --out " +
+                  dir.string());
+  const std::vector<int> p = FakeBenchPids(pids);
+  ASSERT_EQ(p.size(), 2u) << "the fake bench never started";
+  // SIGKILL cannot be caught: the bench dies with its parent (PR_SET_PDEATHSIG). The bench's own
+  // child is the bench's business (the real one has none); the test cleans it up.
+  EXPECT_FALSE(AliveAfterASecond(p[0])) << "bench " << p[0] << " outlived the killed eval";
+  kill(p[1], SIGKILL);
 }
 
 TEST(EvalPlanTest, PlanLinesRunInTheShellAndCollectGivesTheSameResults) {

@@ -4,6 +4,8 @@
 //   PUSHGRASP_FAKE_CRASH_SEED=n  abort()             PUSHGRASP_FAKE_HANG_SEED=n  sleep forever
 //   PUSHGRASP_FAKE_FAIL_SEED=n   exit 1 with a message on stderr
 // PUSHGRASP_FAKE_LOG=file appends the --out folder of every start to `file`.
+// As `pushgrasp bench` (first argument `bench`), with PUSHGRASP_FAKE_BENCH_PIDS=file, it writes its
+// pid and a child's to `file` and hangs; otherwise it exits 1.
 
 #include <unistd.h>
 
@@ -22,6 +24,16 @@ bool Is(const char* env, long seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "bench") {
+    const char* pids = std::getenv("PUSHGRASP_FAKE_BENCH_PIDS");
+    if (!pids) return 1;
+    const pid_t child = fork();
+    if (child == 0) {
+      for (;;) pause();
+    }
+    std::ofstream(pids) << getpid() << " " << child << "\n";
+    for (;;) pause();
+  }
   long seed = 0;
   std::string out, scenario = "pile", camera = "S_M";
   bool push = true;
