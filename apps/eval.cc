@@ -38,7 +38,6 @@
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/viz/plot.h"
 
-
 namespace pushgrasp::apps {
 namespace {
 
@@ -149,8 +148,8 @@ pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const 
   const std::string out_s = out.string(), err_s = err.string();
   int report[2];  // the child writes errno here when it cannot start; closed on exec
   if (pipe2(report, O_CLOEXEC) != 0) {
-    throw std::runtime_error(std::string("cannot start ") + exe + ": pipe: " +
-                             std::strerror(errno));
+    throw std::runtime_error(std::string("cannot start ") + exe +
+                             ": pipe: " + std::strerror(errno));
   }
   const pid_t parent = getpid();
   const pid_t pid = fork();
@@ -173,8 +172,8 @@ pid_t Spawn(const std::string& exe, const std::vector<std::string>& args, const 
     const int in = open("/dev/null", O_RDONLY);
     const int o = open(out_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int e = open(err_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (in >= 0 && o >= 0 && e >= 0 && dup2(in, STDIN_FILENO) >= 0 &&
-        dup2(o, STDOUT_FILENO) >= 0 && dup2(e, STDERR_FILENO) >= 0) {
+    if (in >= 0 && o >= 0 && e >= 0 && dup2(in, STDIN_FILENO) >= 0 && dup2(o, STDOUT_FILENO) >= 0 &&
+        dup2(e, STDERR_FILENO) >= 0) {
       execv(exe.c_str(), argv.data());
     }
     const int code = errno;
@@ -214,7 +213,8 @@ class InterruptGuard {
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_{};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 constexpr const char* kInterrupted =
