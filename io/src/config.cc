@@ -77,6 +77,7 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(pipeline.push.centre_tolerance_m),
     PUSHGRASP_FIELD(pipeline.push.max_turn_rad),
     PUSHGRASP_FIELD(pipeline.push.turn_steps),
+    PUSHGRASP_FIELD(pipeline.push.obstacle_clearance_m),
 };
 
 #undef PUSHGRASP_FIELD

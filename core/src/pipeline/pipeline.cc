@@ -214,16 +214,33 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
   const auto ms_since = [](Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   };
+  // Segments marked too heavy in view: no push drives a stone into one.
+  const auto heavy_in_view = [&] {
+    std::vector<PushTarget> heavy;
+    for (std::size_t i = 0; i < state->targets.size(); ++i) {
+      if (state->verdicts[i] != BoxVerdict::kTooSmall &&
+          IsTooHeavy(state->targets[i], params, *state)) {
+        heavy.push_back(state->targets[i]);
+      }
+    }
+    return heavy;
+  };
+  std::vector<PushTarget> heavy = heavy_in_view();
   if (state->border_pending) {
     const Clock::time_point t0 = Clock::now();
     d.type = ActionType::kPush;
     d.push = PlanPush(*state->border_pending, PushKind::kBorder, params.workspace_centre_W,
-                      params.push, &state->rng, params.push_area_W);
+                      params.push, &state->rng, params.push_area_W, heavy);
     d.reason = state->border_cause == PushReport::kUnreachable
                    ? "the first push on this segment was out of reach: push only its border"
                    : "the first push on this segment hit a high force: push only its border";
     d.timing.push_generation_ms = ms_since(t0);
-    return d;
+    if (!d.push.blocked) return d;
+    // Its border cannot be pushed clear of a too-heavy segment: treat it as a failed border push.
+    state->too_heavy_W.push_back(BoxCentreW(*state->border_pending));
+    state->border_pending.reset();
+    heavy = heavy_in_view();
+    d = Decision{};
   }
 
   const Clock::time_point t_filter = Clock::now();
@@ -264,16 +281,30 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
       graspable_sized.push_back(static_cast<int>(i));
   }
 
-  // Pushes a random one of `segments` (indices into targets).
-  auto push_one_of = [&](const std::vector<int>& segments, PushKind kind, std::string reason) {
+  // Pushes a random one of `segments` (indices into targets) whose push is not blocked by a
+  // too-heavy segment; nullopt when every one is.
+  bool any_blocked = false;
+  auto push_one_of = [&](std::vector<int> segments, PushKind kind,
+                         std::string reason) -> std::optional<Decision> {
     const Clock::time_point t0 = Clock::now();
-    const int s = segments[state->rng.Index(segments.size())];
-    d.type = ActionType::kPush;
-    d.push = PlanPush(state->targets[static_cast<std::size_t>(s)], kind, params.workspace_centre_W,
-                      params.push, &state->rng, params.push_area_W);
-    d.reason = std::move(reason);
-    d.timing.push_generation_ms = ms_since(t0);
-    return d;
+    while (!segments.empty()) {
+      const std::size_t k = state->rng.Index(segments.size());
+      const int s = segments[k];
+      PushPlan plan =
+          PlanPush(state->targets[static_cast<std::size_t>(s)], kind, params.workspace_centre_W,
+                   params.push, &state->rng, params.push_area_W, heavy);
+      if (!plan.blocked) {
+        d.type = ActionType::kPush;
+        d.push = plan;
+        d.reason = std::move(reason);
+        d.timing.push_generation_ms = ms_since(t0);
+        return d;
+      }
+      any_blocked = true;
+      segments.erase(segments.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+    d.timing.push_generation_ms += ms_since(t0);
+    return std::nullopt;
   };
   if (params.allow_push && !theta_prime.empty()) {
     // Case 1: a random element of theta' whose segment is not too heavy.
@@ -285,25 +316,32 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
       }
     }
     if (!choices.empty()) {
-      return push_one_of(
-          choices, PushKind::kMoveObject,
-          "theta' holds " + std::to_string(theta_prime.size()) +
-              " hypotheses but none is executable: push one's segment toward the centre");
+      if (auto pushed = push_one_of(
+              choices, PushKind::kMoveObject,
+              "theta' holds " + std::to_string(theta_prime.size()) +
+                  " hypotheses but none is executable: push one's segment toward the centre")) {
+        return *pushed;
+      }
     }
   }
   if (params.allow_push && !too_large.empty()) {
     // Case 2: a random segment too large to grasp, through a random part of it.
-    return push_one_of(
-        too_large, PushKind::kSplit,
-        "segments too large to grasp: push through a random part of one to split it");
+    if (auto pushed = push_one_of(
+            too_large, PushKind::kSplit,
+            "segments too large to grasp: push through a random part of one to split it")) {
+      return *pushed;
+    }
   }
   if (params.allow_push && !graspable_sized.empty()) {
     // Not in the paper: a graspable-sized segment none of theta' belongs to (the temporal filter
     // never confirmed its hypotheses: seen in fewer than l_min of the last kappa frames) is pushed
     // through its centre, which turns it and moves it into a better view, instead of ending the
     // run beside it.
-    return push_one_of(graspable_sized, PushKind::kMoveObject,
-                       "a graspable-sized segment has no hypothesis the filter confirmed: push it");
+    if (auto pushed = push_one_of(
+            graspable_sized, PushKind::kMoveObject,
+            "a graspable-sized segment has no hypothesis the filter confirmed: push it")) {
+      return *pushed;
+    }
   }
   if (!any_segment) {
     ++state->views_seen_empty;
@@ -317,8 +355,10 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     return d;
   }
   return Stop(StopReason::kNothingToDo,
-              params.allow_push ? "segments remain but none can be grasped or pushed"
-                                : "segments remain but none can be grasped, and pushing is off",
+              !params.allow_push ? "segments remain but none can be grasped, and pushing is off"
+              : any_blocked      ? "segments remain but every push would drive one into a segment "
+                                   "marked too heavy"
+                                 : "segments remain but none can be grasped or pushed",
               std::move(d));
 }
 

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace pushgrasp {
 namespace {
 
@@ -176,6 +178,54 @@ TEST(PipelineTest, TooLargeSegmentsArePushedThenBorderPushedThenAvoided) {
     EXPECT_EQ(s.counts.pushes, 2);
     EXPECT_EQ(s.counts.push_failures, 2);
     EXPECT_EQ(s.counts.border_pushes, 1);
+  }
+}
+
+// A stone out of reach beyond a boulder marked too heavy: the push toward the centre would drive
+// it into the boulder, so it goes round; boxed in by boulders, the run stops saying why.
+TEST(PipelineTest, NoPushDrivesAStoneIntoASegmentMarkedTooHeavy) {
+  const PipelineParams p = Params();
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reachability{}));  // nothing reachable
+  const BoxSpec boulder = {0.3, 0.0, 0.25, 0.2, 0.15};
+  const BoxSpec stone = {0.5, 0.0, 0.05, 0.04, 0.03};
+  {
+    PipelineState s = MakePipelineState(p);
+    s.too_heavy_W.push_back({boulder.x, boulder.y, boulder.h / 2});
+    ObserveN(MakeFrame({boulder, stone}), p.fresh_frames, p, &s);
+    const Decision d = Decide(p, reach, &s);
+    ASSERT_EQ(d.type, ActionType::kPush) << d.reason;
+    EXPECT_FALSE(d.push.blocked);
+    const auto of = [&](double x) {
+      return std::find_if(s.targets.begin(), s.targets.end(), [&](const PushTarget& t) {
+        return std::abs(t.box.footprint.center.x() - x) < 0.01;
+      });
+    };
+    ASSERT_NE(of(stone.x), s.targets.end());
+    ASSERT_NE(of(boulder.x), s.targets.end());
+    EXPECT_EQ(d.push.segment_id, of(stone.x)->segment_id);
+    EXPECT_TRUE(CorridorClear(*of(stone.x), d.push, *of(boulder.x), 0.0));
+    // Straight toward the centre (-x) it would have hit the boulder.
+    PushPlan straight = d.push;
+    straight.start_W.x() = stone.x + 0.1;
+    straight.start_W.y() = 0;
+    straight.end_W = straight.start_W - Eigen::Vector3d(0.3, 0, 0);
+    straight.through_W = {stone.x, 0, straight.start_W.z()};
+    EXPECT_FALSE(CorridorClear(*of(stone.x), straight, *of(boulder.x), 0.0));
+  }
+  {
+    PipelineState s = MakePipelineState(p);
+    std::vector<BoxSpec> boxes = {stone};
+    for (const Eigen::Vector2d& c : {Eigen::Vector2d(0.37, 0), Eigen::Vector2d(0.63, 0),
+                                     Eigen::Vector2d(0.5, 0.13), Eigen::Vector2d(0.5, -0.13)}) {
+      boxes.push_back({c.x(), c.y(), 0.2, 0.2, 0.15});
+      s.too_heavy_W.push_back({c.x(), c.y(), 0.075});
+    }
+    ObserveN(MakeFrame(boxes), p.fresh_frames, p, &s);
+    const Decision d = Decide(p, reach, &s);
+    EXPECT_EQ(d.type, ActionType::kStop);
+    EXPECT_EQ(d.stop, StopReason::kNothingToDo);
+    EXPECT_THAT(d.reason, HasSubstr("marked too heavy"));
   }
 }
 

@@ -37,6 +37,74 @@ TEST(PlanPushTest, MoveObjectPushesThroughTheCentreTowardTheWorkspaceCentre) {
   EXPECT_NEAR(plan.end_W.z(), 0.75 + p.tip_height_m, 1e-9);
 }
 
+// A 20 x 20 cm boulder centred at (x, y) on the same plane.
+PushTarget Boulder(double x, double y) {
+  PushTarget b;
+  b.segment_id = 9;
+  b.X_WP.translation() = Eigen::Vector3d(0, 0, 0.75);
+  b.box.footprint.center = {static_cast<float>(x), static_cast<float>(y)};
+  b.box.footprint.length = 0.2f;
+  b.box.footprint.width = 0.2f;
+  b.box.height = 0.15f;
+  return b;
+}
+
+TEST(PlanPushTest, APushTurnsRatherThanDriveTheStoneIntoAnObstacle) {
+  Rng rng(1);
+  const PushPlannerParams p;
+  // Between the stone (y = 0.2) and the centre (y = 0), 4 cm below the stone's edge.
+  const std::vector<PushTarget> obstacles = {Boulder(0.5, 0.04)};
+  const PushPlan straight = PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng);
+  EXPECT_FALSE(CorridorClear(Target(), straight, obstacles[0], p.obstacle_clearance_m));
+  const PushPlan plan =
+      PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng, std::nullopt, obstacles);
+  EXPECT_FALSE(plan.blocked);
+  EXPECT_TRUE(CorridorClear(Target(), plan, obstacles[0], p.obstacle_clearance_m));
+  EXPECT_LT((plan.end_W - plan.start_W).normalized().dot(Eigen::Vector3d(0, -1, 0)), 0.9);
+}
+
+TEST(PlanPushTest, AStoneTouchingABoulderOnTheCentreSideIsPushedAlongItNotIntoIt) {
+  Rng rng(1);
+  const PushPlannerParams p;
+  // The boulder's top edge touches the stone's -y side (y = 0.18): the rod cannot come down
+  // between them, so the stone goes along the boulder's side.
+  const std::vector<PushTarget> obstacles = {Boulder(0.5, 0.08)};
+  const PushPlan plan =
+      PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng, std::nullopt, obstacles);
+  ASSERT_FALSE(plan.blocked);
+  EXPECT_TRUE(CorridorClear(Target(), plan, obstacles[0], p.obstacle_clearance_m));
+  EXPECT_GE((plan.end_W - plan.start_W).y(), -1e-9) << "toward the boulder";
+  EXPECT_GT(plan.start_W.y(), 0.18 + p.obstacle_clearance_m) << "the rod comes down on it";
+  // Farther from it, some push keeps clear of it too.
+  const std::vector<PushTarget> farther = {Boulder(0.5, 0.0)};
+  const PushPlan away =
+      PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng, std::nullopt, farther);
+  ASSERT_FALSE(away.blocked);
+  EXPECT_TRUE(CorridorClear(Target(), away, farther[0], p.obstacle_clearance_m));
+}
+
+TEST(PlanPushTest, AStoneBoxedInByObstaclesHasNoPush) {
+  Rng rng(1);
+  const PushPlannerParams p;
+  const std::vector<PushTarget> around = {Boulder(0.5, 0.08), Boulder(0.5, 0.32),
+                                          Boulder(0.37, 0.2), Boulder(0.63, 0.2)};
+  EXPECT_TRUE(
+      PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng, std::nullopt, around).blocked);
+  // Without them the same push is planned and not blocked.
+  EXPECT_FALSE(PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng).blocked);
+}
+
+TEST(PlanPushTest, TheCorridorTestSeesTheSweepAndTheRodsStart) {
+  Rng rng(1);
+  const PushPlannerParams p;
+  const PushPlan plan = PlanPush(Target(), PushKind::kMoveObject, kCentre, p, &rng);  // along -y
+  EXPECT_TRUE(CorridorClear(Target(), plan, Boulder(0.9, 0.2), 0.01));   // far to the side
+  EXPECT_FALSE(CorridorClear(Target(), plan, Boulder(0.5, 0.0), 0.01));  // on the way
+  // Behind the stone, where the rod comes down (the start is 6 cm above the stone's centre).
+  EXPECT_FALSE(CorridorClear(Target(), plan, Boulder(0.5, 0.36), 0.01));
+  EXPECT_TRUE(CorridorClear(Target(), plan, Boulder(0.5, 0.40), 0.01));
+}
+
 TEST(PlanPushTest, SplitGoesThroughAPointOfTheSegment) {
   Rng rng(2);
   const PushTarget t = Target();
@@ -113,6 +181,9 @@ TEST(PlanPushTest, RejectsNonsenseParams) {
   PushPlannerParams q;
   q.turn_steps = 0;
   EXPECT_THROW(q.Validate(), std::invalid_argument);
+  PushPlannerParams r;
+  r.obstacle_clearance_m = -0.01;
+  EXPECT_THROW(r.Validate(), std::invalid_argument);
   const Eigen::AlignedBox2d inverted(Eigen::Vector2d(1, 1), Eigen::Vector2d(0, 0));
   EXPECT_THROW(PlanPush(Target(), PushKind::kSplit, kCentre, {}, &rng, inverted),
                std::invalid_argument);

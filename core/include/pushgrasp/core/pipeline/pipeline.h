@@ -17,6 +17,9 @@
 //   alone: see `min_segment_frames`.
 // - theta_failed forgets the failures within eps_discard of a push's stroke once the push is done:
 //   the stroke moved what lay there (pushes go toward the centre, where the old failures gather).
+// - No push drives a stone into a segment marked too heavy that is in view (PlanPush's
+//   obstacles); a segment whose every push would is left, and when nothing else is left the run
+//   stops saying so. A border push that cannot keep clear marks its segment too heavy at once.
 // - A graspable-sized segment none of theta' belongs to (the filter never confirmed it) is pushed
 //   through its centre when neither case applies, rather than ending the run beside it.
 

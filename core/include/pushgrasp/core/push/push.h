@@ -7,9 +7,14 @@
 // After a push aborted on force: a second push on the same segment that only crosses its border.
 // All three are straight strokes of the rod tip just above the support plane, starting outside
 // the segment's footprint; against a wall the stroke turns until it starts where the rod fits.
+// Not in the paper: a stroke never drives the stone into an obstacle (a segment marked too
+// heavy). The corridor the footprint sweeps must stay clear of every obstacle's footprint; the
+// stroke turns away from the centre direction until it is, if need be all the way round (the
+// stone is then pushed away from the boulder); with no clear direction the plan is `blocked`.
 
 #include <Eigen/Geometry>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -47,6 +52,8 @@ struct PushPlannerParams {
   /// the wall, which the pipeline then escalates). Radians in [0, pi]; pi/2 = along the wall.
   double max_turn_rad = 1.5707963267948966;
   int turn_steps = 3;  ///< >= 1
+  /// Obstacles' footprints are grown by this margin before the corridor test, metres, >= 0.
+  double obstacle_clearance_m = 0.01;
   void Validate() const;
 };
 
@@ -63,6 +70,9 @@ struct PushPlan {
   Eigen::Vector3d start_W = Eigen::Vector3d::Zero();    ///< rod-tip start
   Eigen::Vector3d end_W = Eigen::Vector3d::Zero();      ///< rod-tip end
   Eigen::Vector3d through_W = Eigen::Vector3d::Zero();  ///< the point of the segment aimed at
+  /// Every direction's corridor (or start) meets an obstacle: not to be executed. The stroke is
+  /// then the straight one, for the log.
+  bool blocked = false;
 };
 
 /// Throws std::invalid_argument naming `field` unless area_W is unset or has finite corners with
@@ -72,9 +82,18 @@ void ValidatePushArea(const std::optional<Eigen::AlignedBox2d>& area_W, const ch
 /// Plans one push of `target` toward `centre_W` (projected on the segment's plane). Random choices
 /// (the point for kSplit, the side for kBorder, the direction near the centre) come from `rng`.
 /// `area_W` is the floor plan of W (x, y) where the rod may come down, e.g. the bed's interior
-/// less the rod's radius; unset = anywhere.
+/// less the rod's radius; unset = anywhere. `obstacles` are segments the stone must not be
+/// pushed into (their box footprints, on their planes, are compared in the x, y of W).
 PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d& centre_W,
                   const PushPlannerParams& params, Rng* rng,
-                  const std::optional<Eigen::AlignedBox2d>& area_W = std::nullopt);
+                  const std::optional<Eigen::AlignedBox2d>& area_W = std::nullopt,
+                  std::span<const PushTarget> obstacles = {});
+
+/// Whether a push of `target` along `plan` keeps clear of `obstacle` (x, y of W): the rod's start
+/// lies outside the obstacle's footprint grown by `clearance_m`, and so does the footprint swept
+/// from where the rod first meets it to the end of the stroke; a stone already within the
+/// clearance may move along the obstacle or away from it, never closer.
+bool CorridorClear(const PushTarget& target, const PushPlan& plan, const PushTarget& obstacle,
+                   double clearance_m);
 
 }  // namespace pushgrasp
