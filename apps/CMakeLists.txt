@@ -12,11 +12,10 @@ if(PUSHGRASP_BUILD_SIM)
     PUSHGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PUSHGRASP_BUILD_EXE="$<TARGET_FILE:pushgrasp>"
     PUSHGRASP_VERSION="${PROJECT_VERSION}")
   target_compile_definitions(pushgrasp PRIVATE PUSHGRASP_WITH_SIM)
-  # bench replaces the global operator new/delete (malloc/free) to count allocations.
+  # bench counts allocations: the CLI replaces every global operator new/delete, except in
+  # sanitizer builds (tests/testing/allocation_counter.h).
   target_sources(pushgrasp PRIVATE bench.cc)
-  target_link_libraries(pushgrasp PRIVATE pushgrasp::testing)
-  set_source_files_properties(bench.cc PROPERTIES COMPILE_OPTIONS
-    "$<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>")
+  target_link_libraries(pushgrasp PRIVATE pushgrasp::testing pushgrasp::allocation_counter)
 endif()
 
 # Installed in <bindir>, finding the libraries in <libdir> relative to itself.

@@ -9,7 +9,7 @@
 #include <time.h>
 
 #include <algorithm>
-#include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -38,21 +38,8 @@
 #include "pushgrasp/sim/sim_robot.h"
 #include "pushgrasp/sim/simulation.h"
 #include "pushgrasp/viz/plot.h"
+#include "testing/allocation_counter.h"
 #include "testing/measure.h"
-
-// Every heap allocation of the process is counted (one relaxed atomic increment), so `bench` can
-// report allocations per frame.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pushgrasp::apps {
 namespace {
@@ -194,13 +181,13 @@ struct BackendRun {
 
 void RunOnce(Segmenter& segmenter, const BenchFrame& frame, const GraspParams& grasp,
              SegmentationResult* seg, GraspWorkspace* ws, GraspResult* grasps, BackendRun* run) {
-  const long a0 = g_allocations.load(std::memory_order_relaxed);
+  const long a0 = testing::AllocationCount();
   const double t0 = ThreadCpuMs();
   segmenter.Segment(frame.cloud_C, std::nullopt, seg);
   const double t1 = ThreadCpuMs();
   GenerateHypotheses(*seg, grasp, ws, grasps);
   const double t2 = ThreadCpuMs();
-  const long a1 = g_allocations.load(std::memory_order_relaxed);
+  const long a1 = testing::AllocationCount();
   run->outlier_ms.push_back(seg->timing.outlier_ms);
   run->plane_ms.push_back(seg->timing.plane_ms);
   run->cluster_ms.push_back(seg->timing.cluster_ms);
@@ -249,20 +236,23 @@ std::pair<BackendRun, BackendRun> RunBoth(const std::vector<BenchFrame>& frames,
 }
 
 json Summary(const BackendRun& r) {
-  json j{
-      {"outlier_ms", Median(r.outlier_ms)},
-      {"plane_ms", Median(r.plane_ms)},
-      {"cluster_ms", Median(r.cluster_ms)},
-      {"s1_cpu_ms", Median(r.s1_ms)},
-      {"s2_cpu_ms", Median(r.s2_ms)},
-      {"s1s2_cpu_ms", Median(r.total_ms)},
-      {"per_hypothesis_ms", Median(r.per_hypothesis_ms)},
-      {"allocations_per_frame", Median(r.allocations)},
-      {"max_allocations_per_frame",
-       r.allocations.empty() ? 0.0 : *std::max_element(r.allocations.begin(), r.allocations.end())},
-      {"segments", r.segments},
-      {"hypotheses", r.hypotheses},
-      {"samples", r.total_ms.size()}};
+  json j{{"outlier_ms", Median(r.outlier_ms)},
+         {"plane_ms", Median(r.plane_ms)},
+         {"cluster_ms", Median(r.cluster_ms)},
+         {"s1_cpu_ms", Median(r.s1_ms)},
+         {"s2_cpu_ms", Median(r.s2_ms)},
+         {"s1s2_cpu_ms", Median(r.total_ms)},
+         {"per_hypothesis_ms", Median(r.per_hypothesis_ms)},
+         {"allocations_per_frame", nullptr},
+         {"max_allocations_per_frame", nullptr},
+         {"segments", r.segments},
+         {"hypotheses", r.hypotheses},
+         {"samples", r.total_ms.size()}};
+  if (testing::AllocationCountingAvailable()) {
+    j["allocations_per_frame"] = Median(r.allocations);
+    j["max_allocations_per_frame"] =
+        r.allocations.empty() ? 0.0 : *std::max_element(r.allocations.begin(), r.allocations.end());
+  }
   if (r.quality.stones > 0 || r.quality.segments > 0) {
     j["quality"] = {
         {"precision", r.quality.precision()},
@@ -312,12 +302,16 @@ void PrintCamera(const json& j) {
                     s["quality"]["recall"].get<double>());
       pr = buf;
     }
-    std::printf("%-10s %8.3f %8.3f %8.3f | %8.3f %8.3f %8.3f %9.4f %7.0f %5d %5d %17s\n", b,
+    const std::string allocs =
+        s["allocations_per_frame"].is_null()
+            ? "-"
+            : std::to_string(std::lround(s["allocations_per_frame"].get<double>()));
+    std::printf("%-10s %8.3f %8.3f %8.3f | %8.3f %8.3f %8.3f %9.4f %7s %5d %5d %17s\n", b,
                 s["outlier_ms"].get<double>(), s["plane_ms"].get<double>(),
                 s["cluster_ms"].get<double>(), s["s1_cpu_ms"].get<double>(),
                 s["s2_cpu_ms"].get<double>(), s["s1s2_cpu_ms"].get<double>(),
-                s["per_hypothesis_ms"].get<double>(), s["allocations_per_frame"].get<double>(),
-                s["segments"].get<int>(), s["hypotheses"].get<int>(), pr.c_str());
+                s["per_hypothesis_ms"].get<double>(), allocs.c_str(), s["segments"].get<int>(),
+                s["hypotheses"].get<int>(), pr.c_str());
   }
   std::printf(
       "pcl/organized: S1 %.1fx, S1+S2 %.1fx  (stage columns: the segmenter's wall time; "
@@ -508,6 +502,10 @@ int RunBench(const BenchOptions& o) {
   }
   if (!o.scale_dir.empty()) report["scale_study"] = ScaleStudy(o, config);
   report["peak_rss_mb"] = PeakRssMb();
+  report["allocation_counting"] = testing::AllocationCountingAvailable();
+  if (!testing::AllocationCountingAvailable()) {
+    std::fprintf(stderr, "pushgrasp bench: allocation counting unavailable under sanitizers\n");
+  }
   if (o.json) {
     std::cout << report.dump() << "\n";
   } else {

@@ -14,8 +14,5 @@ pushgrasp_add_test(selection_test SOURCES action/selection_test.cc DEPS pushgras
 pushgrasp_add_test(push_test SOURCES push/push_test.cc DEPS pushgrasp::core)
 pushgrasp_add_test(pipeline_test SOURCES pipeline/pipeline_test.cc DEPS pushgrasp::core)
 pushgrasp_add_test(allocation_test SOURCES perception/allocation_test.cc
-  DEPS pushgrasp::core pushgrasp::testing)
-# The replaced global operator new/delete use malloc/free; GCC flags the pair once inlined.
-target_compile_options(allocation_test PRIVATE
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
+  DEPS pushgrasp::core pushgrasp::testing pushgrasp::allocation_counter)
 pushgrasp_add_test(workspace_test SOURCES perception/workspace_test.cc DEPS pushgrasp::core)

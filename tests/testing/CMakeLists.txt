@@ -6,10 +6,18 @@ add_library(pushgrasp::testing ALIAS pushgrasp_testing)
 target_include_directories(pushgrasp_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pushgrasp_testing PUBLIC pushgrasp::core)
 pushgrasp_target_defaults(pushgrasp_testing)
+# Counting replacements of every global operator new/delete (allocation_counter.h): an object
+# library, so they replace the operators only in the executables that link it.
+add_library(pushgrasp_allocation_counter OBJECT allocation_counter.cc)
+add_library(pushgrasp::allocation_counter ALIAS pushgrasp_allocation_counter)
+target_include_directories(pushgrasp_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+pushgrasp_target_defaults(pushgrasp_allocation_counter)
 
 if(PUSHGRASP_BUILD_TESTS)
   pushgrasp_add_test(synthetic_scene_test SOURCES synthetic_scene_test.cc DEPS pushgrasp::testing)
   pushgrasp_add_test(segmentation_score_test SOURCES segmentation_score_test.cc
     DEPS pushgrasp::testing)
   pushgrasp_add_test(measure_test SOURCES measure_test.cc DEPS pushgrasp::testing)
+  pushgrasp_add_test(allocation_counter_test SOURCES allocation_counter_test.cc
+    DEPS pushgrasp::allocation_counter)
 endif()

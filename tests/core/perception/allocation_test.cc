@@ -1,26 +1,14 @@
 // Steady-state frames allocate nothing: S1 (organized backend) and S2 reuse their buffers. Counts
-// every global operator new of this test executable (a deterministic count, not a timing).
+// every global operator new of this test executable (a deterministic count, not a timing), which
+// sanitizer builds cannot (testing/allocation_counter.h): there the tests are skipped.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <vector>
 
 #include "pushgrasp/core/grasp/hypotheses.h"
 #include "pushgrasp/core/perception/organized_segmenter.h"
+#include "testing/allocation_counter.h"
 #include "testing/synthetic_scene.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pushgrasp {
 namespace {
@@ -38,6 +26,9 @@ testing::SyntheticScene Scene(int width, int height, std::uint64_t seed) {
 class AllocationTest : public ::testing::TestWithParam<std::pair<int, int>> {};
 
 TEST_P(AllocationTest, SteadyStateFrameAllocatesNothing) {
+  if (!testing::AllocationCountingAvailable()) {
+    GTEST_SKIP() << "allocation counting unavailable under sanitizers (their allocator stays)";
+  }
   const auto [w, h] = GetParam();
   // Two noise realisations of one scene, like consecutive frames of a stream.
   testing::SyntheticSceneParams p;
@@ -62,20 +53,13 @@ TEST_P(AllocationTest, SteadyStateFrameAllocatesNothing) {
   frame(a);
   frame(b);  // warm-up: buffers grow to the larger of the two frames
   for (const testing::SyntheticScene* s : {&a, &b, &a}) {
-    const long before = g_allocations.load();
+    const long before = testing::AllocationCount();
     frame(*s);
-    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_EQ(testing::AllocationCount() - before, 0);
   }
   EXPECT_EQ(seg.status, SegmentationStatus::kOk);
   EXPECT_EQ(seg.segments.size(), a.objects.size());
   EXPECT_GT(grasps.hypotheses.size(), 0u);
-}
-
-TEST(AllocationCounterTest, CountsAllocations) {
-  const long before = g_allocations.load();
-  auto* v = new std::vector<int>(100);
-  delete v;
-  EXPECT_EQ(g_allocations.load() - before, 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Resolutions, AllocationTest,
