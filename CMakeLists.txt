@@ -6,6 +6,9 @@ option(PUSHGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 option(PUSHGRASP_BUILD_SIM "Build the MuJoCo simulation" ON)
 option(PUSHGRASP_BUILD_EXAMPLES "Build the examples (examples/custom_robot)" ON)
 option(PUSHGRASP_BUILD_PYTHON "Build the Python module pushgrasp (pybind11)" ON)
+# libFuzzer targets for the readers (fuzz/); clang only. Build them in a sanitizer build (the asan
+# preset compiles everything with -fsanitize=fuzzer-no-link for their coverage).
+option(PUSHGRASP_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 option(PUSHGRASP_CCACHE "Compile through ccache when it is installed" ON)
 # Shared libraries by default: libpushgrasp_io.so and libpushgrasp_reference.so then find the PCL
 # modules beside themselves in a moved prefix whatever program links them (static, io would sit
@@ -53,6 +56,10 @@ endif()
 
 if(PUSHGRASP_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+# The fuzz targets, and (with the tests) the replay of their regression inputs.
+if(PUSHGRASP_BUILD_TESTS OR PUSHGRASP_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 if(PUSHGRASP_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

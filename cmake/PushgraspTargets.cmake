@@ -58,8 +58,31 @@ function(pushgrasp_add_module name)
   add_dependencies(${ARG_LOADER} pushgrasp_${name})
 endfunction()
 
+# The test cases labelled `slow`: the closed-loop runs, evals and sim trials of 10 s or more in a
+# release build (Testing/Temporary/CTestCostData.txt). `ctest -LE slow` leaves them out (the
+# sanitizer job, scripts/sanitize); the full suite runs them.
+set(PUSHGRASP_SLOW_TESTS
+  RunTest.ThePileIsCollectedInFourOfFiveSeedsAndLessWithoutPushing
+  RunTest.BoulderNearSideCollectsItsStone
+  RunTest.SingleCollectsItsStoneWithOneGrasp
+  RunTest.AKilledRunLeavesALogWhoseLinesAllParse
+  GraspSurveyTest.EveryStoneOfThePileIsGraspedAloneAcrossBothAxes
+  SkillTrialTest.GraspsALoneStoneFromADetectedHypothesis
+  EvalTest.TwoEvalsWithTheSameSeedsGiveIdenticalPerTrialResults
+  EvalTest.ResumingAnInterruptedEvalRunsOnlyTheMissingTrials
+  EvalTest.RunsEveryTrialAsAProcessAndWritesTheResults
+  SimCameraTest.DetectFindsScatteredStonesWithS_M
+  SimCameraTest.SameSeedSameFrameOtherSeedOtherFrame
+  SimGraspSurveyTest.GraspsWithTheTeachInItIsGiven
+  SimGraspSurveyTest.TabulatesTheLiftsAndWritesOneCsvRowPerAttempt
+  BenchTest.CrowdedSceneGivesTheWholeJsonReport
+  ScenarioTest.EverySeedOfEveryPresetIsASceneRedrawnDeterministically
+  SimulationTest.FiftyCrowdedStonesSettleWithoutFillingTheContactBuffer
+  SimCliTest.SameSeedSameBytesOtherSeedOtherBytes)
+
 # pushgrasp_add_test(<name> SOURCES ... [DEPS ...] [TIMEOUT s]): one GoogleTest executable
-# registered with CTest; each test case times out after TIMEOUT seconds (default 300).
+# registered with CTest; each test case times out after TIMEOUT seconds (default 300). Its cases
+# in PUSHGRASP_SLOW_TESTS get the label `slow`.
 function(pushgrasp_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
   if(NOT ARG_TIMEOUT)
@@ -71,5 +94,9 @@ function(pushgrasp_add_test name)
     PUSHGRASP_REAL_DATA_DIR="${PUSHGRASP_REAL_DATA_DIR}"
     PUSHGRASP_SOURCE_DIR="${PUSHGRASP_SOURCE_DIR}")
   pushgrasp_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  list(JOIN PUSHGRASP_SLOW_TESTS ":" slow)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${slow}"
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${slow}"
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS slow)
 endfunction()

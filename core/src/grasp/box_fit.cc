@@ -21,8 +21,13 @@ using detail::V8;
 // Points p[0..7] as x and y lanes.
 inline void Deinterleave2(const Eigen::Vector2f* p, V8* x, V8* y) {
   const V8 a = detail::Load(p->data()), b = detail::Load(p->data() + 8);
+#if defined(__clang__)
+  *x = __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14);
+  *y = __builtin_shufflevector(a, b, 1, 3, 5, 7, 9, 11, 13, 15);
+#else
   *x = __builtin_shuffle(a, b, I8{0, 2, 4, 6, 8, 10, 12, 14});
   *y = __builtin_shuffle(a, b, I8{1, 3, 5, 7, 9, 11, 13, 15});
+#endif
 }
 
 // The first point of the maximum of each key x, x+y, y, y-x and of the minimum of each (the

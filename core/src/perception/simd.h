@@ -1,5 +1,5 @@
 #pragma once
-// Internal 8-lane vectors (GCC vector extensions) for the per-pixel kernels of the organized
+// Internal 8-lane vectors (GCC vector extensions, which clang has too) for the per-pixel kernels of the organized
 // backend. The default x86-64 build lowers them to pairs of SSE registers; functions marked
 // PUSHGRASP_CLONES also get an AVX2 clone chosen at load time (GCC target_clones). Both compute
 // the same floats: the same operations in the same order, no FMA contraction.
@@ -46,12 +46,22 @@ inline I8 LoadMask(const std::uint8_t* p) {
 inline void Deinterleave(const Eigen::Vector3f* p, V8* x, V8* y, V8* z) {
   const float* f = p->data();
   const V8 a = Load(f), b = Load(f + 8), c = Load(f + 16);
+#if defined(__clang__)
+  // clang has no __builtin_shuffle; the same lane picks with constant indices.
+  *x = __builtin_shufflevector(__builtin_shufflevector(a, b, 0, 3, 6, 9, 12, 15, 0, 0), c, 0, 1,
+                               2, 3, 4, 5, 10, 13);
+  *y = __builtin_shufflevector(__builtin_shufflevector(a, b, 1, 4, 7, 10, 13, 0, 0, 0), c, 0, 1,
+                               2, 3, 4, 8, 11, 14);
+  *z = __builtin_shufflevector(__builtin_shufflevector(a, b, 2, 5, 8, 11, 14, 0, 0, 0), c, 0, 1,
+                               2, 3, 4, 9, 12, 15);
+#else
   *x = __builtin_shuffle(__builtin_shuffle(a, b, I8{0, 3, 6, 9, 12, 15, 0, 0}), c,
                          I8{0, 1, 2, 3, 4, 5, 10, 13});
   *y = __builtin_shuffle(__builtin_shuffle(a, b, I8{1, 4, 7, 10, 13, 0, 0, 0}), c,
                          I8{0, 1, 2, 3, 4, 8, 11, 14});
   *z = __builtin_shuffle(__builtin_shuffle(a, b, I8{2, 5, 8, 11, 14, 0, 0, 0}), c,
                          I8{0, 1, 2, 3, 4, 9, 12, 15});
+#endif
 }
 
 /// Whether the CPU runs the AVX2 clones. Where it does not, GCC lowers the 8-lane code of the
