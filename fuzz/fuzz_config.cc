@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const std::string yaml = ConfigToYaml(config);
   if (ConfigToYaml(ParseConfig(yaml, "resolved")) != yaml) {
-    fuzz::Finding("a config that does not read back as itself");
+    fuzz::Finding("a config that does not read back as itself:\n" + yaml);
   }
   return 0;
 }

@@ -11,8 +11,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           "fuzz.yaml")) {
     return 0;
   }
-  if (!(ParseScenario(ScenarioToYaml(params), "resolved") == params)) {
-    pushgrasp::fuzz::Finding("a scenario that does not read back as itself");
+  const std::string yaml = ScenarioToYaml(params);
+  if (!(ParseScenario(yaml, "resolved") == params)) {
+    pushgrasp::fuzz::Finding("a scenario that does not read back as itself:\n" + yaml);
   }
   return 0;
 }

@@ -261,7 +261,8 @@ PointCloud FromCloud2(const fs::path& path, const pcl::PCLPointCloud2& cloud) {
 }
 
 // Checks a PLY header, and for binary files that the vertex block is complete, before PCL (whose
-// reader does not notice truncated files) sees it.
+// reader does not notice truncated files) sees it. A list property of the vertex element is
+// refused: PCL sizes it by the first vertex's list and aborts on a longer one (an assert).
 void PreflightPly(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, "cannot open");
@@ -269,7 +270,7 @@ void PreflightPly(const fs::path& path) {
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) Fail(path, "not a PLY file");
   std::string format;
   std::uint64_t vertices = 0, stride = 0, props = 0;
-  bool in_vertex = false, first_element = true, vertex_first = false, list_in_vertex = false;
+  bool in_vertex = false, first_element = true, vertex_first = false;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
@@ -295,7 +296,7 @@ void PreflightPly(const fs::path& path) {
           {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
       int size = 0;
       for (const auto& [t, n] : kSizes) size = type == t ? n : size;
-      if (type == "list") list_in_vertex = true;
+      if (type == "list") Fail(path, "a list property in the vertex element is not supported");
       stride += static_cast<std::uint64_t>(size);
       ++props;
     } else if (word == "end_header") {
@@ -303,7 +304,7 @@ void PreflightPly(const fs::path& path) {
       if (vertices == 0) Fail(path, "PLY file without vertices");
       const auto body = static_cast<std::uint64_t>(in.tellg());
       const std::uint64_t left = fs::file_size(path) - std::min(body, fs::file_size(path));
-      if (format != "ascii" && vertex_first && !list_in_vertex) {
+      if (format != "ascii" && vertex_first) {
         if (vertices > left || left < vertices * stride) Fail(path, "truncated PLY data");
       }
       // At the least a byte a vertex (ascii: a value and a separator a property), before PCL

@@ -417,5 +417,32 @@ TEST_F(PlyTest, HeaderCountsBeyondTheFileAreIoErrors) {
   }
 }
 
+TEST_F(PlyTest, AListPropertyOfTheVerticesIsAnIoError) {
+  // PCL sizes a vertex list by the first vertex and aborted (an assert) on a longer list after it;
+  // found by fuzz_ply (fuzz/regressions/ply/).
+  for (const char* format : {"ascii", "binary_big_endian"}) {
+    const fs::path path = dir_ / (std::string(format) + "_list.ply");
+    std::string body = std::string(format) == "ascii" ? "0 0 0 1 5\n1 0 0 3 5 6 7\n" : "";
+    if (body.empty()) {
+      const unsigned char v0[] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 5};
+      const unsigned char v1[] = {0x3f, 0x80, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 3, 0, 0,
+                                  0,    5,    0, 0, 0, 6, 0, 0, 0, 7, 0, 0, 0, 0};
+      body.assign(reinterpret_cast<const char*>(v0), sizeof(v0));
+      body.append(reinterpret_cast<const char*>(v1), sizeof(v1) - 1);
+    }
+    WriteBytes(path, std::string("ply\nformat ") + format +
+                         " 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                         "property float z\nproperty list uchar int ids\nend_header\n" +
+                         body);
+    try {
+      ReadPly(path);
+      ADD_FAILURE() << format;
+    } catch (const IoError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("list property")) << format;
+      EXPECT_THAT(e.what(), HasSubstr(path.string())) << format;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pushgrasp
