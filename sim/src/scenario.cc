@@ -27,6 +27,26 @@ bool IsPair(const std::vector<double>& v) {
 
 // ---- YAML reading -------------------------------------------------------------------------
 
+// Whether s is UTF-8 without control characters: text that the scenario's YAML (a run folder's
+// scenario.yaml, results.csv) writes back unchanged.
+bool IsPrintableUtf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const int extra = c < 0x80             ? 0
+                      : (c & 0xe0) == 0xc0 ? 1
+                      : (c & 0xf0) == 0xe0 ? 2
+                      : (c & 0xf8) == 0xf0 ? 3
+                                           : -1;
+    if (extra < 0 || (extra == 0 && (c < 0x20 || c == 0x7f))) return false;
+    if (s.size() - i <= static_cast<std::size_t>(extra)) return false;
+    for (int k = 1; k <= extra; ++k) {
+      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return false;
+    }
+    i += static_cast<std::size_t>(extra) + 1;
+  }
+  return true;
+}
+
 class Reader {
  public:
   Reader(const YAML::Node& node, std::string path, const std::string& source)
@@ -62,6 +82,9 @@ class Reader {
           Fail(Path(key), "must be >= 0, got " + s);
       }
       *out = n.as<T>();
+      if constexpr (std::is_same_v<T, std::string>) {
+        if (!IsPrintableUtf8(*out)) Fail(Path(key), "must be printable UTF-8 text");
+      }
     } catch (const YAML::Exception&) {
       Fail(Path(key), "has the wrong type");
     }

@@ -54,6 +54,25 @@ TEST(ScenarioTest, YamlRoundTripsEveryValue) {
   EXPECT_EQ(ParseScenario(ScenarioToYaml(odd), "odd"), odd) << ScenarioToYaml(odd);
 }
 
+TEST(ScenarioTest, TextThatWouldNotReadBackIsRefused) {
+  // A name with bytes that are not UTF-8 was accepted and then written to scenario.yaml as
+  // something else (found by fuzz_scenario, fuzz/regressions/scenario/).
+  EXPECT_NE(ErrorOf("name: \"ab\\xA1\\x04\"").find("test.yaml: name: must be printable UTF-8"),
+            std::string::npos)
+      << ErrorOf("name: \"ab\\xA1\\x04\"");
+  EXPECT_NE(ErrorOf(std::string("name: ab\xa1\x04\xff")).find("name: must be printable UTF-8"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name: \"tab\\there\"").find("name: must be printable UTF-8"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("vpg: {file: \"a\\x01.txt\"}").find("vpg.file: must be printable UTF-8"),
+            std::string::npos);
+  // UTF-8 text stays, and reads back as itself.
+  EXPECT_EQ(ErrorOf("name: Geröll östlich"), "");
+  ScenarioParams p = ScenarioPreset("pile");
+  p.name = "Geröll östlich";
+  EXPECT_EQ(ParseScenario(ScenarioToYaml(p), "utf8"), p) << ScenarioToYaml(p);
+}
+
 TEST(ScenarioTest, BadFilesGiveClearErrors) {
   EXPECT_NE(
       ErrorOf("stones: {count: 3, colour: red}").find("test.yaml: stones.colour: unknown key"),
