@@ -76,7 +76,12 @@ std::array<double, N> TakeVector(const fs::path& path, const YAML::Node& node,
 void RejectUnknown(const fs::path& path, const YAML::Node& map,
                    std::initializer_list<const char*> known, const std::string& prefix) {
   for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
+    // A key that is a list or a mapping (`? [a]: 1`) is no name.
+    if (!kv.first.IsScalar()) {
+      throw ConfigError(path.string() + ": a key that is not a name in " +
+                        QuoteForMessage(prefix.empty() ? "<root>" : prefix));
+    }
+    const std::string& key = kv.first.Scalar();
     bool ok = false;
     for (const char* k : known) ok = ok || key == k;
     if (!ok) throw ConfigError(path.string() + ": unknown key " + QuoteForMessage(prefix + key));

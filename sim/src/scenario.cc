@@ -57,7 +57,9 @@ class Reader {
   void Keys(std::initializer_list<const char*> known) const {
     std::set<std::string> k(known.begin(), known.end());
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      // A key that is a list or a mapping (`? [a]: 1`) is no name.
+      if (!kv.first.IsScalar()) Fail(path_.empty() ? "<root>" : path_, "a key that is not a name");
+      const std::string& key = kv.first.Scalar();
       if (!k.contains(key)) {
         std::string list;
         for (const auto& s : k) list += (list.empty() ? "" : ", ") + s;

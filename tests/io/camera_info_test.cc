@@ -156,6 +156,8 @@ TEST_F(CameraInfoTest, YamlErrorsNameTheField) {
   };
   EXPECT_THAT(config_error("width: 640\nheight: 480\nfx: 1\nfy: 1\ncx: 1\n"), HasSubstr("'cy'"));
   EXPECT_THAT(config_error(base + "depth_scale: -0.001\n"), HasSubstr("'depth_scale'"));
+  // A list as a key escaped as yaml-cpp's own exception (found by fuzz_scenario's twin reader).
+  EXPECT_THAT(config_error(base + "? [a, b]\n: 1\n"), HasSubstr("a key that is not a name"));
   EXPECT_THAT(config_error("width: 640\nfx: 1\nfy: 1\ncx: 1\ncy: 1\n"), HasSubstr("'height'"));
   EXPECT_THAT(config_error("width: -640\nheight: 480\nfx: 1\nfy: 1\ncx: 1\ncy: 1\n"),
               HasSubstr("'width'"));

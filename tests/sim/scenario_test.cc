@@ -66,6 +66,12 @@ TEST(ScenarioTest, TextThatWouldNotReadBackIsRefused) {
             std::string::npos);
   EXPECT_NE(ErrorOf("vpg: {file: \"a\\x01.txt\"}").find("vpg.file: must be printable UTF-8"),
             std::string::npos);
+  // A list as a key escaped as yaml-cpp's own exception (found by fuzz_scenario).
+  EXPECT_NE(ErrorOf("? [A, single]\n: 1\n").find("test.yaml: <root>: a key that is not a name"),
+            std::string::npos)
+      << ErrorOf("? [A, single]\n: 1\n");
+  EXPECT_NE(ErrorOf("stones: {? {a: 1}: 2}").find("stones: a key that is not a name"),
+            std::string::npos);
   // UTF-8 text stays, and reads back as itself.
   EXPECT_EQ(ErrorOf("name: Geröll östlich"), "");
   ScenarioParams p = ScenarioPreset("pile");
