@@ -67,6 +67,7 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(pipeline.allow_push),
     PUSHGRASP_FIELD(pipeline.border_push),
     PUSHGRASP_FIELD(pipeline.failure_memory),
+    PUSHGRASP_FIELD(pipeline.avoid_large_segments),
     PUSHGRASP_FIELD(pipeline.heavy_match_m),
     PUSHGRASP_FIELD(pipeline.min_segment_frames),
     PUSHGRASP_FIELD(pipeline.selection.eps_discard_m),
@@ -237,6 +238,7 @@ PipelineParams FromSection(const PipelineConfig& c) {
   p.allow_push = c.allow_push;
   p.border_push = c.border_push;
   p.failure_memory = c.failure_memory;
+  p.avoid_large_segments = c.avoid_large_segments;
   p.heavy_match_m = c.heavy_match_m;
   p.min_segment_frames = c.min_segment_frames;
   return p;

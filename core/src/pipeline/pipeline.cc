@@ -281,18 +281,32 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
       graspable_sized.push_back(static_cast<int>(i));
   }
 
-  // Pushes a random one of `segments` (indices into targets) whose push is not blocked by a
-  // too-heavy segment; nullopt when every one is.
+  // What a stone pushed toward the centre must not be driven into: the too-heavy segments and,
+  // unless switched off, the other segments too large to grasp (a boulder not yet marked, a pile).
+  const auto obstacles_for = [&](PushKind kind) {
+    std::vector<PushTarget> o = heavy;
+    if (kind == PushKind::kMoveObject && params.avoid_large_segments) {
+      for (const int i : too_large) o.push_back(state->targets[static_cast<std::size_t>(i)]);
+    }
+    return o;
+  };
+  // Pushes a random one of `segments` (indices into targets) whose push is not blocked by an
+  // obstacle other than itself; nullopt when every one is.
   bool any_blocked = false;
   auto push_one_of = [&](std::vector<int> segments, PushKind kind,
                          std::string reason) -> std::optional<Decision> {
+    const std::vector<PushTarget> all_obstacles = obstacles_for(kind);
     const Clock::time_point t0 = Clock::now();
     while (!segments.empty()) {
       const std::size_t k = state->rng.Index(segments.size());
       const int s = segments[k];
-      PushPlan plan =
-          PlanPush(state->targets[static_cast<std::size_t>(s)], kind, params.workspace_centre_W,
-                   params.push, &state->rng, params.push_area_W, heavy);
+      const PushTarget& target = state->targets[static_cast<std::size_t>(s)];
+      std::vector<PushTarget> obstacles;
+      for (const PushTarget& o : all_obstacles) {
+        if (o.segment_id != target.segment_id) obstacles.push_back(o);
+      }
+      PushPlan plan = PlanPush(target, kind, params.workspace_centre_W, params.push, &state->rng,
+                               params.push_area_W, obstacles);
       if (!plan.blocked) {
         d.type = ActionType::kPush;
         d.push = plan;

@@ -229,6 +229,33 @@ TEST(PipelineTest, NoPushDrivesAStoneIntoASegmentMarkedTooHeavy) {
   }
 }
 
+// The same stone beyond a boulder not yet marked (too large to grasp): a push toward the centre
+// keeps clear of it too, unless avoid_large_segments is off.
+TEST(PipelineTest, APushedStoneKeepsClearOfSegmentsTooLargeToGrasp) {
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reachability{}));  // nothing reachable
+  const Frame frame = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}, {0.5, 0.0, 0.05, 0.04, 0.03}});
+  for (const bool avoid : {true, false}) {
+    SCOPED_TRACE(avoid ? "avoiding" : "not avoiding");
+    PipelineParams p = Params();
+    p.avoid_large_segments = avoid;
+    PipelineState s = MakePipelineState(p);
+    ObserveN(frame, p.fresh_frames, p, &s);
+    const Decision d = Decide(p, reach, &s);
+    ASSERT_EQ(d.type, ActionType::kPush) << d.reason;
+    ASSERT_EQ(d.push.kind, PushKind::kMoveObject) << d.reason;
+    const auto stone = std::find_if(s.targets.begin(), s.targets.end(), [](const PushTarget& t) {
+      return t.box.footprint.center.x() > 0.45f;
+    });
+    const auto boulder = std::find_if(s.targets.begin(), s.targets.end(), [](const PushTarget& t) {
+      return t.box.footprint.center.x() < 0.35f;
+    });
+    ASSERT_NE(stone, s.targets.end());
+    ASSERT_NE(boulder, s.targets.end());
+    EXPECT_EQ(CorridorClear(*stone, d.push, *boulder, 0.0), avoid);
+  }
+}
+
 TEST(PipelineTest, WithoutBorderPushAForceAbortMarksTheSegmentAtOnce) {
   PipelineParams p = Params();
   p.border_push = false;

@@ -30,7 +30,8 @@ struct PipelineConfig {
   bool allow_push = PipelineParams{}.allow_push;          ///< false: ablation "no pushing"
   bool border_push = PipelineParams{}.border_push;        ///< false: ablation "no border push"
   bool failure_memory = PipelineParams{}.failure_memory;  ///< false: ablation "no failure memory"
-  double heavy_match_m = PipelineParams{}.heavy_match_m;  ///< segment match, metres, > 0
+  bool avoid_large_segments = PipelineParams{}.avoid_large_segments;  ///< case-1 pushes
+  double heavy_match_m = PipelineParams{}.heavy_match_m;         ///< segment match, metres, > 0
   int min_segment_frames = PipelineParams{}.min_segment_frames;  ///< in [1, fresh_frames]
   SelectionParams selection;                                     ///< S3 (eps_discard)
   PushPlannerParams push;                                        ///< S5

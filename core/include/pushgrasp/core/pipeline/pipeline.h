@@ -18,8 +18,9 @@
 // - theta_failed forgets the failures within eps_discard of a push's stroke once the push is done:
 //   the stroke moved what lay there (pushes go toward the centre, where the old failures gather).
 // - No push drives a stone into a segment marked too heavy that is in view (PlanPush's
-//   obstacles); a segment whose every push would is left, and when nothing else is left the run
-//   stops saying so. A border push that cannot keep clear marks its segment too heavy at once.
+//   obstacles), and a push of a graspable stone not into one too large to grasp either; a segment
+//   whose every push would is left, and when nothing else is left the run stops saying so. A
+//   border push that cannot keep clear marks its segment too heavy at once.
 // - A graspable-sized segment none of theta' belongs to (the filter never confirmed it) is pushed
 //   through its centre when neither case applies, rather than ending the run beside it.
 
@@ -58,6 +59,9 @@ struct PipelineParams {
   bool allow_push = true;      ///< ablation "no pushing" when false
   bool border_push = true;     ///< ablation "no border push" when false
   bool failure_memory = true;  ///< ablation "no failure memory" when false (theta_failed unused)
+  /// A stone pushed toward the centre (case 1) keeps clear of the segments too large to grasp as
+  /// well as of the too-heavy ones: an unmarked boulder, or a pile it would rejoin.
+  bool avoid_large_segments = true;
   /// Segments whose box centres are this close (in the plane) are one segment (across frames,
   /// and for the too-heavy ones), metres, > 0.
   double heavy_match_m = 0.04;
