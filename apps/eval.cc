@@ -860,12 +860,14 @@ void AddEvalCommand(CLI::App& app) {
       "  e3         Table I: `pushgrasp bench --json` for A, S_H, S_M, S_L, both backends\n"
       "  ablations  no trimming, no temporal filter, no failure memory, no border push, and the\n"
       "             full system (E1 with pushing)\n"
-      "  all        every one of them\n"
+      "  faults     the pile with faults injected into the simulated robot (run --faults), per\n"
+      "             fault class and all at once, against the same seeds without faults\n"
+      "  all        e1, e2, e3 and ablations\n"
       "--plan FILE writes one self-contained shell command per trial instead (GNU parallel,\n"
       "Slurm); --collect DIR... aggregates trial folders into results.csv and report.md.\n"
       "Exit codes: 0 every trial ran, 1 a trial failed (crash, timeout, no summary; recorded in\n"
       "results.csv, the eval goes on) or another failure, 2 bad options, 3 unreadable input.");
-  cmd->add_option("--experiment", o->experiments, "e1, e2, e3, ablations or all (repeatable)")
+  cmd->add_option("--experiment", o->experiments, "e1, e2, e3, ablations, faults or all (repeatable)")
       ->capture_default_str();
   cmd->add_option("--trials", o->trials, "seeds per variant, >= 1")->capture_default_str();
   cmd->add_option("--jobs,-j", o->jobs, "trials run at the same time, >= 1")->capture_default_str();

@@ -21,6 +21,7 @@
 #include "pushgrasp/reference/pcl_segmenter.h"
 #include "pushgrasp/robot/collection.h"
 #include "pushgrasp/robot/teach_in.h"
+#include "pushgrasp/sim/faults.h"
 #include "pushgrasp/sim/robot_model.h"
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/sim_robot.h"
@@ -44,6 +45,7 @@ struct RunOptions {
   std::string out;
   bool quiet = false;
   std::string teach_in;  // empty: the compiled-in sweep
+  std::string faults;    // empty: none; a preset name or a YAML file (sim/faults.h)
 };
 
 json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -112,6 +114,19 @@ class RunRecorder final : public robot::CollectionObserver {
   }
   /// The stones lost so far (ground truth), one object per stone.
   const json& Lost() const { return lost_; }
+
+  // An injected fault (from the simulator, never seen by the pipeline).
+  void OnFault(const sim::FaultEvent& f) {
+    faults_[f.fault] = faults_.value(f.fault, 0) + 1;
+    Write({{"type", "fault"},
+           {"injected", true},
+           {"fault", f.fault},
+           {"detail", f.detail},
+           {"action", action_},
+           {"sim_time_s", f.sim_time_s}});
+  }
+  /// Injected faults by class, counts.
+  const json& Faults() const { return faults_; }
 
   void OnDecision(int index, const Decision& d, const PipelineState& state,
                   double planning_ms) override {
@@ -251,6 +266,7 @@ class RunRecorder final : public robot::CollectionObserver {
   long steps_ = 0;
   int action_ = -1;  // the decision being carried out; -1 before the first
   json lost_ = json::array();
+  json faults_ = json::object();
   std::ofstream log_;
   std::chrono::steady_clock::time_point t0_;
   const robot::CameraFrame* frame_ = nullptr;
@@ -293,6 +309,14 @@ int RunTrial(const RunOptions& o) {
   if (o.no_push) config.pipeline.allow_push = false;
   const bool push = config.pipeline.allow_push;
   const robot::SweepTrajectory sweep = LoadTeachIn(o.teach_in);
+  sim::FaultParams faults;
+  if (!o.faults.empty()) {
+    try {
+      faults = sim::ResolveFaults(o.faults);
+    } catch (const sim::FaultsError& e) {
+      throw ConfigError(std::string("--faults: ") + e.what());
+    }
+  }
 
   const fs::path dir =
       o.out.empty() ? fs::path("runs") / (scenario.name + "-seed" + std::to_string(scenario.seed))
@@ -312,6 +336,7 @@ int RunTrial(const RunOptions& o) {
   sim::SimRobotParams robot_params;
   robot_params.camera = o.camera;
   robot_params.seed = DeriveSeed(scenario.seed, 0x40b07);
+  robot_params.faults = faults;
   sim::SimRobot sim_robot(simulation, robot_params);
   simulation.Settle(scenario);
   int stones_total = 0;
@@ -355,17 +380,21 @@ int RunTrial(const RunOptions& o) {
                     "\n  seed: " + std::to_string(scenario.seed) + "\n  camera: " + o.camera +
                     "\n  backend: " + o.backend + "\n  push: " + (push ? "true" : "false") +
                     "\n  max_actions: " + std::to_string(config.pipeline.max_actions) +
-                    "\n  teach_in: " + (o.teach_in.empty() ? "default" : o.teach_in) + "\n" +
-                    ConfigToYaml(config) + "scenario:\n" + Indent(sim::ScenarioToYaml(scenario)));
+                    "\n  teach_in: " + (o.teach_in.empty() ? "default" : o.teach_in) +
+                    "\n  faults: " + (o.faults.empty() ? "none" : o.faults) + "\n" +
+                    ConfigToYaml(config) + "scenario:\n" + Indent(sim::ScenarioToYaml(scenario)) +
+                    "faults:\n" + Indent(sim::FaultsToYaml(faults)));
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
   RunRecorder recorder(dir, simulation, sim_robot, o.quiet);
   sim_robot.set_step_callback([&recorder](sim::Simulation& s) { recorder.OnStep(s); });
+  sim_robot.set_fault_callback([&recorder](const sim::FaultEvent& f) { recorder.OnFault(f); });
   const robot::CollectionResult r =
       robot::RunCollection(sim_robot.robot(), *segmenter, p, &recorder);
   recorder.Finish();
   sim_robot.robot().hand->Wait(0.5);  // let the last stone settle in the container
   sim_robot.set_step_callback({});
+  sim_robot.set_fault_callback({});
 
   const std::vector<int> in_container = sim_robot.StonesInContainer();
   const int collected = static_cast<int>(in_container.size());
@@ -412,7 +441,9 @@ int RunTrial(const RunOptions& o) {
       {"planning_ms_per_action", r.planning_ms.empty() ? 0.0 : planning / r.planning_ms.size()},
       {"decision_ms", recorder.DecisionMs()},
       {"stones_left", stones_left},
-      {"stones_lost", recorder.Lost()}};
+      {"stones_lost", recorder.Lost()},
+      {"faults", o.faults.empty() ? "none" : o.faults},
+      {"faults_injected", recorder.Faults()}};
   WriteTextFile(dir / "summary.json", summary.dump(2) + "\n");
 
   std::printf(
@@ -449,7 +480,7 @@ void AddRunCommand(CLI::App& app) {
       "workspace is empty, the action budget is spent or nothing more can be done. Writes a run\n"
       "folder (config.yaml, log.jsonl, steps/NNN.png, summary.json) and prints a summary.\n"
       "Exit codes: 0 the trial ran (whatever it collected), 1 failure, 2 bad options, config,\n"
-      "scenario or teach-in file, or an unusable --out.");
+      "scenario, teach-in or faults file, or an unusable --out.");
   cmd->add_option("--scenario", o->scenario,
                   "scenario preset (pile, scatter, single, boulder_near, boulder_far, "
                   "boulder_line), a YAML file, or vpg:FILE")
@@ -470,6 +501,10 @@ void AddRunCommand(CLI::App& app) {
                       std::to_string(PipelineParams{}.max_actions) + ")");
   cmd->add_option("--out", o->out, "run folder (default: runs/<scenario>-seed<seed>)");
   AddTeachInOption(*cmd, &o->teach_in);
+  cmd->add_option("--faults", o->faults,
+                  "inject faults into the simulated robot: a YAML file (see sim/README.md) or a "
+                  "preset (none, depth_dropout, ft, odometry, slip, servo_timeout, base_short, "
+                  "all); seeded by the file's seed and the trial's");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->callback([o] { RunCommand("run", [&] { return RunTrial(*o); }); });
 }

@@ -11,7 +11,9 @@
 namespace pushgrasp::eval {
 namespace {
 
-constexpr std::array<std::string_view, 4> kExperiments = {"e1", "e2", "e3", "ablations"};
+// "all" is the paper's experiments, the first four.
+constexpr std::array<std::string_view, 5> kExperiments = {"e1", "e2", "e3", "ablations", "faults"};
+constexpr std::size_t kPaperExperiments = 4;
 
 struct VariantSpec {
   std::string_view experiment;
@@ -19,20 +21,30 @@ struct VariantSpec {
   std::string_view scenario;
   bool no_push;
   std::string_view config_yaml;
+  std::string_view faults;  ///< `run --faults` preset, or empty
 };
 
 // Every variant, in report order.
 constexpr VariantSpec kVariants[] = {
-    {"e1", "push", "pile", false, ""},
-    {"e1", "no_push", "pile", true, ""},
-    {"e2", "near", "boulder_near", false, ""},
-    {"e2", "far", "boulder_far", false, ""},
-    {"e2", "line", "boulder_line", false, ""},
-    {"ablations", "no_trim", "pile", false, "grasp:\n  trim_fraction: 0\n"},
+    {"e1", "push", "pile", false, "", ""},
+    {"e1", "no_push", "pile", true, "", ""},
+    {"e2", "near", "boulder_near", false, "", ""},
+    {"e2", "far", "boulder_far", false, "", ""},
+    {"e2", "line", "boulder_line", false, "", ""},
+    {"ablations", "no_trim", "pile", false, "grasp:\n  trim_fraction: 0\n", ""},
     // One frame: theta' is the newest frame's hypotheses; l_min 1 so a hypothesis alone survives.
-    {"ablations", "no_filter", "pile", false, "filter:\n  kappa: 1\n  l_min: 1\n"},
-    {"ablations", "no_failure_memory", "pile", false, "pipeline:\n  failure_memory: false\n"},
-    {"ablations", "no_border_push", "pile", false, "pipeline:\n  border_push: false\n"},
+    {"ablations", "no_filter", "pile", false, "filter:\n  kappa: 1\n  l_min: 1\n", ""},
+    {"ablations", "no_failure_memory", "pile", false, "pipeline:\n  failure_memory: false\n", ""},
+    {"ablations", "no_border_push", "pile", false, "pipeline:\n  border_push: false\n", ""},
+    // Each fault class (sim/faults.h presets) against the same seeds without faults.
+    {"faults", "none", "pile", false, "", ""},
+    {"faults", "depth_dropout", "pile", false, "", "depth_dropout"},
+    {"faults", "ft", "pile", false, "", "ft"},
+    {"faults", "odometry", "pile", false, "", "odometry"},
+    {"faults", "slip", "pile", false, "", "slip"},
+    {"faults", "servo_timeout", "pile", false, "", "servo_timeout"},
+    {"faults", "base_short", "pile", false, "", "base_short"},
+    {"faults", "all", "pile", false, "", "all"},
 };
 
 bool Needs(const char c) {
@@ -64,12 +76,12 @@ std::vector<std::string> ResolveExperiments(const std::vector<std::string>& name
   std::set<std::string_view> wanted;
   for (const std::string& n : names) {
     if (n == "all") {
-      wanted.insert(kExperiments.begin(), kExperiments.end());
+      wanted.insert(kExperiments.begin(), kExperiments.begin() + kPaperExperiments);
     } else if (std::find(kExperiments.begin(), kExperiments.end(), n) != kExperiments.end()) {
       wanted.insert(n);
     } else {
       throw std::invalid_argument("--experiment: unknown experiment '" + n +
-                                  "' (known: e1, e2, e3, ablations, all)");
+                                  "' (known: e1, e2, e3, ablations, faults, all)");
     }
   }
   std::vector<std::string> out;
@@ -138,6 +150,10 @@ Plan MakePlan(const PlanParams& params) {
       t.run_args = {"--scenario", t.scenario,    "--seed",    std::to_string(t.seed),
                     "--camera",   params.camera, "--backend", params.backend};
       if (v.no_push) t.run_args.push_back("--no-push");
+      if (!v.faults.empty()) {
+        t.run_args.push_back("--faults");
+        t.run_args.push_back(std::string(v.faults));
+      }
       if (params.max_actions > 0) {
         t.run_args.push_back("--max-actions");
         t.run_args.push_back(std::to_string(params.max_actions));

@@ -19,6 +19,7 @@ void CollectionParams::Validate() const {
   if (carry_path_B.empty()) fail("carry_path_B must hold at least the drop pose");
   if (!(frame_period_s > 0)) fail("frame_period_s must be > 0");
   if (max_frames_per_decision < 1) fail("max_frames_per_decision must be >= 1");
+  if (max_base_failures < 1) fail("max_base_failures must be >= 1");
   if (workspace) workspace->Validate();
   if (pipeline.num_views != static_cast<int>(views.size())) {
     fail("pipeline.num_views (" + std::to_string(pipeline.num_views) + ") must equal the " +
@@ -71,25 +72,29 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 // Straight up first, then the joint-space move to the safe pose: a joint-space path from a tool
-// down on the gravel can sweep through the bed or the box walls. False when the arm did not get
-// to its safe pose (then it may hide the workspace from the camera).
+// down on the gravel can sweep through the bed or the box walls. A move that stopped short (a
+// servo timeout) is tried once more from where the arm is, above the bed by then. False when the
+// arm did not get to its safe pose (then it may hide the workspace from the camera).
 bool Retreat(const Robot& robot, ArmSide side, const SafePoseParams& safe) {
   constexpr double kLift = 0.15;
   constexpr double kTolerance = 0.05;  // rad, joint-space distance to the safe pose
   Eigen::Isometry3d X = MeasuredToolPose(robot, side);
   X.translation().z() += kLift;
   MoveToolLinear(robot, side, X);
-  MoveToSafePose(robot, side, safe);
+  if (!MoveToSafePose(robot, side, safe)) MoveToSafePose(robot, side, safe);
   return (robot.arm(side).JointPositions() - safe.q_safe).norm() < kTolerance;
 }
 
-void ReturnToView(const Robot& robot, const ScanView& view) {
+// False when the base did not get back to the view (it stopped short).
+bool ReturnToView(const Robot& robot, const ScanView& view) {
   const Pose2d now = robot.base->Odometry();
+  bool ok = true;
   if (std::abs(now.x_m - view.base.x_m) > 1e-3 || std::abs(now.y_m - view.base.y_m) > 1e-3 ||
       std::abs(now.yaw_rad - view.base.yaw_rad) > 1e-3) {
-    robot.base->MoveTo(view.base);
+    ok = robot.base->MoveTo(view.base);
   }
   robot.head->LookAt(view.look_at_W);
+  return ok;
 }
 
 }  // namespace
@@ -113,7 +118,8 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
   GraspWorkspace grasp_ws;
   GraspResult grasps;
   int waited = 0;
-  int unusable = 0;  // frames in a row whose segmentation found no support plane
+  int unusable = 0;       // frames in a row whose segmentation found no support plane
+  int base_failures = 0;  // base moves in a row that stopped short
   for (;;) {
     robot.hand->Wait(params.frame_period_s);
     const CameraFrame frame = robot.camera->Capture();
@@ -137,6 +143,8 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
                            std::string(ToString(segmentation.status)) + ")";
       break;
     }
+    // A frame without a plane (no valid depth, say) tells nothing: capture the next one.
+    if (segmentation.status != SegmentationStatus::kOk) continue;
 
     const auto t0 = std::chrono::steady_clock::now();
     const Decision d = Decide(params.pipeline, reachability, &state);
@@ -167,7 +175,21 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       const Eigen::Isometry3d X_WG = d.grasp.X_FG.cast<double>();
       const Candidate& chosen =
           d.selection.candidates[static_cast<std::size_t>(d.selection.chosen)];
-      if (!chosen.reach.reachable) RelocateBase(robot, ArmSide::kRight, X_WG, params.placement);
+      if (!chosen.reach.reachable &&
+          RelocateBase(robot, ArmSide::kRight, X_WG, params.placement) ==
+              RelocateOutcome::kBaseFailed) {
+        // Stopped short: the grasp was chosen from elsewhere. Back to the view, perceive again.
+        if (++base_failures >= params.max_base_failures) {
+          result.stop = StopReason::kRobotFault;
+          result.stop_detail = "the base stopped short of its target " +
+                               std::to_string(base_failures) + " times in a row";
+          break;
+        }
+        if (!ReturnToView(robot, params.views[static_cast<std::size_t>(view)])) ++base_failures;
+        ReportScan(view, &state);
+        continue;
+      }
+      base_failures = 0;
       if (params.safe_right.q_ready.size() > 0) {
         MoveJoints(robot, ArmSide::kRight, params.safe_right.q_ready, params.safe_right.duration_s);
       }
@@ -195,10 +217,12 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
         MoveJoints(robot, ArmSide::kLeft, params.safe_left.q_ready, params.safe_left.duration_s);
       }
       const PushResult p = Push(robot, d.push.start_W, d.push.end_W, params.push);
-      // An unreachable push cannot change the scene either: the pipeline treats it as failed.
-      const auto outcome = p.outcome == PushOutcome::kDone          ? PushReport::kDone
-                           : p.outcome == PushOutcome::kUnreachable ? PushReport::kUnreachable
-                                                                    : PushReport::kTooHeavy;
+      // An unreachable push (or one whose approach timed out) cannot change the scene either:
+      // the pipeline treats it as failed.
+      const auto outcome = p.outcome == PushOutcome::kDone ? PushReport::kDone
+                           : p.outcome == PushOutcome::kUnreachable || p.outcome == PushOutcome::kTimeout
+                               ? PushReport::kUnreachable
+                               : PushReport::kTooHeavy;
       const bool retreated = Retreat(robot, ArmSide::kLeft, params.safe_left);
       ReportPush(d.push, outcome, params.pipeline, &state);
       obs.OnPush(index, p, outcome);

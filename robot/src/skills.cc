@@ -58,12 +58,21 @@ Eigen::Vector3d ForceInWorld(const Robot& r, ArmSide side, const Wrench& w) {
 }
 
 Eigen::Vector3d TareForce(const Robot& r, ArmSide side, int n, double tick_s) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> reads;
   for (int i = 0; i < n; ++i) {
     r.hand->Wait(tick_s);
-    sum += ForceInWorld(r, side, r.ft(side).Read());
+    reads.push_back(ForceInWorld(r, side, r.ft(side).Read()));
   }
-  return sum / std::max(n, 1);
+  if (reads.empty()) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d median;
+  std::vector<double> axis(reads.size());
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < reads.size(); ++i) axis[i] = reads[i][k];
+    std::sort(axis.begin(), axis.end());
+    const std::size_t m = axis.size() / 2;
+    median[k] = axis.size() % 2 ? axis[m] : 0.5 * (axis[m - 1] + axis[m]);
+  }
+  return median;
 }
 
 std::string_view ToString(MoveOutcome o) {
@@ -74,6 +83,8 @@ std::string_view ToString(MoveOutcome o) {
       return "unreachable";
     case MoveOutcome::kStopped:
       return "stopped";
+    case MoveOutcome::kTimeout:
+      return "timeout";
   }
   return "?";
 }
@@ -106,7 +117,7 @@ MoveOutcome MoveToolLinear(const Robot& r, ArmSide side, const Eigen::Isometry3d
   return FollowLine(r, side, X_WT_goal, p, {});
 }
 
-void MoveJoints(const Robot& r, ArmSide side, const Eigen::VectorXd& q, double duration_s,
+bool MoveJoints(const Robot& r, ArmSide side, const Eigen::VectorXd& q, double duration_s,
                 double tick_s) {
   Require(duration_s > 0, "MoveJoints.duration_s", "must be > 0");
   JointTrajectory traj;
@@ -119,6 +130,14 @@ void MoveJoints(const Robot& r, ArmSide side, const Eigen::VectorXd& q, double d
     traj.q.push_back(q0 + 0.5 * (1.0 - std::cos(M_PI * s)) * (q - q0));
   }
   r.arm(side).FollowJointTrajectory(traj, tick_s);
+  const auto reached = [&] {
+    return (r.arm(side).JointPositions() - q).cwiseAbs().maxCoeff() < kJointReachedRad;
+  };
+  for (double t = 0.0; !reached(); t += tick_s) {
+    if (t >= kJointSettleS) return false;
+    r.hand->Wait(tick_s);
+  }
+  return true;
 }
 
 MoveOutcome MoveToolJoint(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
@@ -126,8 +145,7 @@ MoveOutcome MoveToolJoint(const Robot& r, ArmSide side, const Eigen::Isometry3d&
   const IkResult ik =
       r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT_goal, r.arm(side).JointPositions());
   if (!ik.reachable) return MoveOutcome::kUnreachable;
-  MoveJoints(r, side, ik.q, duration_s, tick_s);
-  return MoveOutcome::kDone;
+  return MoveJoints(r, side, ik.q, duration_s, tick_s) ? MoveOutcome::kDone : MoveOutcome::kTimeout;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -167,10 +185,15 @@ GuardedMoveResult GuardedMove(const Robot& r, ArmSide side, const Eigen::Vector3
       res.outcome = GuardedOutcome::kUnreachable;
       break;
     }
-    res.force_N = (ForceInWorld(r, side, r.ft(side).Read()) - tare).norm();
+    const auto force = [&] { return (ForceInWorld(r, side, r.ft(side).Read()) - tare).norm(); };
+    res.force_N = force();
     if (res.force_N > p.contact_force_N) {
-      res.outcome = GuardedOutcome::kContact;
-      break;
+      r.hand->Wait(p.tick_s);  // the next read confirms it
+      res.force_N = force();
+      if (res.force_N > p.contact_force_N) {
+        res.outcome = GuardedOutcome::kContact;
+        break;
+      }
     }
   }
   res.X_WT_contact = MeasuredToolPose(r, side);
@@ -193,6 +216,8 @@ std::string_view ToString(GraspOutcome o) {
       return "no_contact";
     case GraspOutcome::kUnreachable:
       return "unreachable";
+    case GraspOutcome::kTimeout:
+      return "timeout";
   }
   return "?";
 }
@@ -235,13 +260,14 @@ GraspSkillResult SweepGrasp(const Robot& r, const Eigen::Isometry3d& X_WG,
     if (!Reachable(*r.kinematics, kSide, X, r.base->Odometry(), r.arm(kSide).JointPositions()))
       continue;
     moved = MoveToolJoint(r, kSide, pre, p.approach_duration_s, p.tick_s);
-    if (moved == MoveOutcome::kDone) {
+    if (moved == MoveOutcome::kDone || moved == MoveOutcome::kTimeout) {
       res.X_WG_used = X;
       break;
     }
   }
   if (moved != MoveOutcome::kDone) {
-    res.outcome = GraspOutcome::kUnreachable;
+    res.outcome =
+        moved == MoveOutcome::kTimeout ? GraspOutcome::kTimeout : GraspOutcome::kUnreachable;
     return res;
   }
   r.hand->Wait(0.3);
@@ -349,6 +375,7 @@ TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& 
   // Execute each straight piece on its own cosine time profile (the hand comes to rest at every
   // corner: turning at speed threw off stones resting loosely on the hand), watching the fingers.
   const double empty = r.hand->EmptyClosedAngleSum() - p.finger_margin_rad;
+  const double opened = FingerSum(r) - p.finger_margin_rad;
   const double tick = p.carry.tick_s;
   const Eigen::VectorXd q0 = r.arm(kSide).JointPositions();
   int empty_ticks = 0, ticks = 0;
@@ -364,7 +391,8 @@ TransportResult Transport(const Robot& r, const std::vector<Eigen::Isometry3d>& 
       const double t = b > a ? std::clamp((s - a) / (b - a), 0.0, 1.0) : 1.0;
       const Eigen::VectorXd& qa = seg == 0 ? q0 : plan[seg - 1];
       r.arm(kSide).Servo(qa + t * (plan[seg] - qa), tick);
-      empty_ticks = FingerSum(r) > empty ? empty_ticks + 1 : 0;
+      const double sum = FingerSum(r);
+      empty_ticks = sum > empty || sum < opened ? empty_ticks + 1 : 0;
       if (empty_ticks >= p.confirm_ticks) {
         res.outcome = TransportOutcome::kDropped;
         res.dropped_at_s = (ticks + 1) * tick;
@@ -392,6 +420,8 @@ std::string_view ToString(PushOutcome o) {
       return "too_heavy";
     case PushOutcome::kUnreachable:
       return "unreachable";
+    case PushOutcome::kTimeout:
+      return "timeout";
   }
   return "?";
 }
@@ -443,7 +473,9 @@ PushResult Push(const Robot& r, const Eigen::Vector3d& start_W, const Eigen::Vec
   const Eigen::Isometry3d X_start = *start;
   Eigen::Isometry3d X_above = X_start;
   X_above.translation().z() += p.approach_height_m;
-  if (MoveToolJoint(r, kSide, X_above, 1.2, p.tick_s) != MoveOutcome::kDone) return res;
+  const MoveOutcome above = MoveToolJoint(r, kSide, X_above, 1.2, p.tick_s);
+  if (above == MoveOutcome::kTimeout) res.outcome = PushOutcome::kTimeout;
+  if (above != MoveOutcome::kDone) return res;
   const Eigen::Vector3d tare = TareForce(r, kSide, 5, p.tick_s);
   auto horizontal_force = [&] {
     Eigen::Vector3d f = ForceInWorld(r, kSide, r.ft(kSide).Read()) - tare;
@@ -461,7 +493,11 @@ PushResult Push(const Robot& r, const Eigen::Vector3d& start_W, const Eigen::Vec
       res.outcome = PushOutcome::kUnreachable;
       break;
     }
-    const double f = horizontal_force();
+    double f = horizontal_force();
+    if (f > p.force_limit_N) {
+      r.hand->Wait(p.tick_s);  // the next read confirms it
+      f = horizontal_force();
+    }
     res.max_force_N = std::max(res.max_force_N, f);
     if (f > p.force_limit_N) res.outcome = PushOutcome::kTooHeavy;
     res.pushed_m = s;
@@ -547,10 +583,10 @@ void SafePoseParams::Validate() const {
   Require(duration_s > 0, "SafePoseParams.duration_s", "must be > 0");
 }
 
-void MoveToSafePose(const Robot& r, ArmSide side, const SafePoseParams& p) {
+bool MoveToSafePose(const Robot& r, ArmSide side, const SafePoseParams& p) {
   p.Validate();
   if (p.q_ready.size() > 0) MoveJoints(r, side, p.q_ready, p.duration_s);
-  MoveJoints(r, side, p.q_safe, p.duration_s);
+  return MoveJoints(r, side, p.q_safe, p.duration_s);
 }
 
 }  // namespace pushgrasp::robot

@@ -13,6 +13,7 @@
 #include "pushgrasp/io/text_file.h"
 #include "pushgrasp/sim/vpg.h"
 #include "scanned_stone_ply.h"
+#include "yaml_reader.h"
 
 namespace pushgrasp::sim {
 namespace {
@@ -27,58 +28,7 @@ bool IsPair(const std::vector<double>& v) {
 
 // ---- YAML reading -------------------------------------------------------------------------
 
-class Reader {
- public:
-  Reader(const YAML::Node& node, std::string path, const std::string& source)
-      : node_(node), path_(std::move(path)), source_(source) {
-    if (!node_.IsMap()) Fail(path_.empty() ? "<root>" : path_, "must be a mapping");
-  }
-
-  void Keys(std::initializer_list<const char*> known) const {
-    std::set<std::string> k(known.begin(), known.end());
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      if (!k.contains(key)) {
-        std::string list;
-        for (const auto& s : k) list += (list.empty() ? "" : ", ") + s;
-        Fail(Path(key), "unknown key (known: " + list + ")");
-      }
-    }
-  }
-
-  template <typename T>
-  void Get(const char* key, T* out) const {
-    const YAML::Node n = node_[key];
-    if (!n) return;
-    try {
-      if constexpr (std::is_same_v<T, std::vector<double>>) {
-        if (!n.IsSequence()) Fail(Path(key), "must be a list of numbers");
-      } else {
-        if (!n.IsScalar()) Fail(Path(key), "must be a single value");
-      }
-      if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::uint64_t>) {
-        const std::string s = n.as<std::string>();
-        if (!s.empty() && s[0] == '-' && std::is_same_v<T, std::uint64_t>)
-          Fail(Path(key), "must be >= 0, got " + s);
-      }
-      *out = n.as<T>();
-    } catch (const YAML::Exception&) {
-      Fail(Path(key), "has the wrong type");
-    }
-  }
-
-  Reader Child(const char* key) const { return Reader(node_[key], Path(key), source_); }
-  bool Has(const char* key) const { return static_cast<bool>(node_[key]); }
-  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
-    throw ScenarioError(source_ + ": " + key + ": " + what);
-  }
-
- private:
-  YAML::Node node_;
-  std::string path_;
-  const std::string& source_;
-};
+using Reader = YamlReader<ScenarioError>;
 
 ScenarioType ParseType(const Reader& r, const std::string& s) {
   if (s == "pile") return ScenarioType::kPile;

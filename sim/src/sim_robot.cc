@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -53,6 +54,51 @@ Eigen::Isometry3d DownPose(const Eigen::Vector3d& p, const Eigen::Vector3d& x) {
 // The head's pan axis (x, y) and tilt-axis height in B (robot_model.cc).
 constexpr double kPanX = 0.1, kTiltZ = 1.6;
 
+// The fault streams (faults.h): one per class and side, mixed from the robot's and the faults'
+// seeds.
+enum FaultStream : std::uint64_t {
+  kDepthStream = 1,
+  kFtStream = 2,  // + side (0 left, 1 right)
+  kSlipStream = 4,
+  kServoStream = 5,  // + side
+  kBaseStream = 7,
+};
+
+std::uint64_t FaultSeed(const SimRobotParams& p, std::uint64_t stream) {
+  return DeriveSeed(DeriveSeed(p.seed, DeriveSeed(p.faults.seed, 0xfa017)), stream);
+}
+
+std::string Format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a, b, c);
+  return buf;
+}
+
+// `trajectory` (from q0 at time 0) whose setpoint stops at fraction `f` of its duration and holds
+// there until the end.
+robot::JointTrajectory FreezeAt(const robot::JointTrajectory& trajectory, const Eigen::VectorXd& q0,
+                                double f) {
+  const double end = trajectory.t_s.back(), tc = f * end;
+  if (!(tc < end)) return trajectory;
+  robot::JointTrajectory out;
+  Eigen::VectorXd prev = q0;
+  double t_prev = 0.0;
+  for (std::size_t i = 0; i < trajectory.t_s.size(); ++i) {
+    const double t = trajectory.t_s[i];
+    if (t < tc) {
+      out.t_s.push_back(t), out.q.push_back(trajectory.q[i]);
+      prev = trajectory.q[i], t_prev = t;
+      continue;
+    }
+    const double s = t > t_prev ? (tc - t_prev) / (t - t_prev) : 1.0;
+    const Eigen::VectorXd qc = prev + s * (trajectory.q[i] - prev);
+    if (tc > t_prev) out.t_s.push_back(tc), out.q.push_back(qc);
+    out.t_s.push_back(end), out.q.push_back(out.q.empty() ? q0 : out.q.back());
+    break;
+  }
+  return out;
+}
+
 }  // namespace
 
 void SimRobotParams::Validate() const {
@@ -70,11 +116,15 @@ void SimRobotParams::Validate() const {
   req(base_speed_mps > 0, "base_speed_mps");
   req(base_tolerance_m > 0, "base_tolerance_m");
   req(noslip_iterations >= 0, "noslip_iterations");
+  faults.Validate();
 }
 
 class SimRobot::ArmImpl final : public robot::Arm {
  public:
-  ArmImpl(SimRobot& r, char side) : r_(r) {
+  ArmImpl(SimRobot& r, char side)
+      : r_(r),
+        side_(side),
+        fault_rng_(FaultSeed(r.params_, kServoStream + (side == 'l' ? 0 : 1))) {
     const mjModel* m = r.sim_.model();
     for (const auto& j : RobotNames::ArmJoints(side)) {
       qpos_.push_back(m->jnt_qposadr[Id(m, mjOBJ_JOINT, j)]);
@@ -100,10 +150,25 @@ class SimRobot::ArmImpl final : public robot::Arm {
     SetTarget(q);
     r_.Step(Steps(r_.sim_.model(), dt_s));
   }
+  void FollowJointTrajectory(const robot::JointTrajectory& trajectory, double tick_s) override {
+    const ServoTimeoutFaults& f = r_.params_.faults.servo_timeout;
+    if (f.probability > 0 && !trajectory.t_s.empty() && fault_rng_.Uniform() < f.probability) {
+      const double frac = fault_rng_.Uniform(f.min_fraction, f.max_fraction);
+      r_.ReportFault("servo_timeout",
+                     std::string(side_ == 'l' ? "left" : "right") +
+                         Format(" arm: the setpoint stops at %.2f of a %.2f s joint-space move",
+                                frac, trajectory.t_s.back()));
+      robot::Arm::FollowJointTrajectory(FreezeAt(trajectory, JointPositions(), frac), tick_s);
+      return;
+    }
+    robot::Arm::FollowJointTrajectory(trajectory, tick_s);
+  }
   std::vector<int> qpos_, dof_, act_;
 
  private:
   SimRobot& r_;
+  char side_;
+  Rng fault_rng_;
   robot::JointLimits limits_;
 };
 
@@ -121,10 +186,15 @@ class SimRobot::HandImpl final : public robot::Hand {
     }
   }
   void CommandClosure(double c) override {
-    c = std::clamp(c, 0.0, 1.0);
+    closure_ = std::clamp(c, 0.0, 1.0);
+    Actuate(closure_);
+  }
+  /// Sets the actuator for closure c without changing the command (the slip fault).
+  void Actuate(double c) {
     // Closed: past the joints' upper limits so the tendon servo saturates at its force limit.
     r_.sim_.data()->ctrl[act_] = open_sum_ + c * (empty_sum_ + 1.0 - open_sum_);
   }
+  double commanded() const { return closure_; }
   Eigen::VectorXd FingerAngles() const override {
     Eigen::VectorXd a(static_cast<Eigen::Index>(qpos_.size()));
     for (std::size_t i = 0; i < qpos_.size(); ++i)
@@ -141,11 +211,16 @@ class SimRobot::HandImpl final : public robot::Hand {
   SimRobot& r_;
   int act_ = -1;
   double empty_sum_ = 0.0, open_sum_ = 0.0;
+  double closure_ = 0.0;
 };
 
 class SimRobot::FtImpl final : public robot::ForceTorqueSensor {
  public:
-  FtImpl(SimRobot& r, char side, std::uint64_t seed) : r_(r), rng_(seed) {
+  FtImpl(SimRobot& r, char side, std::uint64_t seed)
+      : r_(r),
+        rng_(seed),
+        side_(side),
+        fault_rng_(FaultSeed(r.params_, kFtStream + (side == 'l' ? 0 : 1))) {
     const mjModel* m = r.sim_.model();
     const std::string p(1, side);
     force_adr_ = m->sensor_adr[Id(m, mjOBJ_SENSOR, p + "_force")];
@@ -165,19 +240,51 @@ class SimRobot::FtImpl final : public robot::ForceTorqueSensor {
       w.torque_Nm[i] = -d->sensordata[torque_adr_ + i] + bias_.torque_Nm[i] +
                        r_.params_.ft_noise_Nm * rng_.Normal();
     }
+    AddFaults(&w);
     return w;
   }
 
  private:
+  void AddFaults(robot::Wrench* w) const {
+    const FtFaults& f = r_.params_.faults.ft;
+    const std::string name = side_ == 'l' ? "left" : "right";
+    if (f.bias_walk_N_per_sqrt_s > 0) {
+      const double t = r_.sim_.time();
+      if (last_read_s_ < 0) {
+        r_.ReportFault("ft_bias_walk",
+                       name + Format(" wrist: the force bias walks by %.3g N/sqrt(s) from now",
+                                     f.bias_walk_N_per_sqrt_s));
+      } else if (t > last_read_s_) {
+        for (int i = 0; i < 3; ++i) {
+          walk_N_[i] += f.bias_walk_N_per_sqrt_s * std::sqrt(t - last_read_s_) * fault_rng_.Normal();
+        }
+      }
+      last_read_s_ = t;
+      w->force_N += walk_N_;
+    }
+    if (f.spike_probability > 0 && f.spike_N > 0 && fault_rng_.Uniform() < f.spike_probability) {
+      Eigen::Vector3d dir(fault_rng_.Normal(), fault_rng_.Normal(), fault_rng_.Normal());
+      if (dir.norm() < 1e-9) dir = Eigen::Vector3d::UnitZ();
+      w->force_N += f.spike_N * dir.normalized();
+      r_.ReportFault("ft_spike", name + Format(" wrist: one read off by %.1f N (bias walk %.2f N)",
+                                               f.spike_N, walk_N_.norm()));
+    }
+  }
+
   SimRobot& r_;
   mutable Rng rng_;
+  char side_;
+  mutable Rng fault_rng_;
+  mutable double last_read_s_ = -1.0;
+  mutable Eigen::Vector3d walk_N_ = Eigen::Vector3d::Zero();
   int force_adr_ = 0, torque_adr_ = 0;
   robot::Wrench bias_;
 };
 
 class SimRobot::BaseImpl final : public robot::MobileBase {
  public:
-  BaseImpl(SimRobot& r, std::uint64_t seed) : r_(r), rng_(seed) {
+  BaseImpl(SimRobot& r, std::uint64_t seed)
+      : r_(r), rng_(seed), fault_rng_(FaultSeed(r.params_, kBaseStream)) {
     const mjModel* m = r.sim_.model();
     for (int i = 0; i < 3; ++i) {
       qpos_[i] = m->jnt_qposadr[Id(m, mjOBJ_JOINT, RobotNames::kBaseJoints[i])];
@@ -195,8 +302,19 @@ class SimRobot::BaseImpl final : public robot::MobileBase {
   bool MoveTo(const robot::Pose2d& target) override {
     mjData* d = r_.sim_.data();
     const robot::Pose2d start = True();
-    const double goal[3] = {target.x_m - err_.x_m, target.y_m - err_.y_m,
-                            target.yaw_rad - err_.yaw_rad};
+    double goal[3] = {target.x_m - err_.x_m, target.y_m - err_.y_m, target.yaw_rad - err_.yaw_rad};
+    const BaseShortFaults& f = r_.params_.faults.base_short;
+    double fraction = 1.0;
+    if (f.probability > 0 && fault_rng_.Uniform() < f.probability) {
+      fraction = fault_rng_.Uniform(f.min_fraction, f.max_fraction);
+      goal[0] = start.x_m + fraction * (goal[0] - start.x_m);
+      goal[1] = start.y_m + fraction * (goal[1] - start.y_m);
+      goal[2] = start.yaw_rad + fraction * (goal[2] - start.yaw_rad);
+      r_.ReportFault("base_short",
+                     Format("the base stops after %.2f of a %.3f m move", fraction,
+                            std::hypot(target.x_m - err_.x_m - start.x_m,
+                                       target.y_m - err_.y_m - start.y_m)));
+    }
     const double dist = std::hypot(goal[0] - start.x_m, goal[1] - start.y_m);
     const double turn = std::abs(goal[2] - start.yaw_rad);
     const double tick = 0.01;
@@ -217,15 +335,24 @@ class SimRobot::BaseImpl final : public robot::MobileBase {
     }
     const robot::Pose2d end = True();
     const double travelled = std::hypot(end.x_m - start.x_m, end.y_m - start.y_m) + 0.3 * turn;
-    err_.x_m += r_.params_.odometry_drift * travelled * rng_.Normal();
-    err_.y_m += r_.params_.odometry_drift * travelled * rng_.Normal();
-    err_.yaw_rad += r_.params_.odometry_yaw_drift * travelled * rng_.Normal();
-    return ok;
+    const OdometryFaults& o = r_.params_.faults.odometry;
+    const double drift = r_.params_.odometry_drift + o.drift_per_m;
+    const double yaw_drift = r_.params_.odometry_yaw_drift + o.yaw_drift_rad_per_m;
+    err_.x_m += drift * travelled * rng_.Normal();
+    err_.y_m += drift * travelled * rng_.Normal();
+    err_.yaw_rad += yaw_drift * travelled * rng_.Normal();
+    if ((o.drift_per_m > 0 || o.yaw_drift_rad_per_m > 0) && travelled > 0) {
+      r_.ReportFault("odometry_drift",
+                     Format("odometry error now %.4f m, %.4f rad after %.3f m travelled",
+                            std::hypot(err_.x_m, err_.y_m), err_.yaw_rad, travelled));
+    }
+    return ok && fraction == 1.0;
   }
 
  private:
   SimRobot& r_;
   Rng rng_;
+  Rng fault_rng_;
   int qpos_[3] = {}, act_[3] = {};
   robot::Pose2d err_{0, 0, 0};
 };
@@ -267,7 +394,8 @@ class SimRobot::HeadImpl final : public robot::Head {
 
 class SimRobot::CameraImpl final : public robot::DepthCamera {
  public:
-  CameraImpl(SimRobot& r, std::uint64_t seed) : r_(r), seed_(seed) {
+  CameraImpl(SimRobot& r, std::uint64_t seed)
+      : r_(r), fault_rng_(FaultSeed(r.params_, kDepthStream)), seed_(seed) {
     site_ = Id(r.sim_.model(), mjOBJ_SITE, RobotNames::kCameraSite);
   }
   robot::CameraFrame Capture() override {
@@ -285,16 +413,103 @@ class SimRobot::CameraImpl final : public robot::DepthCamera {
     const Eigen::Isometry3d X_WB_true = r_.base_->True().ToIsometry();
     out.X_WC = r_.base_->Odometry().ToIsometry() * X_WB_true.inverse() * X_WC_true;
     r_.last_frame_ = std::move(f);
+    const DepthDropoutFaults& d = r_.params_.faults.depth_dropout;
+    if (d.probability > 0) {
+      if (burst_left_ == 0 && fault_rng_.Uniform() < d.probability) {
+        burst_ = 1 + static_cast<int>(
+                         fault_rng_.Index(static_cast<std::uint64_t>(d.max_burst_frames)));
+        burst_left_ = burst_;
+      }
+      if (burst_left_ > 0) {
+        std::fill(out.depth.depth_m.begin(), out.depth.depth_m.end(), 0.0f);
+        r_.ReportFault("depth_dropout", Format("frame %.0f of a burst of %.0f without depth",
+                                               burst_ - burst_left_ + 1, burst_));
+        --burst_left_;
+      }
+    }
     return out;
   }
 
  private:
   SimRobot& r_;
+  Rng fault_rng_{1};
+  int burst_ = 0, burst_left_ = 0;
   std::uint64_t seed_;
   std::uint64_t count_ = 0;
   int site_ = -1;
   std::unique_ptr<SimCamera> camera_;
 };
+
+// The slip fault: watches for a stone raised kLiftedAbove above the gravel while the hand is
+// commanded closed (once per closing), and with the configured chance opens the hand for open_s
+// after a random delay, then restores the command.
+class SimRobot::SlipInjector {
+ public:
+  static constexpr double kLiftedAbove = 0.15;  // m above the gravel's mean top
+
+  explicit SlipInjector(SimRobot& r) : r_(r), rng_(FaultSeed(r.params_, kSlipStream)) {
+    const mjModel* m = r.sim_.model();
+    for (const auto& stone : r.sim_.spec().stones) {
+      const int b = mj_name2id(m, mjOBJ_BODY, stone.name.c_str());
+      if (b >= 0) stone_bodies_.push_back(b);
+    }
+    lifted_z_ = r.sim_.spec().params.bed.surface_z_m + kLiftedAbove;
+  }
+
+  void AfterStep() {
+    const SlipFaults& f = r_.params_.faults.slip;
+    const double t = r_.sim_.time();
+    HandImpl& hand = *r_.hand_;
+    if (open_until_s_ >= 0) {
+      if (t < open_until_s_) return;
+      open_until_s_ = -1.0;
+      hand.Actuate(hand.commanded());
+    }
+    const bool closed = hand.commanded() >= 0.99;
+    if (!closed) {
+      armed_ = true;
+      slip_at_s_ = -1.0;
+      return;
+    }
+    if (armed_ && LiftedStone() >= 0) {
+      armed_ = false;
+      if (rng_.Uniform() < f.probability) slip_at_s_ = t + rng_.Uniform(f.min_delay_s, f.max_delay_s);
+    }
+    if (slip_at_s_ >= 0 && t >= slip_at_s_) {
+      slip_at_s_ = -1.0;
+      const int b = LiftedStone();
+      if (b < 0) return;  // nothing held high any more
+      open_until_s_ = t + f.open_s;
+      hand.Actuate(0.0);
+      const char* name = mj_id2name(r_.sim_.model(), mjOBJ_BODY, b);
+      r_.ReportFault("slip", std::string("the grip loosens on ") + (name ? name : "a stone") +
+                                 Format(" at %.2f m above the gravel; the hand opens for %.2f s",
+                                        r_.sim_.data()->xpos[3 * b + 2] + kLiftedAbove - lifted_z_,
+                                        f.open_s));
+    }
+  }
+
+ private:
+  int LiftedStone() const {
+    const mjData* d = r_.sim_.data();
+    for (const int b : stone_bodies_) {
+      if (d->xpos[3 * b + 2] > lifted_z_) return b;
+    }
+    return -1;
+  }
+
+  SimRobot& r_;
+  Rng rng_;
+  std::vector<int> stone_bodies_;
+  double lifted_z_ = 0.0;
+  bool armed_ = true;
+  double slip_at_s_ = -1.0;
+  double open_until_s_ = -1.0;
+};
+
+void SimRobot::ReportFault(const std::string& fault, const std::string& detail) {
+  if (fault_callback_) fault_callback_({sim_.time(), fault, detail});
+}
 
 SimRobot::SimRobot(Simulation& sim, const SimRobotParams& params) : sim_(sim), params_(params) {
   params_.Validate();
@@ -317,6 +532,7 @@ SimRobot::SimRobot(Simulation& sim, const SimRobotParams& params) : sim_(sim), p
   robot_.hand = hand_.get();
   robot_.base = base_.get();
   robot_.kinematics = kinematics_.get();
+  if (params_.faults.slip.probability > 0) slip_ = std::make_unique<SlipInjector>(*this);
 
   const int root = Id(m, mjOBJ_BODY, RobotNames::kRootBody);
   container_body_ = Id(m, mjOBJ_BODY, RobotNames::kContainerBody);
@@ -385,6 +601,7 @@ void SimRobot::Step(int n) {
         max_penetration_geom_ = name ? name : "geom " + std::to_string(w);
       }
     }
+    if (slip_) slip_->AfterStep();
     if (callback_) callback_(sim_);
   }
 }

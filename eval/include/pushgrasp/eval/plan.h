@@ -8,6 +8,9 @@
 //   e3         computation (Table I): `pushgrasp bench`, no trials
 //   ablations  on E1: no_trim, no_filter, no_failure_memory, no_border_push, each against the full
 //              system, whose trials are E1's `push` trials (same ids, run once)
+//   faults     the pile with faults injected into the simulated robot (`run --faults`), one
+//              variant per fault class (sim/faults.h presets) and all at once, against `none`
+//              (the same seeds without faults); not part of "all"
 
 #include <cstdint>
 #include <string>
@@ -16,7 +19,7 @@
 namespace pushgrasp::eval {
 
 struct PlanParams {
-  /// Experiment names (e1, e2, e3, ablations, all), in any order; duplicates are ignored.
+  /// Experiment names (e1, e2, e3, ablations, faults, all), in any order; duplicates are ignored.
   std::vector<std::string> experiments = {"e1"};
   /// Seeds per variant, >= 1. Trial index i of every variant runs seed first_seed + i, so the
   /// variants of an experiment are compared on the same scenes.
@@ -48,8 +51,9 @@ struct Plan {
   bool bench = false;         ///< E3 asked for
 };
 
-/// The experiments' names in their canonical order, "all" expanded; throws std::invalid_argument
-/// "--experiment: unknown experiment 'x' (known: e1, e2, e3, ablations, all)".
+/// The experiments' names in their canonical order, "all" expanded (to the paper's: e1, e2, e3,
+/// ablations); throws std::invalid_argument "--experiment: unknown experiment 'x' (known: e1, e2,
+/// e3, ablations, faults, all)".
 std::vector<std::string> ResolveExperiments(const std::vector<std::string>& names);
 
 Plan MakePlan(const PlanParams& params);

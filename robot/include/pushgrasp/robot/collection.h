@@ -50,6 +50,10 @@ struct CollectionParams {
   /// frames in a row without a support plane (no valid depth, say) stop the run with
   /// StopReason::kRobotFault, >= 1.
   int max_frames_per_decision = 100;
+  /// A grasp whose base relocation stops short is not tried: the loop goes back to the view and
+  /// perceives again. This many such base moves in a row stop the run with
+  /// StopReason::kRobotFault, >= 1.
+  int max_base_failures = 3;
   void Validate() const;
 };
 
@@ -95,9 +99,12 @@ class KinematicsReachability final : public ReachabilityModel {
 };
 
 /// Runs the loop until the pipeline stops, or with StopReason::kRobotFault when an arm cannot get
-/// back to its safe pose (it would hide the workspace) or the camera gives
-/// max_frames_per_decision frames in a row without a support plane. Throws std::invalid_argument
-/// for bad params and std::runtime_error when a decision waits for frames forever.
+/// back to its safe pose (it would hide the workspace; one retry), the camera gives
+/// max_frames_per_decision frames in a row without a support plane (those frames are skipped, not
+/// decided on), or the base stops short max_base_failures times in a row. A stone counts as
+/// collected only when the grasp lifted it and the carry delivered it, both judged from the
+/// hand's sensors. Throws std::invalid_argument for bad params and std::runtime_error when a
+/// decision waits for usable frames forever.
 CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
                                const CollectionParams& params, CollectionObserver* observer);
 

@@ -25,11 +25,14 @@ namespace pushgrasp::robot {
 Eigen::Isometry3d MeasuredToolPose(const Robot& robot, ArmSide side);
 /// A sensor reading rotated into W (force only), using the measured tool orientation.
 Eigen::Vector3d ForceInWorld(const Robot& robot, ArmSide side, const Wrench& w);
-/// Mean force in W over n reads separated by tick_s of waiting on the hand (the tare).
+/// Force in W over n reads separated by tick_s of waiting on the hand (the tare): the median of
+/// each axis, so one spiking read does not move it.
 Eigen::Vector3d TareForce(const Robot& robot, ArmSide side, int n, double tick_s);
 
 // ---------------------------------------------------------------------------------------------
-enum class MoveOutcome { kDone, kUnreachable, kStopped };
+/// kTimeout: a joint-space move ended with the arm short of its target (the controller did not
+/// get there, kJointReachedRad).
+enum class MoveOutcome { kDone, kUnreachable, kStopped, kTimeout };
 std::string_view ToString(MoveOutcome o);
 
 struct MoveParams {
@@ -44,11 +47,17 @@ MoveOutcome FollowLine(const Robot& robot, ArmSide side, const Eigen::Isometry3d
 /// FollowLine without a stop condition.
 MoveOutcome MoveToolLinear(const Robot& robot, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
                            const MoveParams& params = {});
-/// IK at the goal, then a joint-space move taking duration_s (no line in Cartesian space).
+/// IK at the goal, then a joint-space move taking duration_s (no line in Cartesian space);
+/// kTimeout when the arm did not get there.
 MoveOutcome MoveToolJoint(const Robot& robot, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
                           double duration_s, double tick_s = 0.01);
-/// Joint-space move to q over duration_s.
-void MoveJoints(const Robot& robot, ArmSide side, const Eigen::VectorXd& q, double duration_s,
+/// A joint-space move has reached its target when every joint is within this of it, rad.
+inline constexpr double kJointReachedRad = 0.05;
+/// How long a joint-space move waits after its trajectory for the arm to get there, s.
+inline constexpr double kJointSettleS = 0.3;
+/// Joint-space move to q over duration_s; false when the arm is not within kJointReachedRad of q
+/// kJointSettleS after the end (a servo timeout).
+bool MoveJoints(const Robot& robot, ArmSide side, const Eigen::VectorXd& q, double duration_s,
                 double tick_s = 0.01);
 
 // ---------------------------------------------------------------------------------------------
@@ -56,8 +65,9 @@ enum class GuardedOutcome { kContact, kNoContact, kUnreachable };
 std::string_view ToString(GuardedOutcome o);
 
 struct GuardedMoveParams {
-  /// Contact when the force in W differs from the tare by more than this, N, > 0. 2 N is well
-  /// above the sensor noise (~0.05 N) and the hand's inertial forces at these speeds.
+  /// Contact when the force in W differs from the tare by more than this, N, > 0, in a read and
+  /// in the next one a tick later (one spiking read is not a contact). 2 N is well above the
+  /// sensor noise (~0.05 N) and the hand's inertial forces at these speeds.
   double contact_force_N = 2.0;
   double speed_mps = 0.04;    ///< > 0; 0.4 mm per 10 ms tick
   double max_travel_m = 0.2;  ///< fail (kNoContact) after this distance, > 0
@@ -76,7 +86,8 @@ GuardedMoveResult GuardedMove(const Robot& robot, ArmSide side, const Eigen::Vec
                               const GuardedMoveParams& params = {});
 
 // ---------------------------------------------------------------------------------------------
-enum class GraspOutcome { kGrasped, kNotLifted, kNoContact, kUnreachable };
+/// kTimeout: the arm did not reach the pre-grasp (MoveOutcome::kTimeout); nothing was grasped.
+enum class GraspOutcome { kGrasped, kNotLifted, kNoContact, kUnreachable, kTimeout };
 std::string_view ToString(GraspOutcome o);
 
 struct SweepGraspParams {
@@ -141,7 +152,10 @@ struct TransportResult {
 /// Carries what the hand holds along path_W (tool positions in W ending above the container; the
 /// container rides on the base, so callers build the path from the base pose, e.g.
 /// sim::SimRobot::ContainerPath) watching the finger angles, then opens the hand. The whole carry
-/// is planned before moving, the hand kept pointing down with its heading free; kUnreachable when
+/// is planned before moving, the hand kept pointing down with its heading free. The fingers'
+/// angles are watched on every tick: kDropped when they close on nothing (the stone slipped out)
+/// or open by more than finger_margin_rad from where they held it at the start (the grip
+/// loosened, and the stone with it), confirm_ticks in a row. kUnreachable when
 /// no continuous IK solution follows the path: the arm has not moved, and the hand opens where it
 /// is, so the stone falls back where it was lifted from (kept in the hand, the caller's next move
 /// to a safe pose threw it off the bed). A load drop alone is not used during the carry: the
@@ -153,12 +167,14 @@ TransportResult Transport(const Robot& robot, const Eigen::Isometry3d& X_WT_drop
                           const TransportParams& params = {});
 
 // ---------------------------------------------------------------------------------------------
-enum class PushOutcome { kDone, kTooHeavy, kUnreachable };
+/// kTimeout: the rod did not reach the point above the start (MoveOutcome::kTimeout).
+enum class PushOutcome { kDone, kTooHeavy, kUnreachable, kTimeout };
 std::string_view ToString(PushOutcome o);
 
 struct PushParams {
   double approach_height_m = 0.1;  ///< rod tip comes down from this far above the start, > 0
-  /// Abort when the horizontal force in W differs from the tare by more than this, N, > 0. The
+  /// Abort when the horizontal force in W differs from the tare by more than this, N, > 0, in a
+  /// read and in the next one a tick later (one spiking read does not stop a push). The
   /// paper does not give the value; 12 N moves stones of up to ~0.7 kg (friction 0.8) and stops
   /// long before anything is damaged.
   double force_limit_N = 25.0;
@@ -216,7 +232,8 @@ struct SafePoseParams {
   double duration_s = 1.0;  ///< per leg, > 0
   void Validate() const;
 };
-/// Moves an arm to q_ready then q_safe (q_ready is skipped when empty).
-void MoveToSafePose(const Robot& robot, ArmSide side, const SafePoseParams& params);
+/// Moves an arm to q_ready then q_safe (q_ready is skipped when empty); false when it did not get
+/// to q_safe (MoveJoints).
+bool MoveToSafePose(const Robot& robot, ArmSide side, const SafePoseParams& params);
 
 }  // namespace pushgrasp::robot

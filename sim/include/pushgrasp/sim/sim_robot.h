@@ -4,7 +4,8 @@
 // compensation through qfrc_applied (the robot's own bias forces, so loads it carries still show
 // on the wrist sensors). Sensors: joint angles exact; wrist F/T with a constant bias and white
 // noise per read; odometry that drifts with the distance the base travels. All noise is drawn
-// from SimRobotParams::seed.
+// from SimRobotParams::seed. SimRobotParams::faults injects faults (faults.h); each one is
+// reported to the fault callback as it happens.
 //
 // Ground truth (true base pose, stones in the container, penetration of the robot into the static
 // world) is offered for tests and reports only; the skills never see it.
@@ -15,12 +16,14 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "pushgrasp/robot/interfaces.h"
 #include "pushgrasp/robot/skills.h"
 #include "pushgrasp/sim/camera_model.h"
+#include "pushgrasp/sim/faults.h"
 #include "pushgrasp/sim/mujoco_kinematics.h"
 #include "pushgrasp/sim/robot_model.h"
 #include "pushgrasp/sim/sim_camera.h"
@@ -42,7 +45,17 @@ struct SimRobotParams {
   std::string camera = "S_M";         ///< camera preset of the head (camera_model.h)
   int noslip_iterations = 5;          ///< see SimRobot::UseNoslip, >= 0
   std::uint64_t seed = 1;
+  FaultParams faults;  ///< none by default
   void Validate() const;
+};
+
+/// One injected fault, as the simulator made it happen (never seen by the skills).
+struct FaultEvent {
+  double sim_time_s = 0.0;
+  /// depth_dropout, ft_spike, ft_bias_walk (once, at the first drifting read), odometry_drift,
+  /// slip, servo_timeout or base_short.
+  std::string fault;
+  std::string detail;  ///< what exactly, in words with numbers
 };
 
 class SimRobot {
@@ -64,6 +77,10 @@ class SimRobot {
   void Step(int n = 1);
   /// Called after every physics step (tests use it to disturb the world).
   void set_step_callback(std::function<void(Simulation&)> cb) { callback_ = std::move(cb); }
+  /// Called for every injected fault (logs).
+  void set_fault_callback(std::function<void(const FaultEvent&)> cb) {
+    fault_callback_ = std::move(cb);
+  }
 
   /// Arm configurations: out of the camera's view, and in front above the bed's walls.
   Eigen::VectorXd SafePose(robot::ArmSide side) const;
@@ -103,6 +120,9 @@ class SimRobot {
   friend class BaseImpl;
   friend class HeadImpl;
   friend class CameraImpl;
+  class SlipInjector;
+
+  void ReportFault(const std::string& fault, const std::string& detail);
 
   Simulation& sim_;
   SimRobotParams params_;
@@ -115,6 +135,8 @@ class SimRobot {
   std::unique_ptr<CameraImpl> camera_;
   robot::Robot robot_;
   std::function<void(Simulation&)> callback_;
+  std::function<void(const FaultEvent&)> fault_callback_;
+  std::unique_ptr<SlipInjector> slip_;
   std::vector<int> robot_dofs_;
   std::vector<char> is_world_static_geom_, is_robot_geom_;
   std::vector<std::pair<int, int>> pair_geoms_;  ///< explicit contact pairs, (lower, higher) id
