@@ -230,4 +230,66 @@ TEST(RunTest, AnUnreadableTeachInFailsBeforeTheRunFolderIsMade) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+TEST(RunTest, WithFaultsTheLoopCountsOnlyWhatItHoldsAndLosesNothingFromTheContainer) {
+  // Every fault class of config/faults/all.yaml, and every lifted stone slipping out of the hand:
+  // the robot must see each slip (nothing counted), and the log says what was injected.
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_faults";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ifstream all(fs::path(PUSHGRASP_SOURCE_DIR) / "config" / "faults" / "all.yaml");
+  std::string yaml((std::istreambuf_iterator<char>(all)), std::istreambuf_iterator<char>());
+  const std::string slip = "slip: {probability: 0.5,";
+  ASSERT_NE(yaml.find(slip), std::string::npos);
+  yaml.replace(yaml.find(slip), slip.size(), "slip: {probability: 1.0,");
+  std::ofstream(dir / "faults.yaml") << yaml;
+  const fs::path out = dir / "run";
+  ASSERT_EQ(RunTrial("--scenario single --seed 1001 --max-actions 2 --quiet --faults " +
+                     (dir / "faults.yaml").string() + " --out " + out.string()),
+            0);
+  std::ifstream summary_file(out / "summary.json");
+  const json summary = json::parse(summary_file);
+  EXPECT_LE(summary["stones_collected_sensed"].get<int>(), summary["stones_collected"].get<int>());
+  EXPECT_FALSE(summary["stop_reason"].get<std::string>().empty());
+  EXPECT_TRUE(summary["stop_detail"].is_string());
+  for (const json& l : summary["stones_lost"]) EXPECT_NE(l["from"], "container") << l;
+  EXPECT_EQ(summary["faults"], (dir / "faults.yaml").string());
+  std::ifstream log(out / "log.jsonl");
+  std::string line;
+  int slips = 0, dropouts = 0, grasped = 0, counted = 0, in_container = 0;
+  while (std::getline(log, line)) {
+    const json j = json::parse(line);
+    if (j["type"] == "fault") {
+      EXPECT_TRUE(j["injected"].get<bool>()) << line;
+      slips += j["fault"] == "slip";
+      dropouts += j["fault"] == "depth_dropout";
+    }
+    if (j["type"] == "outcome") {
+      const int now = j["truth"]["stones_in_container"].get<int>();
+      EXPECT_GE(now, in_container) << line;  // nothing leaves the container
+      in_container = now;
+      grasped += j.value("grasp", "") == "grasped";
+      counted += j.value("collected", false);
+    }
+  }
+  EXPECT_GT(dropouts, 0);
+  EXPECT_EQ(slips, grasped);  // every lift slipped ...
+  EXPECT_EQ(counted, 0);      // ... and none was counted
+  EXPECT_EQ(summary["faults_injected"]["slip"].get<int>(), slips);
+}
+
+TEST(RunTest, ABadFaultsFileIsAUsageErrorNamingTheKey) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_bad_faults";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "faults.yaml") << "slip: {probability: 0.5, chance: 1}\n";
+  // RunCli discards stderr: the group sends the message to stdout first.
+  const pushgrasp::testing::CliRun r = pushgrasp::testing::RunCli(
+      "{ " + std::string(PUSHGRASP_CLI) + " run --quiet --faults " + (dir / "faults.yaml").string() +
+      " --out " + (dir / "out").string() + " 2>&1; }");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("slip.chance: unknown key"), std::string::npos) << r.out;
+  EXPECT_EQ(RunTrial("--quiet --faults nosuch --out " + (dir / "out").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 }  // namespace

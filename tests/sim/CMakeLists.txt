@@ -1,6 +1,6 @@
 # tests of sim
 foreach(name mesh world scenario vpg simulation renderer camera_model sim_camera grasp_samples
-    stone_watch)
+    stone_watch faults)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
     pushgrasp_add_test(sim_${name}_test SOURCES ${name}_test.cc DEPS pushgrasp::sim)
   endif()

@@ -3,9 +3,14 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <cmath>
+#include <vector>
+
 #include "pushgrasp/robot/skills.h"
+#include "pushgrasp/sim/faults.h"
 #include "pushgrasp/sim/robot_model.h"
 #include "pushgrasp/sim/scenario.h"
+#include "pushgrasp/sim/skill_trial.h"
 
 namespace pushgrasp::sim {
 namespace {
@@ -144,6 +149,178 @@ TEST_F(SimRobotTest, SafePoseKeepsTheArmsOutOfTheCameraView) {
   }
   EXPECT_EQ(high, 0);
   EXPECT_LT(shoulder, static_cast<int>(f.labels.size() / 500));
+}
+
+// ---- injected faults (faults.h) ---------------------------------------------------------------
+
+WorldSpec SingleStoneSpec() {
+  ScenarioParams p = ScenarioPreset("single");
+  p.seed = 2;
+  WorldSpec spec = BuildScenarioWorld(p);
+  AddRobot(&spec);
+  return spec;
+}
+
+// A settled single-stone world whose robot injects `faults` and records what it injected.
+struct FaultyRobot {
+  explicit FaultyRobot(const FaultParams& faults) : sim(SingleStoneSpec()), robot(sim, With(faults)) {
+    sim.Settle(0.3, 0.5, 0.01);
+    robot.set_fault_callback([this](const FaultEvent& e) { events.push_back(e); });
+  }
+  static SimRobotParams With(const FaultParams& faults) {
+    SimRobotParams p;
+    p.faults = faults;
+    return p;
+  }
+  int Count(const std::string& fault) const {
+    int n = 0;
+    for (const FaultEvent& e : events) n += e.fault == fault;
+    return n;
+  }
+  Simulation sim;
+  SimRobot robot;
+  std::vector<FaultEvent> events;
+};
+
+bool NoDepth(const robot::CameraFrame& f) {
+  for (const float z : f.depth.depth_m) {
+    if (z > 0) return false;
+  }
+  return true;
+}
+
+TEST(SimRobotFaultsTest, DepthDropoutsComeAloneAndInBurstsAndRepeatWithTheSeed) {
+  FaultParams faults;
+  faults.depth_dropout.probability = 0.2;
+  faults.depth_dropout.max_burst_frames = 4;
+  std::vector<bool> empty[2];
+  for (int run = 0; run < 2; ++run) {
+    FaultyRobot r(faults);
+    for (int i = 0; i < 40; ++i) empty[run].push_back(NoDepth(r.robot.robot().camera->Capture()));
+    int n = 0;
+    for (const bool e : empty[run]) n += e;
+    EXPECT_EQ(r.Count("depth_dropout"), n);
+  }
+  EXPECT_EQ(empty[0], empty[1]);  // same seeds, same frames
+  int dropped = 0, longest = 0, shortest = 100;
+  for (std::size_t i = 0; i < empty[0].size();) {
+    if (!empty[0][i]) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < empty[0].size() && empty[0][j]) ++j;
+    // Bursts may follow each other: a run of empty frames is one burst or a few.
+    longest = std::max(longest, static_cast<int>(j - i));
+    shortest = std::min(shortest, static_cast<int>(j - i));
+    dropped += static_cast<int>(j - i);
+    i = j;
+  }
+  EXPECT_GT(dropped, 4);
+  EXPECT_LT(dropped, 36);
+  EXPECT_GE(longest, 2);  // a burst
+  EXPECT_LE(longest, 8);
+  FaultyRobot clean{FaultParams{}};
+  EXPECT_FALSE(NoDepth(clean.robot.robot().camera->Capture()));
+}
+
+TEST(SimRobotFaultsTest, ForceSpikesHitOneReadAndLeaveTheNoiseAlone) {
+  FaultParams faults;
+  faults.ft.spike_probability = 1.0;
+  faults.ft.spike_N = 30.0;
+  FaultyRobot spiky(faults), clean{FaultParams{}};
+  for (int i = 0; i < 5; ++i) {
+    const robot::Wrench a = spiky.robot.robot().right_ft->Read();
+    const robot::Wrench b = clean.robot.robot().right_ft->Read();
+    // Same physics, same noise stream: the difference is the spike alone.
+    EXPECT_NEAR((a.force_N - b.force_N).norm(), 30.0, 1e-9);
+    EXPECT_NEAR((a.torque_Nm - b.torque_Nm).norm(), 0.0, 1e-12);
+  }
+  EXPECT_EQ(spiky.Count("ft_spike"), 5);
+  // One spiking read in ten does not move the tare (a median) by more than the noise.
+  faults.ft.spike_probability = 0.1;
+  FaultyRobot some(faults);
+  FaultyRobot clean2{FaultParams{}};
+  const Eigen::Vector3d t1 = robot::TareForce(some.robot.robot(), ArmSide::kRight, 10, 0.01);
+  const Eigen::Vector3d t0 = robot::TareForce(clean2.robot.robot(), ArmSide::kRight, 10, 0.01);
+  EXPECT_LT((t1 - t0).norm(), 0.3) << some.Count("ft_spike") << " spikes";
+}
+
+TEST(SimRobotFaultsTest, ForceBiasWalksWithTime) {
+  FaultParams faults;
+  faults.ft.bias_walk_N_per_sqrt_s = 1.0;
+  FaultyRobot walking(faults), clean{FaultParams{}};
+  const auto diff = [&] {
+    return (walking.robot.robot().right_ft->Read().force_N -
+            clean.robot.robot().right_ft->Read().force_N)
+        .norm();
+  };
+  EXPECT_NEAR(diff(), 0.0, 1e-12);  // the first read starts the walk
+  walking.robot.robot().hand->Wait(4.0);
+  clean.robot.robot().hand->Wait(4.0);
+  const double d = diff();  // std 2 N per axis after 4 s
+  EXPECT_GT(d, 0.2);
+  EXPECT_LT(d, 15.0);
+  EXPECT_EQ(walking.Count("ft_bias_walk"), 1);
+}
+
+TEST(SimRobotFaultsTest, OdometryDriftsByTheExtraAmount) {
+  FaultParams faults;
+  faults.odometry.drift_per_m = 0.5;
+  FaultyRobot drifting(faults), clean{FaultParams{}};
+  const robot::Pose2d target{-0.2, 0.1, 0.0};
+  double err[2];
+  FaultyRobot* robots[2] = {&clean, &drifting};
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(robots[i]->robot.robot().base->MoveTo(target));
+    const robot::Pose2d o = robots[i]->robot.robot().base->Odometry();
+    const robot::Pose2d t = robots[i]->robot.TrueBasePose();
+    err[i] = std::hypot(o.x_m - t.x_m, o.y_m - t.y_m);
+  }
+  // The same draws scaled: (0.01 + 0.5) / 0.01 times the default error.
+  EXPECT_GT(err[0], 0.0);
+  EXPECT_NEAR(err[1] / err[0], 51.0, 1e-6);
+  EXPECT_EQ(drifting.Count("odometry_drift"), 1);
+}
+
+TEST(SimRobotFaultsTest, ABaseMoveStopsShortAndSaysSo) {
+  FaultParams faults;
+  faults.base_short.probability = 1.0;
+  faults.base_short.min_fraction = faults.base_short.max_fraction = 0.5;
+  FaultyRobot r(faults);
+  const robot::Pose2d start = r.robot.TrueBasePose();
+  EXPECT_FALSE(r.robot.robot().base->MoveTo({start.x_m - 0.2, start.y_m, start.yaw_rad}));
+  const robot::Pose2d end = r.robot.TrueBasePose(), odo = r.robot.robot().base->Odometry();
+  EXPECT_NEAR(end.x_m, start.x_m - 0.1, 0.01);  // half of the way
+  EXPECT_NEAR(odo.x_m, end.x_m, 0.01);          // odometry knows where it went
+  EXPECT_EQ(r.Count("base_short"), 1);
+}
+
+TEST(SimRobotFaultsTest, AServoTimeoutLeavesTheArmShortAndMoveJointsSaysSo) {
+  FaultParams faults;
+  faults.servo_timeout.probability = 1.0;
+  faults.servo_timeout.min_fraction = faults.servo_timeout.max_fraction = 0.5;
+  FaultyRobot r(faults), clean{FaultParams{}};
+  const Eigen::VectorXd q = r.robot.ReadyPose(ArmSide::kRight);
+  EXPECT_FALSE(robot::MoveJoints(r.robot.robot(), ArmSide::kRight, q, 1.0));
+  EXPECT_GT((r.robot.robot().right_arm->JointPositions() - q).cwiseAbs().maxCoeff(), 0.2);
+  EXPECT_EQ(r.Count("servo_timeout"), 1);
+  EXPECT_TRUE(robot::MoveJoints(clean.robot.robot(), ArmSide::kRight, q, 1.0));
+  EXPECT_EQ(robot::MoveToolJoint(r.robot.robot(), ArmSide::kRight,
+                                 robot::MeasuredToolPose(clean.robot.robot(), ArmSide::kRight), 1.0),
+            robot::MoveOutcome::kTimeout);
+}
+
+TEST(SimRobotFaultsTest, AStoneSlippingOutInTheCarryIsReportedDropped) {
+  SkillTrialParams p;
+  p.seed = 5;  // a large stone, held securely without faults (skill_trial_test)
+  p.robot.faults.slip.probability = 1.0;
+  p.robot.faults.slip.min_delay_s = p.robot.faults.slip.max_delay_s = 1.0;
+  const SkillTrialResult r = RunSkillTrial(p);
+  ASSERT_EQ(r.grasp.outcome, robot::GraspOutcome::kGrasped);
+  ASSERT_TRUE(r.transported);
+  EXPECT_EQ(r.transport.outcome, robot::TransportOutcome::kDropped);
+  EXPECT_FALSE(r.truth_in_container);
 }
 
 TEST(SimRobotParamsTest, ValidateNamesTheField) {
