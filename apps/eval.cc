@@ -867,7 +867,8 @@ void AddEvalCommand(CLI::App& app) {
       "Slurm); --collect DIR... aggregates trial folders into results.csv and report.md.\n"
       "Exit codes: 0 every trial ran, 1 a trial failed (crash, timeout, no summary; recorded in\n"
       "results.csv, the eval goes on) or another failure, 2 bad options, 3 unreadable input.");
-  cmd->add_option("--experiment", o->experiments, "e1, e2, e3, ablations, faults or all (repeatable)")
+  cmd->add_option("--experiment", o->experiments,
+                  "e1, e2, e3, ablations, faults or all (repeatable)")
       ->capture_default_str();
   cmd->add_option("--trials", o->trials, "seeds per variant, >= 1")->capture_default_str();
   cmd->add_option("--jobs,-j", o->jobs, "trials run at the same time, >= 1")->capture_default_str();

@@ -160,6 +160,53 @@ void Ablations(const std::vector<GroupSummary>& groups, std::ostringstream& out)
   out << "\n";
 }
 
+// The faults experiment: per fault class, against the same seeds without faults (`none`).
+void Faults(const std::vector<GroupSummary>& groups, const std::vector<TrialResult>& results,
+            std::ostringstream& out) {
+  static const char* const kClasses[] = {"none", "depth_dropout", "ft",         "odometry",
+                                         "slip", "servo_timeout", "base_short", "all"};
+  bool any = false;
+  for (const char* v : kClasses) any |= FindGroup(groups, "faults", v) != nullptr;
+  if (!any) return;
+  const GroupSummary* none = FindGroup(groups, "faults", "none");
+  out << "## Faults injected into the simulated robot\n\n"
+      << "Scenario " << Scenarios(results, "faults")
+      << "; each fault class (`pushgrasp run --faults <class>`, config/faults/<class>.yaml) "
+         "against the same seeds without faults (none). Completed: trials that ran to a stop "
+         "reason and wrote their summary. Stones collected (simulation truth): mean [95 % CI]; "
+         "Δ: difference of the means to none. Counted > held: trials whose robot counted more "
+         "stones than the container holds. Lost from the container: stones that left it.\n\n";
+  out << Header({"faults", "trials", "completed", "all collected", "stones collected", "Δ stones",
+                 "counted > held", "lost from the container", "lost elsewhere",
+                 "faults injected per trial", "stop reasons"});
+  for (const char* v : kClasses) {
+    const GroupSummary* g = FindGroup(groups, "faults", v);
+    if (!g) continue;
+    int over = 0, lost_container = 0, lost_other = 0, injected = 0, ok = 0;
+    std::map<std::string, int> stops;
+    for (const TrialResult& r : results) {
+      if (r.experiment != "faults" || r.variant != v || !r.ok) continue;
+      ++ok;
+      over += r.stones_sensed > r.stones_collected;
+      lost_container += r.stones_lost_container;
+      lost_other += r.stones_lost - r.stones_lost_container;
+      injected += r.faults_injected;
+      ++stops[r.stop_reason];
+    }
+    std::string stop_list;
+    for (const auto& [reason, n] : stops) {
+      stop_list += (stop_list.empty() ? "" : ", ") + reason + " " + std::to_string(n);
+    }
+    const double delta = none ? g->stones_collected.mean - none->stones_collected.mean : kNaN;
+    out << Row({v, Count(*g), std::to_string(ok) + "/" + std::to_string(g->trials), Completed(*g),
+                StonesCell(g->stones_collected), g == none ? std::string("–") : Fixed(delta, 2),
+                std::to_string(over), std::to_string(lost_container), std::to_string(lost_other),
+                ok ? Fixed(static_cast<double>(injected) / ok, 1) : std::string("–"),
+                stop_list.empty() ? std::string("–") : stop_list});
+  }
+  out << "\n";
+}
+
 void E3(const ReportInput& in, const std::vector<GroupSummary>& groups, std::ostringstream& out) {
   if (in.timing.empty()) return;
   // Paper, Table I (PC: i7-7700; PITX: Atom E3845), ms per grasp hypothesis.
@@ -298,6 +345,7 @@ std::string RenderReport(const ReportInput& in) {
   E1(groups, in.results, out);
   E2(groups, out);
   Ablations(groups, out);
+  Faults(groups, in.results, out);
   E3(in, groups, out);
   if (!in.plots.empty()) {
     out << "## Plots\n\n";

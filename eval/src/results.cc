@@ -22,11 +22,13 @@ std::string FormatDouble(double v) {
   return buf;
 }
 
-// A column: its name, how to print it, how to parse it (false when the text is malformed).
+// A column: its name, how to print it, how to parse it (false when the text is malformed), and
+// whether a results.csv of an older version may lack it (it then reads as 0).
 struct Column {
   const char* name;
   std::function<std::string(const TrialResult&)> get;
   std::function<bool(const std::string&, TrialResult*)> set;
+  bool optional = false;
 };
 
 template <typename T>
@@ -98,7 +100,15 @@ const std::vector<Column>& Columns() {
       PUSHGRASP_DOUBLE(grasp_selection_ms),
       PUSHGRASP_DOUBLE(push_generation_ms),
   };
-  return kColumns;
+  static const std::vector<Column> kAll = [] {
+    std::vector<Column> all = kColumns;
+    for (Column c : {PUSHGRASP_INT(stones_lost_container), PUSHGRASP_INT(faults_injected)}) {
+      c.optional = true;
+      all.push_back(std::move(c));
+    }
+    return all;
+  }();
+  return kAll;
 }
 
 #undef PUSHGRASP_STRING
@@ -226,7 +236,18 @@ TrialResult ResultFromSummary(const std::string& id, const std::string& summary_
   r.stones_total = Get<int>(j, "stones_total", source);
   r.stones_collected = Get<int>(j, "stones_collected", source);
   r.stones_sensed = Get<int>(j, "stones_collected_sensed", source);
-  r.stones_lost = static_cast<int>(Get<json::array_t>(j, "stones_lost", source).size());
+  const json::array_t lost = Get<json::array_t>(j, "stones_lost", source);
+  r.stones_lost = static_cast<int>(lost.size());
+  for (const json& l : lost) {
+    r.stones_lost_container += l.is_object() && l.value("from", "") == "container";
+  }
+  if (j.contains("faults_injected")) {  // since the faults experiment
+    const json& f = j["faults_injected"];
+    if (!f.is_object()) {
+      throw std::invalid_argument(source + ": field 'faults_injected' has the wrong type");
+    }
+    for (const auto& [name, n] : f.items()) r.faults_injected += Get<int>(f, name.c_str(), source);
+  }
   r.grasps = Get<int>(j, "grasps", source);
   r.grasp_failures = Get<int>(j, "grasp_failures", source);
   r.pushes = Get<int>(j, "pushes", source);
@@ -291,7 +312,7 @@ std::vector<TrialResult> ReadResultsCsv(const std::string& text, const std::stri
     order.push_back(&*it);
   }
   for (const Column& c : Columns()) {
-    if (std::find(header.begin(), header.end(), c.name) == header.end()) {
+    if (!c.optional && std::find(header.begin(), header.end(), c.name) == header.end()) {
       throw std::invalid_argument(source + ":1: missing column '" + std::string(c.name) + "'");
     }
   }

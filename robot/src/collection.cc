@@ -175,9 +175,8 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       const Eigen::Isometry3d X_WG = d.grasp.X_FG.cast<double>();
       const Candidate& chosen =
           d.selection.candidates[static_cast<std::size_t>(d.selection.chosen)];
-      if (!chosen.reach.reachable &&
-          RelocateBase(robot, ArmSide::kRight, X_WG, params.placement) ==
-              RelocateOutcome::kBaseFailed) {
+      if (!chosen.reach.reachable && RelocateBase(robot, ArmSide::kRight, X_WG, params.placement) ==
+                                         RelocateOutcome::kBaseFailed) {
         // Stopped short: the grasp was chosen from elsewhere. Back to the view, perceive again.
         if (++base_failures >= params.max_base_failures) {
           result.stop = StopReason::kRobotFault;
@@ -219,10 +218,11 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       const PushResult p = Push(robot, d.push.start_W, d.push.end_W, params.push);
       // An unreachable push (or one whose approach timed out) cannot change the scene either:
       // the pipeline treats it as failed.
-      const auto outcome = p.outcome == PushOutcome::kDone ? PushReport::kDone
-                           : p.outcome == PushOutcome::kUnreachable || p.outcome == PushOutcome::kTimeout
-                               ? PushReport::kUnreachable
-                               : PushReport::kTooHeavy;
+      const auto outcome =
+          p.outcome == PushOutcome::kDone ? PushReport::kDone
+          : p.outcome == PushOutcome::kUnreachable || p.outcome == PushOutcome::kTimeout
+              ? PushReport::kUnreachable
+              : PushReport::kTooHeavy;
       const bool retreated = Retreat(robot, ArmSide::kLeft, params.safe_left);
       ReportPush(d.push, outcome, params.pipeline, &state);
       obs.OnPush(index, p, outcome);

@@ -44,9 +44,9 @@ void FaultParams::Validate() const {
   RequireProbability(servo_timeout.probability, "servo_timeout.probability");
   Require(servo_timeout.min_fraction >= 0 && servo_timeout.min_fraction <= 1,
           "servo_timeout.min_fraction", "must be in [0, 1]");
-  Require(servo_timeout.max_fraction >= servo_timeout.min_fraction &&
-              servo_timeout.max_fraction <= 1,
-          "servo_timeout.max_fraction", "must be in [min_fraction, 1]");
+  Require(
+      servo_timeout.max_fraction >= servo_timeout.min_fraction && servo_timeout.max_fraction <= 1,
+      "servo_timeout.max_fraction", "must be in [min_fraction, 1]");
   RequireProbability(base_short.probability, "base_short.probability");
   Require(base_short.min_fraction >= 0 && base_short.min_fraction < 1, "base_short.min_fraction",
           "must be in [0, 1)");
@@ -188,7 +188,9 @@ FaultParams ResolveFaults(const std::string& s) {
 std::string FaultsToYaml(const FaultParams& p) {
   YAML::Emitter y;
   y.SetDoublePrecision(17);
-  const auto key = [&](const char* k) -> YAML::Emitter& { return y << YAML::Key << k << YAML::Value; };
+  const auto key = [&](const char* k) -> YAML::Emitter& {
+    return y << YAML::Key << k << YAML::Value;
+  };
   y << YAML::BeginMap;
   key("seed") << p.seed;
   key("depth_dropout") << YAML::BeginMap;

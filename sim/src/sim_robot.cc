@@ -122,9 +122,7 @@ void SimRobotParams::Validate() const {
 class SimRobot::ArmImpl final : public robot::Arm {
  public:
   ArmImpl(SimRobot& r, char side)
-      : r_(r),
-        side_(side),
-        fault_rng_(FaultSeed(r.params_, kServoStream + (side == 'l' ? 0 : 1))) {
+      : r_(r), side_(side), fault_rng_(FaultSeed(r.params_, kServoStream + (side == 'l' ? 0 : 1))) {
     const mjModel* m = r.sim_.model();
     for (const auto& j : RobotNames::ArmJoints(side)) {
       qpos_.push_back(m->jnt_qposadr[Id(m, mjOBJ_JOINT, j)]);
@@ -256,7 +254,8 @@ class SimRobot::FtImpl final : public robot::ForceTorqueSensor {
                                      f.bias_walk_N_per_sqrt_s));
       } else if (t > last_read_s_) {
         for (int i = 0; i < 3; ++i) {
-          walk_N_[i] += f.bias_walk_N_per_sqrt_s * std::sqrt(t - last_read_s_) * fault_rng_.Normal();
+          walk_N_[i] +=
+              f.bias_walk_N_per_sqrt_s * std::sqrt(t - last_read_s_) * fault_rng_.Normal();
         }
       }
       last_read_s_ = t;
@@ -310,10 +309,9 @@ class SimRobot::BaseImpl final : public robot::MobileBase {
       goal[0] = start.x_m + fraction * (goal[0] - start.x_m);
       goal[1] = start.y_m + fraction * (goal[1] - start.y_m);
       goal[2] = start.yaw_rad + fraction * (goal[2] - start.yaw_rad);
-      r_.ReportFault("base_short",
-                     Format("the base stops after %.2f of a %.3f m move", fraction,
-                            std::hypot(target.x_m - err_.x_m - start.x_m,
-                                       target.y_m - err_.y_m - start.y_m)));
+      r_.ReportFault("base_short", Format("the base stops after %.2f of a %.3f m move", fraction,
+                                          std::hypot(target.x_m - err_.x_m - start.x_m,
+                                                     target.y_m - err_.y_m - start.y_m)));
     }
     const double dist = std::hypot(goal[0] - start.x_m, goal[1] - start.y_m);
     const double turn = std::abs(goal[2] - start.yaw_rad);
@@ -416,8 +414,8 @@ class SimRobot::CameraImpl final : public robot::DepthCamera {
     const DepthDropoutFaults& d = r_.params_.faults.depth_dropout;
     if (d.probability > 0) {
       if (burst_left_ == 0 && fault_rng_.Uniform() < d.probability) {
-        burst_ = 1 + static_cast<int>(
-                         fault_rng_.Index(static_cast<std::uint64_t>(d.max_burst_frames)));
+        burst_ =
+            1 + static_cast<int>(fault_rng_.Index(static_cast<std::uint64_t>(d.max_burst_frames)));
         burst_left_ = burst_;
       }
       if (burst_left_ > 0) {
@@ -473,7 +471,8 @@ class SimRobot::SlipInjector {
     }
     if (armed_ && LiftedStone() >= 0) {
       armed_ = false;
-      if (rng_.Uniform() < f.probability) slip_at_s_ = t + rng_.Uniform(f.min_delay_s, f.max_delay_s);
+      if (rng_.Uniform() < f.probability)
+        slip_at_s_ = t + rng_.Uniform(f.min_delay_s, f.max_delay_s);
     }
     if (slip_at_s_ >= 0 && t >= slip_at_s_) {
       slip_at_s_ = -1.0;
@@ -482,10 +481,10 @@ class SimRobot::SlipInjector {
       open_until_s_ = t + f.open_s;
       hand.Actuate(0.0);
       const char* name = mj_id2name(r_.sim_.model(), mjOBJ_BODY, b);
-      r_.ReportFault("slip", std::string("the grip loosens on ") + (name ? name : "a stone") +
-                                 Format(" at %.2f m above the gravel; the hand opens for %.2f s",
-                                        r_.sim_.data()->xpos[3 * b + 2] + kLiftedAbove - lifted_z_,
-                                        f.open_s));
+      r_.ReportFault(
+          "slip", std::string("the grip loosens on ") + (name ? name : "a stone") +
+                      Format(" at %.2f m above the gravel; the hand opens for %.2f s",
+                             r_.sim_.data()->xpos[3 * b + 2] + kLiftedAbove - lifted_z_, f.open_s));
     }
   }
 

@@ -284,8 +284,8 @@ TEST(RunTest, ABadFaultsFileIsAUsageErrorNamingTheKey) {
   std::ofstream(dir / "faults.yaml") << "slip: {probability: 0.5, chance: 1}\n";
   // RunCli discards stderr: the group sends the message to stdout first.
   const pushgrasp::testing::CliRun r = pushgrasp::testing::RunCli(
-      "{ " + std::string(PUSHGRASP_CLI) + " run --quiet --faults " + (dir / "faults.yaml").string() +
-      " --out " + (dir / "out").string() + " 2>&1; }");
+      "{ " + std::string(PUSHGRASP_CLI) + " run --quiet --faults " +
+      (dir / "faults.yaml").string() + " --out " + (dir / "out").string() + " 2>&1; }");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("slip.chance: unknown key"), std::string::npos) << r.out;
   EXPECT_EQ(RunTrial("--quiet --faults nosuch --out " + (dir / "out").string()), 2);

@@ -57,6 +57,37 @@ TEST(PlanTest, AllHasEveryExperimentOnceAndTheBench) {
   }
 }
 
+TEST(PlanTest, FaultsRunEveryClassAgainstTheSameSeedsWithoutFaults) {
+  PlanParams p;
+  p.experiments = {"faults"};
+  p.trials = 2;
+  p.first_seed = 1001;
+  const Plan plan = MakePlan(p);
+  EXPECT_FALSE(plan.bench);
+  ASSERT_EQ(plan.trials.size(), 2u * 8);
+  EXPECT_EQ(plan.trials[0].id, "faults-none-s1001");
+  EXPECT_EQ(plan.trials[1].id, "faults-none-s1002");
+  std::set<std::string> classes;
+  for (const Trial& t : plan.trials) {
+    EXPECT_EQ(t.scenario, "pile");
+    EXPECT_TRUE(t.seed == 1001 || t.seed == 1002) << t.id;
+    const auto f = std::find(t.run_args.begin(), t.run_args.end(), "--faults");
+    if (t.variant == "none") {
+      EXPECT_EQ(f, t.run_args.end()) << t.id;
+    } else {
+      ASSERT_NE(f, t.run_args.end()) << t.id;
+      EXPECT_EQ(*(f + 1), t.variant);
+    }
+    classes.insert(t.variant);
+    EXPECT_EQ(ParseTrialId(t.id).variant, t.variant);
+  }
+  EXPECT_EQ(classes, (std::set<std::string>{"none", "depth_dropout", "ft", "odometry", "slip",
+                                            "servo_timeout", "base_short", "all"}));
+  // "all" is the paper's experiments: the faults are asked for by name.
+  p.experiments = {"all"};
+  for (const Trial& t : MakePlan(p).trials) EXPECT_NE(t.experiment, "faults") << t.id;
+}
+
 TEST(PlanTest, AblationsBringTheFullSystem) {
   PlanParams p;
   p.experiments = {"ablations"};

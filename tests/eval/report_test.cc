@@ -52,6 +52,27 @@ TEST(ReportTest, E1TableBesideThePaper) {
   EXPECT_EQ(RenderReport(in), md);  // deterministic
 }
 
+TEST(ReportTest, FaultsTablePerClassAgainstNoFaults) {
+  ReportInput in;
+  in.results = {Ok("faults-none-s1001", 5, 5, 0), Ok("faults-none-s1002", 5, 6, 0),
+                Ok("faults-slip-s1001", 4, 9, 0), Ok("faults-slip-s1002", 3, 8, 1),
+                FailedResult("faults-all-s1001", "exit code 1: boom")};
+  in.results[2].faults_injected = 3;
+  in.results[3].faults_injected = 5;
+  in.results[3].stones_sensed = 4;  // counted more than the container holds
+  in.results[3].stones_lost = 2;
+  in.results[3].stones_lost_container = 1;
+  in.results[3].stop_reason = "robot_fault";
+  const std::string md = RenderReport(in);
+  EXPECT_THAT(md, HasSubstr("## Faults injected into the simulated robot"));
+  EXPECT_THAT(md, HasSubstr("| none | 2 | 2/2 | 2/2 (100 %) | 5.00 [5.00, 5.00] (5–5) | – | 0 | 0 "
+                            "| 0 | 0.0 | workspace_empty 2 |"));
+  EXPECT_THAT(md, HasSubstr("| slip | 2 | 2/2 | 0/2 (0 %) |"));
+  EXPECT_THAT(md, HasSubstr("| -1.50 | 1 | 1 | 1 | 4.0 | robot_fault 1, workspace_empty 1 |"));
+  EXPECT_THAT(md, HasSubstr("| all | 1 (1 failed) | 0/1 |"));
+  EXPECT_THAT(md, Not(HasSubstr("## Ablations")));
+}
+
 TEST(ReportTest, TableOneFromBenchJson) {
   const nlohmann::json bench = nlohmann::json::parse(R"({"cameras": [
     {"camera": "S_M", "width": 320, "height": 240, "frames": 4,

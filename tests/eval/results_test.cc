@@ -49,6 +49,38 @@ TEST(ResultsTest, ReadsASummary) {
   EXPECT_EQ(r.action_selection_ms, 1.5);
   EXPECT_EQ(r.grasp_selection_ms, 0.125);
   EXPECT_EQ(r.push_generation_ms, 0.25);
+  EXPECT_EQ(r.stones_lost_container, 1);
+  EXPECT_EQ(r.faults_injected, 0);  // a summary from before the faults has none
+}
+
+TEST(ResultsTest, ReadsTheInjectedFaultsAndWhereStonesWereLost) {
+  std::string s = kSummary;
+  s.replace(s.find("\"stones_lost\": [{"), 17,
+            "\"faults_injected\": {\"slip\": 2, \"ft_spike\": 5},\n"
+            "  \"stones_lost\": [{\"stone\": 1, \"from\": \"bed\"}, {");
+  const TrialResult r = ResultFromSummary("faults-all-s003", s, "summary.json");
+  EXPECT_EQ(r.variant, "all");
+  EXPECT_EQ(r.stones_lost, 2);
+  EXPECT_EQ(r.stones_lost_container, 1);
+  EXPECT_EQ(r.faults_injected, 7);
+  std::string bad = s;
+  bad.replace(bad.find("\"slip\": 2"), 9, "\"slip\": \"x\"");
+  EXPECT_THAT(ErrorOf([&] { ResultFromSummary("faults-all-s003", bad, "x.json"); }),
+              AllOf(HasSubstr("x.json"), HasSubstr("'slip'")));
+}
+
+TEST(ResultsTest, ACsvFromBeforeTheFaultColumnsStillReads) {
+  const std::string csv = WriteResultsCsv({ResultFromSummary("e1-push-s003", kSummary, "s")});
+  const std::size_t header_end = csv.find('\n');
+  std::string header = csv.substr(0, header_end), row = csv.substr(header_end + 1);
+  const std::string tail = ",stones_lost_container,faults_injected";
+  ASSERT_EQ(header.substr(header.size() - tail.size()), tail);
+  header.resize(header.size() - tail.size());
+  row = row.substr(0, row.rfind(',', row.rfind(',') - 1)) + "\n";
+  const std::vector<TrialResult> back = ReadResultsCsv(header + "\n" + row, "old.csv");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].stones_lost_container, 0);
+  EXPECT_EQ(back[0].grasps, 7);
 }
 
 TEST(ResultsTest, BadSummariesNameTheField) {
@@ -103,7 +135,7 @@ TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
   std::string short_row = good.substr(0, good.size() - 1);
   short_row = short_row.substr(0, short_row.rfind(',')) + "\n";
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(short_row, "r.csv"); }),
-              AllOf(HasSubstr("r.csv:2"), HasSubstr("26 fields, the header has 27")));
+              AllOf(HasSubstr("r.csv:2"), HasSubstr("28 fields, the header has 29")));
   std::string no_column = good;
   no_column.replace(no_column.find("too_heavy"), 9, "too_light");
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(no_column, "r.csv"); }),

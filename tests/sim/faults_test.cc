@@ -71,10 +71,12 @@ TEST(FaultsTest, BadFilesGiveErrorsNamingTheKey) {
   };
   has("slip: {probability: 0.5, chance: 1}", "test.yaml: slip.chance: unknown key");
   has("slips: {probability: 0.5}", "test.yaml: slips: unknown key");
-  has("depth_dropout: {probability: 1.5}", "test.yaml: depth_dropout.probability: must be in [0, 1]");
+  has("depth_dropout: {probability: 1.5}",
+      "test.yaml: depth_dropout.probability: must be in [0, 1]");
   has("depth_dropout: {probability: .nan}", "depth_dropout.probability");
   has("depth_dropout: {max_burst_frames: 0}", "depth_dropout.max_burst_frames: must be >= 1");
-  has("depth_dropout: {max_burst_frames: 2.5}", "depth_dropout.max_burst_frames: has the wrong type");
+  has("depth_dropout: {max_burst_frames: 2.5}",
+      "depth_dropout.max_burst_frames: has the wrong type");
   has("ft: {spike_N: lots}", "ft.spike_N: has the wrong type");
   has("ft: {spike_N: .inf}", "ft.spike_N: must be finite");
   has("ft: {bias_walk_N_per_sqrt_s: -0.1}", "ft.bias_walk_N_per_sqrt_s");

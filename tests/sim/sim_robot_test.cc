@@ -163,7 +163,8 @@ WorldSpec SingleStoneSpec() {
 
 // A settled single-stone world whose robot injects `faults` and records what it injected.
 struct FaultyRobot {
-  explicit FaultyRobot(const FaultParams& faults) : sim(SingleStoneSpec()), robot(sim, With(faults)) {
+  explicit FaultyRobot(const FaultParams& faults)
+      : sim(SingleStoneSpec()), robot(sim, With(faults)) {
     sim.Settle(0.3, 0.5, 0.01);
     robot.set_fault_callback([this](const FaultEvent& e) { events.push_back(e); });
   }
@@ -306,9 +307,10 @@ TEST(SimRobotFaultsTest, AServoTimeoutLeavesTheArmShortAndMoveJointsSaysSo) {
   EXPECT_GT((r.robot.robot().right_arm->JointPositions() - q).cwiseAbs().maxCoeff(), 0.2);
   EXPECT_EQ(r.Count("servo_timeout"), 1);
   EXPECT_TRUE(robot::MoveJoints(clean.robot.robot(), ArmSide::kRight, q, 1.0));
-  EXPECT_EQ(robot::MoveToolJoint(r.robot.robot(), ArmSide::kRight,
-                                 robot::MeasuredToolPose(clean.robot.robot(), ArmSide::kRight), 1.0),
-            robot::MoveOutcome::kTimeout);
+  EXPECT_EQ(
+      robot::MoveToolJoint(r.robot.robot(), ArmSide::kRight,
+                           robot::MeasuredToolPose(clean.robot.robot(), ArmSide::kRight), 1.0),
+      robot::MoveOutcome::kTimeout);
 }
 
 TEST(SimRobotFaultsTest, AStoneSlippingOutInTheCarryIsReportedDropped) {

@@ -23,7 +23,9 @@ struct TrialResult {
   int stones_sensed = 0;     ///< grasps the robot judged successful (its own count, by force)
   /// Stones that fell off the bed or out of the hand or container (simulation truth).
   int stones_lost = 0;
-  int grasps = 0;  ///< grasp attempts
+  int stones_lost_container = 0;  ///< of those, stones that left the container (truth)
+  int faults_injected = 0;        ///< faults the simulator injected (summary's faults_injected)
+  int grasps = 0;                 ///< grasp attempts
   int grasp_failures = 0;
   int pushes = 0;
   int push_failures = 0;
