@@ -286,7 +286,7 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
   std::ofstream(dir / "bad.csv")
       << eval::WriteResultsCsv({eval::FailedResult("e1-push-s001", "x")})
       << "e1-push-s002,e1,push,pile,2,S_M,maybe,,0,0,0,0,0,0,0,0,0,0,0,0,"
-         ",0,0,0,0,0,0\n";
+         ",0,0,0,0,0,0,0,0\n";
   r = RunAll(" eval --collect " + (dir / "bad.csv").string() + " --out " + dir.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("bad.csv:3: column 'status': malformed value 'maybe'"));
