@@ -134,6 +134,9 @@ TEST(CollectionTest, BadParamsNameWhatIsWrong) {
   p = Params();
   p.max_frames_per_decision = 0;
   EXPECT_THAT(message(p), HasSubstr("max_frames_per_decision"));
+  p = Params();
+  p.max_base_failures = 0;
+  EXPECT_THAT(message(p), HasSubstr("max_base_failures"));
   EXPECT_EQ(rig.camera.captures, 0);  // nothing ran
 }
 
