@@ -1,4 +1,5 @@
-# The experiments harness's pure parts: trial plans, results CSV, statistics, report text.
+# The experiments harness's pure parts: trial plans, results CSV, statistics, report text, and
+# the object-level scoring of segmentations.
 pushgrasp_add_library(eval
-  SOURCES src/plan.cc src/results.cc src/aggregate.cc src/report.cc
+  SOURCES src/plan.cc src/results.cc src/aggregate.cc src/report.cc src/segmentation_score.cc
   PUBLIC_DEPS nlohmann_json::nlohmann_json)

@@ -4,7 +4,7 @@
 add_library(pushgrasp_testing STATIC synthetic_scene.cc cli.cc segmentation_score.cc measure.cc)
 add_library(pushgrasp::testing ALIAS pushgrasp_testing)
 target_include_directories(pushgrasp_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(pushgrasp_testing PUBLIC pushgrasp::core)
+target_link_libraries(pushgrasp_testing PUBLIC pushgrasp::core PRIVATE pushgrasp::eval)
 pushgrasp_target_defaults(pushgrasp_testing)
 
 if(PUSHGRASP_BUILD_TESTS)

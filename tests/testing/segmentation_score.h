@@ -1,6 +1,7 @@
 #pragma once
 // Scores the segments of an S1 result against reference regions given as per-pixel labels: the
 // ground-truth labels of a synthetic scene, or another backend's `SegmentationResult::labels`.
+// A test-side adapter of pushgrasp::eval::ScoreSegmentation (which scores two label images).
 
 #include <cstdint>
 #include <span>
