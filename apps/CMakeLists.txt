@@ -1,11 +1,11 @@
-add_executable(pushgrasp main.cc commands.cc config.cc detect.cc)
+add_executable(pushgrasp main.cc commands.cc config.cc detect.cc score.cc)
 target_link_libraries(pushgrasp PRIVATE pushgrasp::core pushgrasp::io pushgrasp::reference
-  pushgrasp::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
+  pushgrasp::viz pushgrasp::eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 pushgrasp_target_defaults(pushgrasp)
 if(PUSHGRASP_BUILD_SIM)
   target_sources(pushgrasp PRIVATE sim.cc run.cc)
   target_sources(pushgrasp PRIVATE sim_skill.cc eval.cc)
-  target_link_libraries(pushgrasp PRIVATE pushgrasp::sim pushgrasp::robot pushgrasp::eval)
+  target_link_libraries(pushgrasp PRIVATE pushgrasp::sim pushgrasp::robot)
   # eval states the source tree's commit in its report when it runs from the build tree, and the
   # version only when installed (the tree may be gone, or moved on).
   set_property(SOURCE eval.cc APPEND PROPERTY COMPILE_DEFINITIONS

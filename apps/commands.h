@@ -70,6 +70,7 @@ int LastExitCode();
 
 void AddDetectCommand(CLI::App& app);
 void AddConfigCommand(CLI::App& app);
+void AddScoreCommand(CLI::App& app);
 void AddSimCommand(CLI::App& app);    ///< only when built with PUSHGRASP_BUILD_SIM
 void AddBenchCommand(CLI::App& app);  ///< only when built with PUSHGRASP_BUILD_SIM
 void AddRunCommand(CLI::App& app);    ///< only when built with PUSHGRASP_BUILD_SIM

@@ -5,6 +5,9 @@ add_dependencies(detect_test pushgrasp)
 pushgrasp_add_test(config_cli_test SOURCES config_test.cc DEPS pushgrasp::testing)
 target_compile_definitions(config_cli_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
 add_dependencies(config_cli_test pushgrasp)
+pushgrasp_add_test(score_test SOURCES score_test.cc DEPS pushgrasp::testing pushgrasp::io)
+target_compile_definitions(score_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
+add_dependencies(score_test pushgrasp)
 if(PUSHGRASP_BUILD_SIM)
   # The pile eval test runs ten trials (about 3 minutes alone, more beside other tests).
   pushgrasp_add_test(run_test SOURCES run_test.cc DEPS pushgrasp::testing nlohmann_json::nlohmann_json
