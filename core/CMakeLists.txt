@@ -4,6 +4,7 @@ pushgrasp_add_library(core
     src/random.cc
     src/perception/segmentation.cc
     src/perception/organized_segmenter.cc
+    src/perception/concave_split.cc
     src/perception/pixel_outliers.cc
     src/perception/workspace.cc
     src/grasp/box_fit.cc
@@ -15,12 +16,12 @@ pushgrasp_add_library(core
   PUBLIC_DEPS Eigen3::Eigen)
 # The per-pixel kernels are written to vectorize; ask for it on those files only.
 set_source_files_properties(src/perception/pixel_outliers.cc src/perception/organized_segmenter.cc
-  src/grasp/box_fit.cc
+  src/perception/concave_split.cc src/grasp/box_fit.cc
   PROPERTIES COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU,Clang>:-O3;-fno-math-errno>")
 # Vector values cross only internal inlined functions there, so GCC's ABI note does not apply.
 set_property(SOURCE src/perception/pixel_outliers.cc src/perception/organized_segmenter.cc
-  src/grasp/box_fit.cc APPEND PROPERTY COMPILE_OPTIONS
+  src/perception/concave_split.cc src/grasp/box_fit.cc APPEND PROPERTY COMPILE_OPTIONS
   "$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")
 # Core is position-independent (a shared library by default, and linked by the PCL modules),
 # optimised as in an executable: none of its symbols is ever interposed, so calls inline within a

@@ -19,3 +19,6 @@ pushgrasp_add_test(allocation_test SOURCES perception/allocation_test.cc
 target_compile_options(allocation_test PRIVATE
   $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 pushgrasp_add_test(workspace_test SOURCES perception/workspace_test.cc DEPS pushgrasp::core)
+pushgrasp_add_test(concave_split_test SOURCES perception/concave_split_test.cc
+  DEPS pushgrasp::core pushgrasp::eval pushgrasp::testing)
+target_include_directories(concave_split_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

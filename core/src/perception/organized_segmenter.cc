@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "../check.h"
+#include "concave_split.h"
 #include "pixel_outliers.h"
 #include "simd.h"
 
@@ -38,6 +39,8 @@ struct OrganizedSegmenter::Workspace {
   std::vector<std::int32_t> cluster;     // cluster index per root run, -1 = dropped
   std::vector<std::int32_t> offset;      // counting-sort offsets per cluster
   std::vector<std::int32_t> grouped;     // pixel indices grouped by cluster
+  std::vector<std::int32_t> segment_of;  // after the concave split: segment index per label
+  detail::ConcaveSplitWorkspace split;
   std::mt19937_64 rng;
 };
 
@@ -381,6 +384,45 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
     for (std::int32_t i = run.begin; i < run.end; ++i) {
       ws.grouped[fill[c]++] = i;
       result->labels[i] = id;
+    }
+  }
+  if (params_.convexity.enabled && num_clusters > 0) {
+    const int num_labels = detail::SplitConcaveClusters(cloud_C, params_.convexity, result->labels,
+                                                        num_clusters, &ws.split);
+    if (num_labels > num_clusters) {
+      // Regroup the pixels by their new label: segments numbered by their first pixel in raster
+      // order, pieces outside the size limits dropped.
+      ws.count.assign(static_cast<std::size_t>(num_labels) + 1, 0);
+      for (std::size_t i = 0; i < n; ++i) ++ws.count[result->labels[i]];
+      ws.segment_of.assign(static_cast<std::size_t>(num_labels) + 1, -1);
+      ws.offset.clear();
+      total = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint16_t l = result->labels[i];
+        if (!l || ws.segment_of[l] != -1) continue;
+        const int c = ws.count[l];
+        if (c < params_.cluster.min_points || c > params_.cluster.max_points) {
+          ws.segment_of[l] = -2;
+          continue;
+        }
+        ws.segment_of[l] = static_cast<std::int32_t>(ws.offset.size());
+        ws.offset.push_back(total);
+        total += c;
+      }
+      num_clusters = static_cast<int>(ws.offset.size());
+      ws.grouped.resize(static_cast<std::size_t>(total));
+      std::copy(ws.offset.begin(), ws.offset.end(), fill.begin());
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint16_t l = result->labels[i];
+        if (!l) continue;
+        const std::int32_t c = ws.segment_of[l];
+        if (c < 0) {
+          result->labels[i] = 0;
+          continue;
+        }
+        ws.grouped[fill[c]++] = static_cast<std::int32_t>(i);
+        result->labels[i] = static_cast<std::uint16_t>(std::min(c + 1, 65535));
+      }
     }
   }
   for (int c = 0; c < num_clusters; ++c) {

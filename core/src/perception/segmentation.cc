@@ -38,10 +38,20 @@ void ClusterParams::Validate() const {
         "must be in [1, 4]", neighbour_radius_px);
 }
 
+void ConvexityParams::Validate() const {
+  Check(normal_radius_px >= 1, "normal_radius_px", "must be >= 1", normal_radius_px);
+  Check(pair_offset_px >= 1, "pair_offset_px", "must be >= 1", pair_offset_px);
+  Check(concavity_tolerance_deg >= 0 && concavity_tolerance_deg <= 90, "concavity_tolerance_deg",
+        "must be in [0, 90]", concavity_tolerance_deg);
+  Check(Finite(min_piece_area_m2) && min_piece_area_m2 > 0, "min_piece_area_m2",
+        "must be finite and > 0", min_piece_area_m2);
+}
+
 void SegmentationParams::Validate() const {
   detail::WithPrefix("outlier.", [&] { outlier.Validate(); });
   detail::WithPrefix("plane.", [&] { plane.Validate(); });
   detail::WithPrefix("cluster.", [&] { cluster.Validate(); });
+  detail::WithPrefix("convexity.", [&] { convexity.Validate(); });
 }
 
 std::string_view ToString(SegmentationStatus status) {

@@ -91,10 +91,41 @@ struct ClusterParams {
   void Validate() const;
 };
 
+/// Organized backend only, beyond the paper: clusters are split along concave creases, so that
+/// convex objects that touch (stones in a pile, stacked boxes) become separate segments while the
+/// convex edges of one object do not cut it. On the image grid: per-pixel normals from the 3D
+/// gradients between neighbours of the same cluster, averaged over a box window; at each pixel, of
+/// the pixel pairs straddling it at +-pair_offset_px along 4 directions, the one whose normals
+/// differ most is tested with LCCP's convexity criterion and its sanity criterion (Stein et al.,
+/// CVPR 2014); a pixel whose pair is not convex is a crease pixel. The crease pixels cut each
+/// cluster into 4-connected pieces; pieces of at least min_piece_area_m2 are seeds, and when a
+/// cluster has two or more, every other pixel of it is regrown (8-connected, breadth-first) from
+/// the nearest seed. Pixel sizes are given for 640-pixel-wide images and scale with the width.
+struct ConvexityParams {
+  bool enabled = true;  ///< false: the paper's clustering only (the ablation)
+  /// Radius of the box window over which the gradients are averaged, pixels at 640 width, >= 1.
+  int normal_radius_px = 3;
+  /// Distance of the two pixels of a tested pair from the pixel between them, at 640 width, >= 1.
+  int pair_offset_px = 4;
+  /// A concave pair whose normals differ by less than this is still convex (noise), degrees, in
+  /// [0, 90]. LCCP's default.
+  double concavity_tolerance_deg = 10.0;
+  /// LCCP's sanity criterion: a pair whose connection runs nearly along the line where the two
+  /// tangent planes meet is not convex (a step, not an edge).
+  bool sanity_check = true;
+  /// Smallest seed piece: its pixels' footprints facing the camera add up to this area, m^2, > 0
+  /// (10 cm^2: about 280 pixels at 1 m at 640x480, 70 at 320x240). Smaller pieces are regrown
+  /// into their neighbours, so touching objects smaller than this are not split.
+  double min_piece_area_m2 = 1e-3;
+
+  void Validate() const;
+};
+
 struct SegmentationParams {
   OutlierParams outlier;
   PlaneParams plane;
   ClusterParams cluster;
+  ConvexityParams convexity;
 
   /// Validates every sub-struct; throws std::invalid_argument naming the field
   /// ("cluster.min_points").

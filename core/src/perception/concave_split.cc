@@ -1,0 +1,274 @@
+#include "concave_split.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace pushgrasp::detail {
+namespace {
+
+// Angle between two vectors in degrees (0 for a zero vector).
+float AngleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  const float n = a.norm() * b.norm();
+  if (!(n > 0.0f)) return 0.0f;
+  const float c = std::clamp(a.dot(b) / n, -1.0f, 1.0f);
+  return std::acos(c) * static_cast<float>(180.0 / std::numbers::pi);
+}
+
+// LCCP's convexity criterion with its sanity criterion (Stein et al. 2014; PCL's
+// LCCPSegmentation::connIsConvex without the smoothness check) for patches at x_s, x_t with unit
+// normals n_s, n_t.
+bool IsConvex(const Eigen::Vector3f& x_s, const Eigen::Vector3f& n_s, const Eigen::Vector3f& x_t,
+              const Eigen::Vector3f& n_t, float normal_angle, const ConvexityParams& p) {
+  const Eigen::Vector3f t_to_s = x_s - x_t;
+  if (p.sanity_check) {
+    const float a = AngleDeg(n_s.cross(n_t), t_to_s);
+    const float min_angle = a < 90.0f ? a : 180.0f - a;
+    const float threshold = 60.0f / (1.0f + std::exp(-0.25f * (normal_angle - 25.0f)));
+    if (min_angle < threshold) return false;
+  }
+  if (AngleDeg(t_to_s, n_s) - AngleDeg(t_to_s, n_t) <= 0.0f) return true;
+  return normal_angle < static_cast<float>(p.concavity_tolerance_deg);
+}
+
+// Sliding box sums of radius r along rows [v0, v1), columns [u0, u1): out = sum of in over
+// [u - r, u + r] (clipped to the columns).
+void BoxRows(const std::vector<Eigen::Vector3f>& in, int w, int u0, int u1, int v0, int v1, int r,
+             std::vector<Eigen::Vector3f>& out) {
+  for (int v = v0; v < v1; ++v) {
+    const Eigen::Vector3f* row = in.data() + static_cast<std::size_t>(v) * w;
+    Eigen::Vector3f* o = out.data() + static_cast<std::size_t>(v) * w;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int u = u0; u < std::min(u0 + r, u1); ++u) sum += row[u].cast<double>();
+    for (int u = u0; u < u1; ++u) {
+      if (u + r < u1) sum += row[u + r].cast<double>();
+      if (u - r - 1 >= u0) sum -= row[u - r - 1].cast<double>();
+      o[u] = sum.cast<float>();
+    }
+  }
+}
+
+void BoxCols(const std::vector<Eigen::Vector3f>& in, int w, int u0, int u1, int v0, int v1, int r,
+             std::vector<Eigen::Vector3f>& out) {
+  for (int u = u0; u < u1; ++u) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    const auto at = [&](int v) { return in[static_cast<std::size_t>(v) * w + u].cast<double>(); };
+    for (int v = v0; v < std::min(v0 + r, v1); ++v) sum += at(v);
+    for (int v = v0; v < v1; ++v) {
+      if (v + r < v1) sum += at(v + r);
+      if (v - r - 1 >= v0) sum -= at(v - r - 1);
+      out[static_cast<std::size_t>(v) * w + u] = sum.cast<float>();
+    }
+  }
+}
+
+}  // namespace
+
+float EstimateFocalPx(const PointCloud& cloud_C) {
+  const int w = cloud_C.width, h = cloud_C.height;
+  float samples[64];
+  int n = 0;
+  for (int k = 1; k <= 16 && n < 64; ++k) {
+    const int v = h * k / 17;
+    for (int u = 0; u + 1 < w && n < 64; u += std::max(1, w / 8)) {
+      const Eigen::Vector3f& a = cloud_C.points[static_cast<std::size_t>(v) * w + u];
+      const Eigen::Vector3f& b = cloud_C.points[static_cast<std::size_t>(v) * w + u + 1];
+      if (!(a.z() > 0.0f && b.z() > 0.0f) || !a.allFinite() || !b.allFinite()) continue;
+      const float d = b.x() / b.z() - a.x() / a.z();
+      if (d > 0.0f) samples[n++] = 1.0f / d;
+    }
+  }
+  if (n == 0) return 0.0f;
+  std::nth_element(samples, samples + n / 2, samples + n);
+  return samples[n / 2];
+}
+
+int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& params,
+                         std::span<std::uint16_t> labels, int num_labels,
+                         ConcaveSplitWorkspace* ws) {
+  const int w = cloud_C.width, h = cloud_C.height;
+  const std::size_t n = labels.size();
+  if (num_labels == 0 || w < 3 || h < 3) return num_labels;
+  // Window sizes are given for 640-pixel-wide images.
+  const float scale = static_cast<float>(w) / 640.0f;
+  const int r = std::max(1, static_cast<int>(std::lround(params.normal_radius_px * scale)));
+  const int s = std::max(1, static_cast<int>(std::lround(params.pair_offset_px * scale)));
+
+  // Bounding box of the labelled pixels.
+  int u0 = w, u1 = 0, v0 = h, v1 = 0;
+  for (int v = 0; v < h; ++v) {
+    const std::uint16_t* row = labels.data() + static_cast<std::size_t>(v) * w;
+    for (int u = 0; u < w; ++u) {
+      if (!row[u]) continue;
+      u0 = std::min(u0, u), u1 = std::max(u1, u + 1);
+      v0 = std::min(v0, v), v1 = std::max(v1, v + 1);
+    }
+  }
+  const auto& P = cloud_C.points;
+  const auto L = [&](int u, int v) { return labels[static_cast<std::size_t>(v) * w + u]; };
+
+  // 3D gradients between same-cluster neighbours, box-summed: their cross product is the normal
+  // (PCL's average-3D-gradient estimate, restricted to the cluster).
+  ws->gh.assign(n, Eigen::Vector3f::Zero());
+  ws->gv.assign(n, Eigen::Vector3f::Zero());
+  ws->tmp.resize(n);
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::uint16_t l = L(u, v);
+      if (!l) continue;
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (u > 0 && u + 1 < w && L(u - 1, v) == l && L(u + 1, v) == l)
+        ws->gh[i] = P[i + 1] - P[i - 1];
+      if (v > 0 && v + 1 < h && L(u, v - 1) == l && L(u, v + 1) == l)
+        ws->gv[i] = P[i + w] - P[i - w];
+    }
+  }
+  BoxRows(ws->gh, w, u0, u1, v0, v1, r, ws->tmp);
+  BoxCols(ws->tmp, w, u0, u1, v0, v1, r, ws->gh);
+  BoxRows(ws->gv, w, u0, u1, v0, v1, r, ws->tmp);
+  BoxCols(ws->tmp, w, u0, u1, v0, v1, r, ws->gv);
+  // ws->gh now holds the unit normals (zero where undefined), facing the camera.
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      Eigen::Vector3f nrm = Eigen::Vector3f::Zero();
+      if (labels[i]) {
+        nrm = ws->gh[i].cross(ws->gv[i]);
+        const float len = nrm.norm();
+        nrm = len > 0.0f ? Eigen::Vector3f(nrm / len) : Eigen::Vector3f::Zero();
+        if (nrm.dot(P[i]) > 0.0f) nrm = -nrm;
+      }
+      ws->gh[i] = nrm;
+    }
+  }
+  const std::vector<Eigen::Vector3f>& normal = ws->gh;
+
+  // Crease pixels: of the pixel pairs straddling a pixel at +-s along 4 directions, the pair whose
+  // normals differ most is the connection across the edge; a crease when LCCP calls it concave.
+  ws->crease.assign(n, 0);
+  constexpr int kDirs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const std::uint16_t l = labels[i];
+      if (!l) continue;
+      float best = -1.0f;
+      std::size_t best_a = 0, best_b = 0;
+      for (const auto& d : kDirs) {
+        const int ua = u - s * d[0], va = v - s * d[1], ub = u + s * d[0], vb = v + s * d[1];
+        if (ua < 0 || ub < 0 || ua >= w || ub >= w || va < 0 || vb < 0 || va >= h || vb >= h) {
+          continue;
+        }
+        const std::size_t a = static_cast<std::size_t>(va) * w + ua;
+        const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
+        if (labels[a] != l || labels[b] != l || normal[a].isZero() || normal[b].isZero()) continue;
+        const float c = normal[a].dot(normal[b]);
+        const float angle = 1.0f - c;  // monotone in the angle
+        if (angle > best) best = angle, best_a = a, best_b = b;
+      }
+      if (best < 0.0f) continue;
+      const float normal_angle = AngleDeg(normal[best_a], normal[best_b]);
+      if (!IsConvex(P[best_a], normal[best_a], P[best_b], normal[best_b], normal_angle, params)) {
+        ws->crease[i] = 1;
+      }
+    }
+  }
+
+  // Pieces: 4-connected non-crease pixels of one cluster.
+  ws->piece.assign(n, -1);
+  ws->piece_size.clear();
+  ws->piece_cluster.clear();
+  ws->queue.resize(n);
+  const float f = EstimateFocalPx(cloud_C);
+  const double area = params.min_piece_area_m2;
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!labels[i] || ws->crease[i] || ws->piece[i] >= 0) continue;
+      const auto id = static_cast<std::int32_t>(ws->piece_size.size());
+      const std::uint16_t l = labels[i];
+      std::size_t head = 0, tail = 0;
+      ws->queue[tail++] = static_cast<std::int32_t>(i);
+      ws->piece[i] = id;
+      double piece_area = 0.0;
+      while (head < tail) {
+        const auto q = static_cast<std::size_t>(ws->queue[head++]);
+        // Area of the pixel's footprint on a plane facing the camera at its depth.
+        const double z = P[q].z();
+        piece_area += f > 0.0f ? (z / f) * (z / f) : 0.0;
+        const int qu = static_cast<int>(q % w), qv = static_cast<int>(q / w);
+        const int nb[4][2] = {{qu - 1, qv}, {qu + 1, qv}, {qu, qv - 1}, {qu, qv + 1}};
+        for (const auto& c : nb) {
+          if (c[0] < u0 || c[0] >= u1 || c[1] < v0 || c[1] >= v1) continue;
+          const std::size_t k = static_cast<std::size_t>(c[1]) * w + c[0];
+          if (labels[k] != l || ws->crease[k] || ws->piece[k] >= 0) continue;
+          ws->piece[k] = id;
+          ws->queue[tail++] = static_cast<std::int32_t>(k);
+        }
+      }
+      ws->piece_size.push_back(piece_area >= area ? 1 : 0);  // 1 = big enough to be a seed
+      ws->piece_cluster.push_back(l);
+    }
+  }
+  const auto num_pieces = static_cast<std::int32_t>(ws->piece_size.size());
+  ws->seeds.assign(static_cast<std::size_t>(num_labels) + 1, 0);
+  for (std::int32_t k = 0; k < num_pieces; ++k)
+    ws->seeds[ws->piece_cluster[k]] += ws->piece_size[k];
+
+  // New labels: clusters with fewer than two seeds keep theirs; each seed of the others gets one.
+  int next = num_labels;
+  ws->new_label.assign(static_cast<std::size_t>(num_pieces), 0);
+  ws->cluster_of.assign(static_cast<std::size_t>(num_labels) + 1, 0);
+  for (std::int32_t k = 0; k < num_pieces; ++k) {
+    if (ws->seeds[ws->piece_cluster[k]] >= 2 && ws->piece_size[k] && next < 65535) {
+      ws->new_label[k] = ++next;
+      ws->cluster_of.push_back(ws->piece_cluster[k]);
+    }
+  }
+  if (next == num_labels) return num_labels;
+
+  // Regrow: breadth-first from every seed pixel of a split cluster over the rest of that cluster
+  // (creases and small pieces), 8-connected, each pixel taking the first seed that reaches it.
+  std::size_t head = 0, tail = 0;
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!labels[i] || ws->seeds[labels[i]] < 2) continue;
+      const std::int32_t p = ws->piece[i];
+      if (p >= 0 && ws->new_label[p]) {
+        ws->queue[tail++] = static_cast<std::int32_t>(i);
+      } else {
+        ws->crease[i] = 2;  // to be regrown
+      }
+    }
+  }
+  for (std::size_t k = 0; k < tail; ++k) {
+    const auto i = static_cast<std::size_t>(ws->queue[k]);
+    labels[i] = static_cast<std::uint16_t>(ws->new_label[ws->piece[i]]);
+  }
+  while (head < tail) {
+    const auto q = static_cast<std::size_t>(ws->queue[head++]);
+    const int qu = static_cast<int>(q % w), qv = static_cast<int>(q / w);
+    for (int dv = -1; dv <= 1; ++dv) {
+      for (int du = -1; du <= 1; ++du) {
+        const int cu = qu + du, cv = qv + dv;
+        if (cu < u0 || cu >= u1 || cv < v0 || cv >= v1) continue;
+        const std::size_t k = static_cast<std::size_t>(cv) * w + cu;
+        if (ws->crease[k] != 2 || labels[k] != ws->cluster_of[labels[q]]) continue;
+        ws->crease[k] = 0;
+        labels[k] = labels[q];
+        ws->queue[tail++] = static_cast<std::int32_t>(k);
+      }
+    }
+  }
+  // Pixels no seed reached.
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (ws->crease[i] == 2) labels[i] = 0;
+    }
+  }
+  return next;
+}
+
+}  // namespace pushgrasp::detail

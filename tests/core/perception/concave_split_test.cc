@@ -1,0 +1,105 @@
+// The organized backend's concave split (ConvexityParams) on synthetic scenes built in code:
+// convex objects that touch are split into one segment each, one convex object stays whole.
+
+#include "perception/concave_split.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "pushgrasp/core/perception/organized_segmenter.h"
+#include "pushgrasp/eval/segmentation_score.h"
+#include "testing/synthetic_scene.h"
+
+namespace pushgrasp {
+namespace {
+
+using Obj = testing::SyntheticObject;
+
+testing::SyntheticScene Scene(std::vector<Obj> objects, double noise_m = 0.001,
+                              std::uint64_t seed = 1) {
+  testing::SyntheticSceneParams p;
+  p.flying_fraction = 0.0;
+  p.noise_sigma_m = noise_m;
+  p.seed = seed;
+  p.objects = std::move(objects);
+  return testing::MakeSyntheticScene(p);
+}
+
+eval::SegmentationScore SegmentScene(const testing::SyntheticScene& scene, bool split) {
+  SegmentationParams params;
+  params.convexity.enabled = split;
+  OrganizedSegmenter segmenter(params);
+  SegmentationResult r;
+  segmenter.Segment(scene.cloud_C, std::nullopt, &r);
+  EXPECT_EQ(r.status, SegmentationStatus::kOk);
+  for (const Segment& s : r.segments) {
+    for (const std::int32_t i : r.SegmentIndices(s)) EXPECT_EQ(r.labels[i], s.id);
+  }
+  return eval::ScoreSegmentation(scene.labels, r.labels);
+}
+
+std::string Describe(const eval::SegmentationScore& s) {
+  return "found " + std::to_string(s.found) + " of " + std::to_string(s.num_objects()) + " by " +
+         std::to_string(s.num_segments()) + " segments, merges " + std::to_string(s.merges) +
+         ", fragmented " + std::to_string(s.fragmented);
+}
+
+TEST(ConcaveSplitTest, TwoBoxesSideBySide) {
+  // Touching faces, tops 8 mm apart in height (equal tops would be one flat face, no crease): a
+  // step below the cluster tolerance, so Euclidean clustering joins them.
+  const auto scene = Scene({Obj{Obj::Kind::kBox, {-0.04f, 0.0f}, 0.0f, {0.08f, 0.07f, 0.05f}},
+                            Obj{Obj::Kind::kBox, {0.04f, 0.0f}, 0.0f, {0.08f, 0.07f, 0.058f}}});
+  const auto joined = SegmentScene(scene, false);
+  EXPECT_EQ(joined.merges, 1) << Describe(joined);
+  const auto split = SegmentScene(scene, true);
+  EXPECT_EQ(split.found, 2) << Describe(split);
+  EXPECT_EQ(split.merges, 0) << Describe(split);
+  // A strip of the taller box's side face can come off as a third segment.
+  EXPECT_LE(split.num_segments(), 3) << Describe(split);
+}
+
+TEST(ConcaveSplitTest, ThreeStonesTouchingInAHeap) {
+  // Half-ellipsoids whose footprints overlap, so they meet above the ground margin.
+  const auto scene =
+      Scene({Obj{Obj::Kind::kEllipsoid, {-0.035f, 0.0f}, 0.0f, {0.09f, 0.08f, 0.05f}},
+             Obj{Obj::Kind::kEllipsoid, {0.035f, 0.0f}, 0.3f, {0.09f, 0.08f, 0.06f}},
+             Obj{Obj::Kind::kEllipsoid, {0.0f, 0.06f}, -0.4f, {0.09f, 0.08f, 0.055f}}});
+  const auto joined = SegmentScene(scene, false);
+  EXPECT_LT(joined.found, 3) << Describe(joined);
+  const auto split = SegmentScene(scene, true);
+  EXPECT_EQ(split.found, 3) << Describe(split);
+  EXPECT_EQ(split.merges, 0) << Describe(split);
+}
+
+TEST(ConcaveSplitTest, OneConvexStoneWithNoiseStaysWhole) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto scene =
+        Scene({Obj{Obj::Kind::kEllipsoid, {0.0f, 0.0f}, 0.5f, {0.10f, 0.07f, 0.05f}}}, 0.003, seed);
+    const auto split = SegmentScene(scene, true);
+    EXPECT_EQ(split.found, 1) << Describe(split);
+    EXPECT_EQ(split.num_segments(), 1) << Describe(split);
+  }
+}
+
+TEST(ConcaveSplitTest, OneBoxWithStrongNoiseStaysWhole) {
+  // Depth noise of 6 mm, as the far stereo camera S_L gives at 1.2 m.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto scene =
+        Scene({Obj{Obj::Kind::kBox, {0.0f, 0.0f}, 0.4f, {0.10f, 0.08f, 0.06f}}}, 0.006, seed);
+    const auto split = SegmentScene(scene, true);
+    EXPECT_EQ(split.found, 1) << Describe(split);
+    EXPECT_EQ(split.fragmented, 0) << Describe(split);
+  }
+}
+
+TEST(ConcaveSplitTest, FocalLengthFromTheCloud) {
+  const auto scene = Scene({});
+  EXPECT_NEAR(detail::EstimateFocalPx(scene.cloud_C), scene.intrinsics.fx,
+              0.01 * scene.intrinsics.fx);
+  PointCloud empty;
+  EXPECT_EQ(detail::EstimateFocalPx(empty), 0.0f);
+}
+
+}  // namespace
+}  // namespace pushgrasp
