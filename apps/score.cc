@@ -203,7 +203,7 @@ int RunScore(const ScoreOptions& opt) {
   std::map<std::string, eval::SegmentationTotals> totals;
   std::map<std::string, std::vector<double>> times;
   SegmentationResult seg;
-  std::printf("%-24s %-12s %7s %8s %5s %6s %9s %6s %9s %8s\n", "scene", "backend", "objects",
+  std::printf("%-24s %-17s %7s %8s %5s %6s %9s %6s %9s %8s\n", "scene", "backend", "objects",
               "segments", "found", "recall", "precision", "merges", "fragments", "S1 [ms]");
   for (const SceneFiles& f : files) {
     const Scene scene = ReadInput([&] { return LoadScene(f); });
@@ -216,13 +216,13 @@ int RunScore(const ScoreOptions& opt) {
       totals[backends[b]].Add(r.score);
       times[backends[b]].push_back(r.s1_ms);
       const eval::SegmentationScore& s = r.score;
-      std::printf("%-24s %-12s %7d %8d %5d %6.3f %9.3f %6d %9d %8.2f\n", r.scene.c_str(),
+      std::printf("%-24s %-17s %7d %8d %5d %6.3f %9.3f %6d %9d %8.2f\n", r.scene.c_str(),
                   r.backend.c_str(), s.num_objects(), s.num_segments(), s.found, s.recall(),
                   s.precision(), s.merges, s.fragmented, r.s1_ms);
       rows.push_back(std::move(r));
     }
   }
-  std::printf("\n%-12s %6s %7s %8s %6s %9s %6s %9s %10s %14s\n", "backend", "scenes", "objects",
+  std::printf("\n%-17s %6s %7s %8s %6s %9s %6s %9s %10s %14s\n", "backend", "scenes", "objects",
               "segments", "recall", "precision", "merges", "fragments", "min recall",
               "median S1 [ms]");
   for (const std::string& b : backends) {
@@ -230,7 +230,7 @@ int RunScore(const ScoreOptions& opt) {
     std::vector<double>& ms = times[b];
     std::sort(ms.begin(), ms.end());
     const double median = ms.empty() ? 0.0 : ms[ms.size() / 2];
-    std::printf("%-12s %6d %7d %8d %6.3f %9.3f %6d %9d %10.3f %14.2f\n", b.c_str(), t.scenes,
+    std::printf("%-17s %6d %7d %8d %6.3f %9.3f %6d %9d %10.3f %14.2f\n", b.c_str(), t.scenes,
                 t.objects, t.segments, t.recall(), t.precision(), t.merges, t.fragmented,
                 t.min_recall, median);
   }
@@ -257,9 +257,11 @@ void AddScoreCommand(CLI::App& app) {
       "Exit codes: 0 done, 1 unexpected failure, 2 bad command line or config, 3 missing,\n"
       "unreadable or mismatched input (a scene without ground truth, labels of another size).");
   cmd->add_option("DATA", opt->data, "folder of scenes")->required();
-  cmd->add_option("--backend", opt->backends,
-                  "S1 backend, may be given several times: organized (default), pcl")
-      ->check(CLI::IsMember({"organized", "pcl"}));
+  cmd->add_option(
+         "--backend", opt->backends,
+         "S1 backend, may be given several times: organized (default), organized-nosplit (without\n"
+         "the concave split), pcl, lccp")
+      ->check(CLI::IsMember({"organized", "organized-nosplit", "pcl", "lccp"}));
   cmd->add_option("--config", opt->config, "YAML config (defaults: the paper's parameters)");
   cmd->add_option("--intrinsics", opt->intrinsics, "camera file for every depth image");
   cmd->add_option("--iou", opt->iou, "IoU at which a segment finds an object, in [0.5, 1]");

@@ -8,5 +8,5 @@ pushgrasp_add_library(reference
   PRIVATE_DEPS pushgrasp::io)
 
 pushgrasp_add_module(reference_pcl LOADER pushgrasp_reference DEFINE PUSHGRASP_REFERENCE_PCL_MODULE
-  SOURCES src/pcl_segmenter.cc
+  SOURCES src/pcl_segmenter.cc src/lccp_segmenter.cc
   DEPS pushgrasp_pcl)

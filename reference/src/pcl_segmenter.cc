@@ -198,6 +198,6 @@ std::unique_ptr<Segmenter> MakePclPipeline(const SegmentationParams& params) {
 
 extern "C" const pushgrasp::pcl_module::Table* pushgrasp_reference_pcl_module() {
   namespace m = pushgrasp::pcl_module;
-  static const m::Table table{m::kAbiVersion, &m::MakePclPipeline};
+  static const m::Table table{m::kAbiVersion, &m::MakePclPipeline, &m::MakeLccpPipeline};
   return &table;
 }

@@ -69,8 +69,9 @@ TEST(ScoreCliTest, FindsEveryObjectOfSeparatedBoxes) {
   const auto r = Score(dir.string() + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   // Per-backend totals: 2 scenes, 6 objects, all found by 6 segments.
-  EXPECT_NE(r.out.find("organized         2       6        6  1.000     1.000      0         0"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("organized              2       6        6  1.000     1.000      0         0"),
+      std::string::npos)
       << r.out;
   const std::string csv = ReadAll(out / "segmentation.csv");
   EXPECT_EQ(csv.rfind("scene,backend,objects,segments,found,recall,precision,merges,", 0), 0u)
@@ -80,18 +81,20 @@ TEST(ScoreCliTest, FindsEveryObjectOfSeparatedBoxes) {
 }
 
 TEST(ScoreCliTest, TouchingBoxesAreAMerge) {
-  // Two boxes side by side, faces touching, and a third apart: Euclidean clustering joins the two
-  // (one segment over both), so 1 of 3 objects is found by 2 segments, and one is a merge.
+  // Two boxes side by side, faces touching, and a third apart: Euclidean clustering (the organized
+  // backend without its concave split) joins the two (one segment over both), so 1 of 3 objects is
+  // found by 2 segments, and one is a merge.
   const fs::path dir =
       WriteScenes("merge", 1,
                   {Box{Box::Kind::kBox, {-0.03f, 0.0f}, 0.0f, {0.06f, 0.05f, 0.04f}},
                    Box{Box::Kind::kBox, {0.03f, 0.0f}, 0.0f, {0.06f, 0.05f, 0.04f}},
                    Box{Box::Kind::kBox, {0.0f, 0.15f}, 0.0f, {0.06f, 0.05f, 0.04f}}});
-  const auto r = Score(dir.string());
+  const auto r = Score(dir.string() + " --backend organized-nosplit");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("scene0                   organized          3        2     1  0.333     "
-                       "0.500      1         0"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("scene0                   organized-nosplit       3        2     1  0.333     "
+                 "0.500      1         0"),
+      std::string::npos)
       << r.out;
 }
 
