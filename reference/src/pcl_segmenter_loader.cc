@@ -105,7 +105,7 @@ std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend,
 }
 
 std::string_view ChooseBackend(std::string_view requested, const PointCloud& cloud) {
-  return cloud.organized() ? requested : std::string_view("pcl");
+  return cloud.organized() || requested == "lccp" ? requested : std::string_view("pcl");
 }
 
 }  // namespace pushgrasp

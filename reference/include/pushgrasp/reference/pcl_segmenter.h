@@ -49,8 +49,8 @@ class PclSegmenter final : public Segmenter {
 std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend,
                                          const SegmentationParams& params);
 
-/// The backend to use for a cloud: "pcl" for unorganized clouds whatever was asked (the organized
-/// backend needs pixel neighbourhoods), otherwise `requested`.
+/// The backend to use for a cloud: "pcl" for unorganized clouds unless "lccp" was asked (the
+/// organized backends need pixel neighbourhoods), otherwise `requested`.
 std::string_view ChooseBackend(std::string_view requested, const PointCloud& cloud);
 
 }  // namespace pushgrasp
