@@ -16,3 +16,6 @@ pushgrasp_add_test(pipeline_test SOURCES pipeline/pipeline_test.cc DEPS pushgras
 pushgrasp_add_test(allocation_test SOURCES perception/allocation_test.cc
   DEPS pushgrasp::core pushgrasp::testing pushgrasp::allocation_counter)
 pushgrasp_add_test(workspace_test SOURCES perception/workspace_test.cc DEPS pushgrasp::core)
+pushgrasp_add_test(concave_split_test SOURCES perception/concave_split_test.cc
+  DEPS pushgrasp::core pushgrasp::eval pushgrasp::testing)
+target_include_directories(concave_split_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

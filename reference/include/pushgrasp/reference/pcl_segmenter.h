@@ -43,12 +43,14 @@ class PclSegmenter final : public Segmenter {
   std::unique_ptr<Segmenter> impl_;  // the pipeline, made by the module
 };
 
-/// "organized" (default) or "pcl". Throws std::invalid_argument naming an unknown backend.
+/// "organized" (default), "organized-nosplit" (the organized backend with convexity.enabled
+/// false), "pcl" or "lccp" (LccpSegmenter with its default LccpParams). Throws
+/// std::invalid_argument naming an unknown backend.
 std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend,
                                          const SegmentationParams& params);
 
-/// The backend to use for a cloud: "pcl" for unorganized clouds whatever was asked (the organized
-/// backend needs pixel neighbourhoods), otherwise `requested`.
+/// The backend to use for a cloud: "pcl" for unorganized clouds unless "lccp" was asked (the
+/// organized backends need pixel neighbourhoods), otherwise `requested`.
 std::string_view ChooseBackend(std::string_view requested, const PointCloud& cloud);
 
 }  // namespace pushgrasp
