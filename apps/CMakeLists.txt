@@ -1,6 +1,6 @@
-add_executable(pushgrasp main.cc commands.cc config.cc detect.cc)
+add_executable(pushgrasp main.cc commands.cc config.cc detect.cc view.cc)
 target_link_libraries(pushgrasp PRIVATE pushgrasp::core pushgrasp::io pushgrasp::reference
-  pushgrasp::viz CLI11::CLI11 nlohmann_json::nlohmann_json)
+  pushgrasp::viz pushgrasp::eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 pushgrasp_target_defaults(pushgrasp)
 if(PUSHGRASP_BUILD_SIM)
   target_sources(pushgrasp PRIVATE sim.cc run.cc)

@@ -69,6 +69,7 @@ void RunCommand(const char* name, const std::function<int()>& body);
 int LastExitCode();
 
 void AddDetectCommand(CLI::App& app);
+void AddViewCommand(CLI::App& app);
 void AddConfigCommand(CLI::App& app);
 void AddSimCommand(CLI::App& app);    ///< only when built with PUSHGRASP_BUILD_SIM
 void AddBenchCommand(CLI::App& app);  ///< only when built with PUSHGRASP_BUILD_SIM
@@ -78,6 +79,11 @@ void AddEvalCommand(CLI::App& app);   ///< only when built with PUSHGRASP_BUILD_
 void AddSimSkillCommand(CLI::App& sim_cmd);
 /// `sim grasp-survey` on the `sim` subcommand (apps/sim_skill.cc); only with PUSHGRASP_BUILD_SIM.
 void AddSimGraspSurveyCommand(CLI::App& sim_cmd);
+
+/// Writes the replay page of the run folder `run_dir` (apps/view.cc) to `page`. Throws IoError
+/// (exit code 3) for a run folder that cannot be read or whose log or summary is malformed (naming
+/// the file and the line), ConfigError (2) for a page that cannot be written.
+void WriteRunReplay(const std::filesystem::path& run_dir, const std::filesystem::path& page);
 
 /// `--teach-in FILE` on a command that grasps (`run`, `sim skill`, `sim grasp-survey`), into
 /// `file` (apps/sim_skill.cc); only with PUSHGRASP_BUILD_SIM.

@@ -7,6 +7,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   pushgrasp::apps::AddDetectCommand(app);
   pushgrasp::apps::AddConfigCommand(app);
+  pushgrasp::apps::AddViewCommand(app);
 #ifdef PUSHGRASP_WITH_SIM
   pushgrasp::apps::AddSimCommand(app);
   pushgrasp::apps::AddBenchCommand(app);

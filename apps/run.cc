@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -43,10 +44,26 @@ struct RunOptions {
   std::optional<int> max_actions;  // unset: the config's pipeline.max_actions
   std::string out;
   bool quiet = false;
+  bool view = false;     // write the replay page (replay.html) at the end
   std::string teach_in;  // empty: the compiled-in sweep
 };
 
 json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+json VecF(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
+json Vec2(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
+// Positions in the log are rounded to 0.1 mm: the replay reads them, and full doubles would make
+// the decision lines several times longer for nothing.
+json Mm(const Eigen::Vector3d& v) {
+  const auto r = [](double x) { return std::round(x * 1e4) / 1e4; };
+  return {r(v.x()), r(v.y()), r(v.z())};
+}
+json Pose(const robot::Pose2d& p) {
+  return {{"x_m", p.x_m}, {"y_m", p.y_m}, {"yaw_rad", p.yaw_rad}};
+}
+json Quaternion(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return {q.w(), q.x(), q.y(), q.z()};
+}
 
 // Writes the log and the pictures as the loop goes, and the progress line.
 class RunRecorder final : public robot::CollectionObserver {
@@ -110,6 +127,8 @@ class RunRecorder final : public robot::CollectionObserver {
       Write(j);
     }
   }
+  /// Writes one line of its own (the trial's header).
+  void Line(const json& j) { Write(j); }
   /// The stones lost so far (ground truth), one object per stone.
   const json& Lost() const { return lost_; }
 
@@ -130,6 +149,42 @@ class RunRecorder final : public robot::CollectionObserver {
       verdicts[key] = verdicts.value(key, 0) + 1;
     }
     j["segments"] = verdicts;
+    // For the replay (`pushgrasp view`): the frame the decision saw (steps/NNN.*), the base pose,
+    // the segments' boxes in W, theta' with each hypothesis's status, the failure memory and the
+    // too-heavy marks, and (scoring only) where the stones truly were.
+    j["frame"] = frames_;
+    j["base"] = Pose(robot_.robot().base->Odometry());
+    j["boxes_W"] = BoxesW();
+    json candidates = json::array();
+    for (const Candidate& c : d.selection.candidates) {
+      const GraspHypothesis& g = c.hypothesis.hypothesis;
+      const Eigen::Isometry3d X_WG = g.X_FG.cast<double>();
+      candidates.push_back({{"position_W", Mm(X_WG.translation())},
+                            {"closing_W", Vec(Eigen::Vector3d(X_WG.linear().col(0)))},
+                            {"approach_W", Vec(Eigen::Vector3d(X_WG.linear().col(2)))},
+                            {"opening_m", g.opening_m},
+                            {"height_m", g.box.height},
+                            {"segment", g.segment_id},
+                            {"support", c.hypothesis.support},
+                            {"status", ToString(c.status)},
+                            {"needs_relocation", c.reach.needs_relocation}});
+    }
+    j["candidates"] = std::move(candidates);
+    j["chosen"] = d.selection.chosen;
+    json failed = json::array(), heavy = json::array();
+    for (const Eigen::Vector3d& p : state.failed_W) failed.push_back(Mm(p));
+    for (const Eigen::Vector3d& p : state.too_heavy_W) heavy.push_back(Mm(p));
+    j["failed_W"] = std::move(failed);
+    j["too_heavy_W"] = std::move(heavy);
+    json truth = json::array();
+    for (const sim::StoneTruth& s : sim_.Truth().stones) {
+      truth.push_back({{"stone", s.index},
+                       {"position_W", Mm(s.X_WS.translation())},
+                       {"quaternion_W", Quaternion(s.X_WS.linear())},
+                       {"in_workspace", s.in_workspace},
+                       {"in_container", s.in_container}});
+    }
+    j["truth_stones"] = std::move(truth);
     j["timing_ms"] = {{"filter", d.timing.filter_ms},
                       {"action_selection", d.timing.action_selection_ms},
                       {"grasp_selection", d.timing.grasp_selection_ms},
@@ -145,7 +200,9 @@ class RunRecorder final : public robot::CollectionObserver {
     } else if (d.type == ActionType::kPush) {
       j["push"] = {{"kind", ToString(d.push.kind)},
                    {"start", Vec(d.push.start_W)},
-                   {"end", Vec(d.push.end_W)}};
+                   {"end", Vec(d.push.end_W)},
+                   {"through", Vec(d.push.through_W)},
+                   {"segment", d.push.segment_id}};
     } else if (d.type == ActionType::kStop) {
       j["stop"] = ToString(d.stop);
     }
@@ -169,6 +226,16 @@ class RunRecorder final : public robot::CollectionObserver {
       info.intrinsics = frame_->intrinsics;
       info.X_WC = frame_->X_WC;
       WriteCameraInfoYaml(stem.string() + ".camera.yaml", info);
+      // Which segment each pixel of that frame belongs to (0: none), for the replay's colours.
+      std::vector<std::uint16_t> labels(static_cast<std::size_t>(cloud_->size()), 0);
+      for (const Segment& s : seg_->segments) {
+        for (const std::int32_t i : seg_->SegmentIndices(s)) {
+          labels[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(std::min(s.id, 65535));
+        }
+      }
+      if (cloud_->organized()) {
+        WritePng16(stem.string() + ".labels.png", cloud_->width, cloud_->height, labels);
+      }
     }
     collected_ = state.counts.samples;
     Progress(index);
@@ -218,6 +285,32 @@ class RunRecorder final : public robot::CollectionObserver {
   }
 
  private:
+  // The newest frame's segment boxes (the trimmed ones S2 judged) as their 8 corners in W:
+  // corner k is (+-length/2, +-width/2 along the footprint's axes, 0 or height), bit 0 length,
+  // bit 1 width, bit 2 height.
+  json BoxesW() const {
+    json out = json::array();
+    if (!frame_ || !seg_ || !grasps_) return out;
+    const Eigen::Isometry3d X_WP = frame_->X_WC * seg_->X_CP.cast<double>();
+    for (const SegmentBox& b : grasps_->boxes) {
+      if (b.verdict == BoxVerdict::kTooFewPoints) continue;
+      const Rectangle2& r = b.trimmed.footprint;
+      const Eigen::Vector2d c = r.center.cast<double>();
+      const Eigen::Vector2d a(std::cos(r.yaw), std::sin(r.yaw)), w(-a.y(), a.x());
+      json corners = json::array();
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector2d xy =
+            c + ((k & 1) ? 0.5 : -0.5) * r.length * a + ((k & 2) ? 0.5 : -0.5) * r.width * w;
+        corners.push_back(
+            Mm(X_WP * Eigen::Vector3d(xy.x(), xy.y(), (k & 4) ? b.trimmed.height : 0.0)));
+      }
+      out.push_back({{"segment", b.segment_id},
+                     {"verdict", ToString(b.verdict)},
+                     {"size_m", VecF(b.trimmed.size())},
+                     {"corners_W", std::move(corners)}});
+    }
+    return out;
+  }
   // Scoring only, never seen by the pipeline: where the stones are after an action.
   json Truth() const {
     int on_bed = 0;
@@ -360,6 +453,55 @@ int RunTrial(const RunOptions& o) {
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
   RunRecorder recorder(dir, simulation, sim_robot, o.quiet);
+  {
+    // The log's first line: what stays fixed over the trial, for the replay (`pushgrasp view`).
+    json views = json::array();
+    for (const robot::ScanView& v : p.views) {
+      views.push_back({{"base", Pose(v.base)}, {"look_at_W", Vec(v.look_at_W)}});
+    }
+    json stones = json::array();  // scoring only: each stone's extent in its body frame
+    for (std::size_t i = 0; i < spec.stones.size(); ++i) {
+      Eigen::AlignedBox3d box;
+      for (const Eigen::Vector3d& v : spec.stones[i].vertices) box.extend(v);
+      if (box.isEmpty()) box.extend(Eigen::Vector3d::Zero());
+      stones.push_back({{"stone", i}, {"min_S", Vec(box.min())}, {"max_S", Vec(box.max())}});
+    }
+    const sim::RobotModelParams& model = robot_params.model;
+    recorder.Line(
+        {{"type", "trial"},
+         {"log_version", 2},
+         {"scenario", scenario.name},
+         {"seed", scenario.seed},
+         {"camera", o.camera},
+         {"backend", o.backend},
+         {"push", push},
+         {"max_actions", config.pipeline.max_actions},
+         {"stones_total", stones_total},
+         {"bed",
+          {{"centre_W", Vec(Eigen::Vector3d(bed.center_x_m, bed.center_y_m, bed.surface_z_m))},
+           {"length_m", bed.length_m},
+           {"width_m", bed.width_m},
+           {"wall_height_m", bed.wall_height_m},
+           {"wall_thickness_m", bed.wall_thickness_m}}},
+         {"workspace",
+          {{"min_W", Vec2(region.min_W)},
+           {"max_W", Vec2(region.max_W)},
+           {"floor_z_W", region.floor_z_W},
+           {"max_height_m", region.max_height_m}}},
+         {"push_area_W",
+          {{"min_W", Vec2(p.pipeline.push_area_W->min())},
+           {"max_W", Vec2(p.pipeline.push_area_W->max())}}},
+         {"views", std::move(views)},
+         {"container_B",
+          {{"floor_centre_B", Vec(Eigen::Vector3d(model.container_x_m, model.container_y_m,
+                                                  model.container_floor_z_m))},
+           {"inner_m", model.container_inner_m},
+           {"depth_m", model.container_depth_m}}},
+         {"rod_radius_m", sim::kRodRadiusM},
+         {"eps_discard_m", p.pipeline.selection.eps_discard_m},
+         {"heavy_match_m", p.pipeline.heavy_match_m},
+         {"stones", std::move(stones)}});
+  }
   sim_robot.set_step_callback([&recorder](sim::Simulation& s) { recorder.OnStep(s); });
   const robot::CollectionResult r =
       robot::RunCollection(sim_robot.robot(), *segmenter, p, &recorder);
@@ -436,6 +578,11 @@ int RunTrial(const RunOptions& o) {
   std::printf("%-26s %.1f ms\n", "planning per action",
               summary["planning_ms_per_action"].get<double>());
   std::printf("run folder: %s\n", dir.string().c_str());
+  if (o.view) {
+    const fs::path page = dir / "replay.html";
+    WriteRunReplay(dir, page);
+    std::printf("replay: %s\n", page.string().c_str());
+  }
   return kExitOk;
 }
 
@@ -447,7 +594,8 @@ void AddRunCommand(CLI::App& app) {
       "run",
       "Run one simulated stone-collection trial: the robot perceives, grasps and pushes until the\n"
       "workspace is empty, the action budget is spent or nothing more can be done. Writes a run\n"
-      "folder (config.yaml, log.jsonl, steps/NNN.png, summary.json) and prints a summary.\n"
+      "folder (config.yaml, log.jsonl, steps/NNN.png, summary.json; replay.html with --view)\n"
+      "and prints a summary.\n"
       "Exit codes: 0 the trial ran (whatever it collected), 1 failure, 2 bad options, config,\n"
       "scenario or teach-in file, or an unusable --out.");
   cmd->add_option("--scenario", o->scenario,
@@ -471,6 +619,9 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--out", o->out, "run folder (default: runs/<scenario>-seed<seed>)");
   AddTeachInOption(*cmd, &o->teach_in);
   cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->add_flag("--view", o->view,
+                "write the 3D replay of the trial, RUN_DIR/replay.html, at the end (see "
+                "`pushgrasp view`)");
   cmd->callback([o] { RunCommand("run", [&] { return RunTrial(*o); }); });
 }
 

@@ -24,6 +24,9 @@ foreach(licence IN LISTS capture_licences)
   install(FILES ${PROJECT_SOURCE_DIR}/data/real/${licence}
     DESTINATION ${CMAKE_INSTALL_DOCDIR}/data/real/${folder})
 endforeach()
+# three.js, compiled into libpushgrasp_viz and inlined into every replay page (viz/CMakeLists.txt).
+install(FILES ${PROJECT_SOURCE_DIR}/third_party/three/LICENSE ${PROJECT_SOURCE_DIR}/third_party/three/VERSION
+  DESTINATION ${CMAKE_INSTALL_DOCDIR}/third_party/three)
 
 # The CMake package: pushgrasp::core, io, reference, viz, robot, eval (and sim), their
 # dependencies found again by pushgrasp-config.cmake. 0.x: only the same minor version is

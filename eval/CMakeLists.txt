@@ -1,4 +1,4 @@
 # The experiments harness's pure parts: trial plans, results CSV, statistics, report text.
 pushgrasp_add_library(eval
-  SOURCES src/plan.cc src/results.cc src/aggregate.cc src/report.cc
+  SOURCES src/plan.cc src/results.cc src/aggregate.cc src/report.cc src/report_page.cc
   PUBLIC_DEPS nlohmann_json::nlohmann_json)

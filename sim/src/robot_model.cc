@@ -93,8 +93,8 @@ std::string Hand() {
 // their contacts unstable at the 2 ms step).
 std::string Rod(double friction) {
   std::ostringstream x;
-  x << "          <geom type=\"capsule\" fromto=\"0 0 0.02 0 0 0.288\" size=\"0.012\" " << kCollide
-    << " priority=\"2\" friction=\"" << F(friction)
+  x << "          <geom type=\"capsule\" fromto=\"0 0 0.02 0 0 0.288\" size=\"" << F(kRodRadiusM)
+    << "\" " << kCollide << " priority=\"2\" friction=\"" << F(friction)
     << " 0.01 0.001\" solref=\"0.01 1\" "
        "rgba=\"0.3 0.3 0.35 1\"/>\n"
     << "          <site name=\"l_tool\" pos=\"0 0 0.3\" size=\"0.005\"/>\n";

@@ -27,3 +27,7 @@ if(PUSHGRASP_BUILD_SIM)
     PUSHGRASP_FAKE_TRIAL="$<TARGET_FILE:fake_trial>")
   add_dependencies(eval_test pushgrasp fake_trial)
 endif()
+pushgrasp_add_test(view_test SOURCES view_test.cc DEPS pushgrasp::testing pushgrasp::io pushgrasp::eval
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(view_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pushgrasp>")
+add_dependencies(view_test pushgrasp)

@@ -48,11 +48,27 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   // Every log line is JSON; there are perception lines and at least one decision.
   std::ifstream log(dir / "log.jsonl");
   std::string line;
-  int perception = 0, decisions = 0, boxes = 0;
+  int perception = 0, decisions = 0, boxes = 0, lines = 0;
   while (std::getline(log, line)) {
     const json j = json::parse(line);
+    if (lines++ == 0) {  // the trial line first: what the replay needs that stays fixed
+      EXPECT_EQ(j["type"], "trial") << line;
+      EXPECT_EQ(j["log_version"], 2);
+      for (const char* key :
+           {"bed", "workspace", "views", "container_B", "rod_radius_m", "stones"}) {
+        EXPECT_TRUE(j.contains(key)) << key;
+      }
+      EXPECT_EQ(j["stones"].size(), 1u);
+    }
     perception += j["type"] == "perception";
     decisions += j["type"] == "decision";
+    if (j["type"] == "decision") {  // what the replay shows of a decision
+      for (const char* key : {"frame", "base", "boxes_W", "candidates", "chosen", "failed_W",
+                              "too_heavy_W", "truth_stones"}) {
+        EXPECT_TRUE(j.contains(key)) << key << " in " << line;
+      }
+      for (const json& b : j["boxes_W"]) EXPECT_EQ(b["corners_W"].size(), 8u);
+    }
     if (j["type"] != "perception") continue;
     // One entry per segment, with its box verdict (and the box size when it has a box).
     ASSERT_EQ(j["boxes"].size(), j["segments"].get<std::size_t>()) << line;
@@ -63,17 +79,20 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   EXPECT_GE(perception, 10);  // a decision waits for kappa fresh frames
   EXPECT_GE(boxes, 10);       // the stone, in every frame before its grasp
   EXPECT_GE(decisions, 1);
-  // Per decision: a picture, the depth frame it saw and that frame's camera file.
-  int pictures = 0, depths = 0, cameras = 0;
+  // Per decision: a picture, the depth frame it saw, that frame's camera file and its segments.
+  int pictures = 0, depths = 0, cameras = 0, labels = 0;
   for (const auto& e : fs::directory_iterator(dir / "steps")) {
     const std::string name = e.path().filename().string();
     depths += name.ends_with(".depth.png");
     cameras += name.ends_with(".camera.yaml");
-    pictures += name.ends_with(".png") && !name.ends_with(".depth.png");
+    labels += name.ends_with(".labels.png");
+    pictures +=
+        name.ends_with(".png") && !name.ends_with(".depth.png") && !name.ends_with(".labels.png");
   }
   EXPECT_EQ(pictures, decisions);
   EXPECT_EQ(depths, decisions);
   EXPECT_EQ(cameras, decisions);
+  EXPECT_EQ(labels, decisions);
   // The recorded frame reads back as a detect input.
   const pushgrasp::testing::CliRun detect = pushgrasp::testing::RunCli(
       std::string(PUSHGRASP_CLI) + " detect " + (dir / "steps" / "000.depth.png").string() +

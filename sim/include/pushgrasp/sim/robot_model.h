@@ -26,6 +26,9 @@
 
 namespace pushgrasp::sim {
 
+/// Radius of the pushing rod's capsule, metres.
+inline constexpr double kRodRadiusM = 0.012;
+
 struct RobotModelParams {
   double arm_kp = 2000.0;           ///< arm servo stiffness, N·m/rad, > 0
   double arm_damping = 10.0;        ///< joint damping, N·m·s/rad, >= 0
