@@ -1,5 +1,7 @@
 // pushgrasp run: one simulated stone-collection trial, closed loop (paper Fig. 2), with a run
-// folder: config.yaml, log.jsonl, steps/NNN.png, summary.json.
+// folder: config.yaml, log.jsonl (a trial line first, then perception, decision and outcome lines),
+// steps/NNN.png with the frame each decision saw (NNN.depth.png, .camera.yaml, .labels.png),
+// summary.json, and with --view replay.html (apps/view.cc).
 
 #include <algorithm>
 #include <chrono>

@@ -2,7 +2,8 @@
 # The install test (ctest -L install): `cmake --install` of the build tree into a temporary prefix,
 # which is then moved; examples/consumer is configured and built against the moved prefix and run
 # on a vendored depth capture (segments and grasps printed) and on a PCD; the installed CLI runs
-# `detect` on a PCD with the PCL backend; Python imports the installed module. LD_DEBUG=libs lists
+# `detect` on a PCD with the PCL backend and `view` on a run folder; Python imports the installed
+# module. LD_DEBUG=libs lists
 # every object a program loads: none may come from the build tree, and the PCL modules must come
 # from the moved prefix, as they would once the build tree is deleted.
 # Usage: install_test.sh BUILD_DIR SOURCE_DIR LIBDIR [cmake arguments for the consumer...]
@@ -70,6 +71,17 @@ LD_DEBUG=libs "$prefix/bin/pushgrasp" detect "$mug" --backend pcl --json > "$wor
   fail "the installed pushgrasp detect failed: $(grep -v '^ *[0-9]*:' "$work/detect.ld")"
 grep -q '"segments"' "$work/detect.json" || fail "pushgrasp detect printed no segments"
 check_loaded "$work/detect.ld" libpushgrasp_io_pcl.so libpushgrasp_reference_pcl.so
+
+# `view` from the moved prefix: three.js and the viewer are compiled in, nothing is read from the
+# source or build tree (a one-step run folder whose frame is missing).
+mkdir -p "$work/run"
+echo '{"type":"decision","action":0,"decision":"stop","stop":"workspace_empty","reason":"empty"}' \
+  > "$work/run/log.jsonl"
+LD_DEBUG=libs "$prefix/bin/pushgrasp" view "$work/run" --quiet > "$work/view.out" 2> "$work/view.ld" ||
+  fail "the installed pushgrasp view failed: $(grep -v '^ *[0-9]*:' "$work/view.ld")"
+grep -q 'import \* as THREE from "data:text/javascript;base64,' "$work/run/replay.html" ||
+  fail "the installed pushgrasp view wrote a page without three.js"
+check_loaded "$work/view.ld"
 
 # The Python module, when built ($PUSHGRASP_PYTHON, the interpreter it was built for): imported from
 # the moved prefix, reading the PCD through the PCD module.

@@ -118,7 +118,7 @@ function main() {
   addLayer('boxes', 'segment boxes: graspable / not', true, COLOURS.graspable);
   addLayer('theta', "θ′: executable / not / chosen", true, COLOURS.chosen);
   addLayer('push', 'push and the rod’s corridor', true, COLOURS.push);
-  addLayer('memory', 'failure memory / too heavy', true, COLOURS.heavy);
+  addLayer('memory', 'failed grasps (rings of ε_discard) / too heavy', true, COLOURS.failed);
   addLayer('robot', 'robot base, camera, views, container', true, COLOURS.robot);
   addLayer('labels', 'text labels', true);
   const hasTruth = steps.some((s) => Array.isArray(s.truth_stones) && s.truth_stones.length);
@@ -411,7 +411,7 @@ function main() {
       g.memory.add(ring(p, eps, COLOURS.failed, p.z));
       g.memory.add(segments([p.clone().add(new THREE.Vector3(-0.01, -0.01, 0)), p.clone().add(new THREE.Vector3(0.01, 0.01, 0)),
         p.clone().add(new THREE.Vector3(-0.01, 0.01, 0)), p.clone().add(new THREE.Vector3(0.01, -0.01, 0))], COLOURS.failed));
-      addLabel(g.memory, p, 'failed grasp', 'bad');
+
     }
     for (const f of s.too_heavy_W || []) {
       const p = v3(f);
