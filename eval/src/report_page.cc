@@ -101,6 +101,8 @@ tr:nth-child(even) td { background: #f8f8fc; }
 code, pre { background: #f2f2f6; border-radius: 3px; }
 pre { padding: 8px; overflow-x: auto; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 4px 0; }
+#trial-table td:nth-child(-n+3), #trial-table th:nth-child(-n+3),
+#trial-table td:nth-child(n+10), #trial-table th:nth-child(n+10) { text-align: left; }
 .failed { color: #b00; }
 .dim { color: #777; }
 )";
@@ -216,7 +218,8 @@ std::string RenderReportPage(const ReportPageInput& in) {
   if (in.trials.empty()) {
     out << "<p class=\"dim\">No results.csv rows.</p>\n";
   } else {
-    out << "<table>\n<tr><th>trial</th><th>experiment</th><th>variant</th><th>seed</th>"
+    out << "<table "
+           "id=\"trial-table\">\n<tr><th>trial</th><th>experiment</th><th>variant</th><th>seed</th>"
            "<th>status</th><th>stones</th><th>grasps (failed)</th><th>pushes (failed)</th>"
            "<th>actions</th><th>stop</th><th>replay</th></tr>\n";
     for (const ReportPageTrial& t : in.trials) {

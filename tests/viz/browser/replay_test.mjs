@@ -7,11 +7,18 @@
 //    counts; a screenshot goes to OUT_DIR/replay.png.
 // 2. A copy of the run folder without one step's depth frame: the page opens and names the file.
 // 3. A copy with a malformed log line: `pushgrasp view` exits 3 naming the line, no page.
-import { chromium } from 'playwright-core';
 import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
+
+let chromium;
+try {
+  ({ chromium } = await import('playwright-core'));
+} catch (e) {
+  throw new Error(`playwright-core is not installed in tests/viz/browser/node_modules: ` +
+    `scripts/install-deps runs npm ci there (${e.message})`);
+}
 
 const args = Object.fromEntries(process.argv.slice(2).reduce((acc, a, i, all) => {
   if (a.startsWith('--')) acc.push([a.slice(2), all[i + 1]]);
