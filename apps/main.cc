@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   pushgrasp::apps::AddDetectCommand(app);
   pushgrasp::apps::AddConfigCommand(app);
   pushgrasp::apps::AddScoreCommand(app);
+  pushgrasp::apps::AddViewCommand(app);
 #ifdef PUSHGRASP_WITH_SIM
   pushgrasp::apps::AddSimCommand(app);
   pushgrasp::apps::AddBenchCommand(app);
