@@ -223,10 +223,12 @@ int RunDetect(const DetectOptions& opt) {
   config.grasp.Validate();
   config.filter.Validate();
   const std::optional<Plane> plane_arg = ParsePlane(opt.plane);
-  if (opt.backend != "organized" && opt.backend != "organized-nosplit" && opt.backend != "pcl" &&
-      opt.backend != "lccp") {
-    throw ConfigError("--backend must be 'organized', 'organized-nosplit', 'pcl' or 'lccp', got " +
-                      QuoteForMessage(opt.backend));
+  if (opt.backend != "organized" && opt.backend != "organized-split" &&
+      opt.backend != "organized-nosplit" && opt.backend != "pcl" && opt.backend != "lccp") {
+    throw ConfigError(
+        "--backend must be 'organized', 'organized-split', 'organized-nosplit', 'pcl' or 'lccp', "
+        "got " +
+        QuoteForMessage(opt.backend));
   }
   for (const std::string& input : opt.inputs) {
     std::error_code ec;
@@ -331,9 +333,10 @@ void AddDetectCommand(CLI::App& app) {
                   "grabber XML; optional for organized PCD (intrinsics are then fitted)");
   cmd->add_option("--config", opt->config, "YAML config (defaults: the paper's parameters)");
   cmd->add_option("--backend", opt->backend,
-                  "S1 backend: organized (default), organized-nosplit (without the concave "
-                  "split), pcl or lccp; unorganized clouds use pcl unless lccp is asked for")
-      ->check(CLI::IsMember({"organized", "organized-nosplit", "pcl", "lccp"}));
+                  "S1 backend: organized (default; the concave split as the config says, off by "
+                  "default), organized-split / organized-nosplit (with / without it), pcl or "
+                  "lccp; unorganized clouds use pcl unless lccp is asked for")
+      ->check(CLI::IsMember({"organized", "organized-split", "organized-nosplit", "pcl", "lccp"}));
   cmd->add_option("--out", opt->out,
                   "write detection.json, segments.png (label image) and overview.png here");
   cmd->add_option("--plane", opt->plane,

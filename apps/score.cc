@@ -259,9 +259,9 @@ void AddScoreCommand(CLI::App& app) {
   cmd->add_option("DATA", opt->data, "folder of scenes")->required();
   cmd->add_option(
          "--backend", opt->backends,
-         "S1 backend, may be given several times: organized (default), organized-nosplit (without\n"
-         "the concave split), pcl, lccp")
-      ->check(CLI::IsMember({"organized", "organized-nosplit", "pcl", "lccp"}));
+         "S1 backend, may be given several times: organized (default; the concave split as the\n"
+         "config says, off by default), organized-split, organized-nosplit, pcl, lccp")
+      ->check(CLI::IsMember({"organized", "organized-split", "organized-nosplit", "pcl", "lccp"}));
   cmd->add_option("--config", opt->config, "YAML config (defaults: the paper's parameters)");
   cmd->add_option("--intrinsics", opt->intrinsics, "camera file for every depth image");
   cmd->add_option("--iou", opt->iou, "IoU at which a segment finds an object, in [0.5, 1]");

@@ -78,7 +78,9 @@ set(PUSHGRASP_SLOW_TESTS
   BenchTest.CrowdedSceneGivesTheWholeJsonReport
   ScenarioTest.EverySeedOfEveryPresetIsASceneRedrawnDeterministically
   SimulationTest.FiftyCrowdedStonesSettleWithoutFillingTheContactBuffer
-  SimCliTest.SameSeedSameBytesOtherSeedOtherBytes)
+  SimCliTest.SameSeedSameBytesOtherSeedOtherBytes
+  SimRobotFaultsTest.*
+  RunTest.WithFaultsTheLoopCountsOnlyWhatItHoldsAndLosesNothingFromTheContainer)
 
 # pushgrasp_add_test(<name> SOURCES ... [DEPS ...] [TIMEOUT s]): one GoogleTest executable
 # registered with CTest; each test case times out after TIMEOUT seconds (default 300). Its cases

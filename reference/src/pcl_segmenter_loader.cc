@@ -93,15 +93,16 @@ void PclSegmenter::Segment(const PointCloud& cloud_C, const std::optional<Plane>
 std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend,
                                          const SegmentationParams& params) {
   if (backend == "organized") return std::make_unique<OrganizedSegmenter>(params);
-  if (backend == "organized-nosplit") {
+  if (backend == "organized-nosplit" || backend == "organized-split") {
     SegmentationParams p = params;
-    p.convexity.enabled = false;
+    p.convexity.enabled = backend == "organized-split";
     return std::make_unique<OrganizedSegmenter>(p);
   }
   if (backend == "pcl") return std::make_unique<PclSegmenter>(params);
   if (backend == "lccp") return std::make_unique<LccpSegmenter>(params);
-  throw std::invalid_argument("unknown segmentation backend '" + std::string(backend) +
-                              "' (expected 'organized', 'organized-nosplit', 'pcl' or 'lccp')");
+  throw std::invalid_argument(
+      "unknown segmentation backend '" + std::string(backend) +
+      "' (expected 'organized', 'organized-split', 'organized-nosplit', 'pcl' or 'lccp')");
 }
 
 std::string_view ChooseBackend(std::string_view requested, const PointCloud& cloud) {

@@ -43,8 +43,9 @@ class PclSegmenter final : public Segmenter {
   std::unique_ptr<Segmenter> impl_;  // the pipeline, made by the module
 };
 
-/// "organized" (default), "organized-nosplit" (the organized backend with convexity.enabled
-/// false), "pcl" or "lccp" (LccpSegmenter with its default LccpParams). Throws
+/// "organized" (default; the concave split as params.convexity.enabled says), "organized-split"
+/// and "organized-nosplit" (the organized backend with convexity.enabled true and false), "pcl" or
+/// "lccp" (LccpSegmenter with its default LccpParams). Throws
 /// std::invalid_argument naming an unknown backend.
 std::unique_ptr<Segmenter> MakeSegmenter(std::string_view backend,
                                          const SegmentationParams& params);

@@ -102,7 +102,10 @@ struct ClusterParams {
 /// cluster has two or more, every other pixel of it is regrown (8-connected, breadth-first) from
 /// the nearest seed. Pixel sizes are given for 640-pixel-wide images and scale with the width.
 struct ConvexityParams {
-  bool enabled = true;  ///< false: the paper's clustering only (the ablation)
+  /// Off by default: on the simulated gravel bed it cuts the bed into pieces (the single-stone
+  /// skill trial grasps a piece of the bed); on real tabletop scenes it finds far more objects.
+  /// The `organized-split` backend turns it on. false: the paper's clustering only.
+  bool enabled = false;
   /// Radius of the box window over which the gradients are averaged, pixels at 640 width, >= 1.
   int normal_radius_px = 3;
   /// Distance of the two pixels of a tested pair from the pixel between them, at 640 width, >= 1.
