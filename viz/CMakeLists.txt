@@ -20,5 +20,5 @@ add_custom_command(OUTPUT ${assets_cc}
 pushgrasp_add_library(viz
   SOURCES src/draw.cc src/overview.cc src/plot.cc src/replay.cc ${assets_cc}
   PUBLIC_DEPS pushgrasp::core pushgrasp::io
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS pushgrasp::eval nlohmann_json::nlohmann_json)
 target_include_directories(pushgrasp_viz PRIVATE src)

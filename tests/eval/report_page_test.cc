@@ -73,5 +73,11 @@ TEST(ReportPageTest, OneRowPerTrialWithItsReplay) {
   EXPECT_THAT(RenderReportPage(in), Not(HasSubstr("plots/a.png")));  // report.md shows its own
 }
 
+TEST(ReportPageTest, EscapeHtmlEscapesTheFiveSpecialCharacters) {
+  EXPECT_EQ(EscapeHtml("<a href=\"x\">'&'</a>"),
+            "&lt;a href=&quot;x&quot;&gt;&#39;&amp;&#39;&lt;/a&gt;");
+  EXPECT_EQ(EscapeHtml("plain"), "plain");
+}
+
 }  // namespace
 }  // namespace pushgrasp::eval

@@ -279,15 +279,13 @@ TEST(ReplayTest, ThePageEmbedsThreeTheViewerAndTheDataSafely) {
   EXPECT_FALSE(ThreeJsVersion().empty());
 }
 
-TEST(ReplayTest, Base64AndHtmlEscape) {
+TEST(ReplayTest, Base64) {
   EXPECT_EQ(Base64(""), "");
   EXPECT_EQ(Base64("f"), "Zg==");
   EXPECT_EQ(Base64("fo"), "Zm8=");
   EXPECT_EQ(Base64("foo"), "Zm9v");
   EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
   EXPECT_EQ(Base64(std::string("\xff\x00\x80", 3)), "/wCA");
-  EXPECT_EQ(HtmlEscape("<a href=\"x\">'&'</a>"),
-            "&lt;a href=&quot;x&quot;&gt;&#39;&amp;&#39;&lt;/a&gt;");
 }
 
 }  // namespace

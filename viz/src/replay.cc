@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "pushgrasp/eval/report_page.h"
 #include "pushgrasp/viz/draw.h"
 #include "replay_assets.h"
 
@@ -389,7 +390,7 @@ std::string Replay::Html() const {
   html += "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   html += "<meta name=\"generator\" content=\"pushgrasp view\">\n";
-  html += "<title>" + HtmlEscape(impl_->title) + "</title>\n<style>\n";
+  html += "<title>" + eval::EscapeHtml(impl_->title) + "</title>\n<style>\n";
   html += assets::ReplayCss();
   html += "</style>\n</head>\n<body>\n";
   html +=
@@ -436,33 +437,6 @@ std::string Base64(std::string_view bytes) {
     out += kAlphabet[(n >> 12) & 63];
     out += rest == 2 ? kAlphabet[(n >> 6) & 63] : '=';
     out += '=';
-  }
-  return out;
-}
-
-std::string HtmlEscape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
   }
   return out;
 }

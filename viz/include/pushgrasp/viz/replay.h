@@ -86,8 +86,6 @@ class Replay {
 
 /// RFC 4648 base64 of `bytes`.
 std::string Base64(std::string_view bytes);
-/// `text` with &, <, >, " and ' as HTML entities.
-std::string HtmlEscape(std::string_view text);
 /// The version of the three.js compiled in (third_party/three/VERSION).
 std::string_view ThreeJsVersion();
 
