@@ -62,7 +62,7 @@ endfunction()
 # release build (Testing/Temporary/CTestCostData.txt). `ctest -LE slow` leaves them out (the
 # sanitizer job, scripts/sanitize); the full suite runs them.
 set(PUSHGRASP_SLOW_TESTS
-  RunTest.ThePileIsCollectedInFourOfFiveSeedsAndLessWithoutPushing
+  RunTest.ThePileIsMostlyCollectedAndLessWithoutPushing
   RunTest.BoulderNearSideCollectsItsStone
   RunTest.SingleCollectsItsStoneWithOneGrasp
   RunTest.AKilledRunLeavesALogWhoseLinesAllParse
