@@ -112,7 +112,12 @@ void Preflight(const fs::path& path) {
     }
     std::istringstream words(line);
     std::string key;
-    if (!(words >> key) || key[0] == '#') continue;
+    if (line.empty()) continue;
+    // PCL's header parser reads past the end of a line of blanks only (and segfaults).
+    if (!(words >> key)) {
+      Fail(path, "bad PCD header: line " + std::to_string(number) + " holds only blanks");
+    }
+    if (key[0] == '#') continue;
     std::vector<std::string> args;
     for (std::string w; words >> w;) args.push_back(w);
     auto number_arg = [&](std::uint64_t* v) {

@@ -15,20 +15,34 @@
 
 namespace pushgrasp::sim {
 
-// Whether s is UTF-8 without control characters: text that the YAML a run folder holds
-// (scenario.yaml, results.csv) writes back unchanged.
+// Whether s is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF)
+// without control characters (C0, DEL, C1) or the characters YAML treats as line breaks or a
+// byte-order mark (U+2028, U+2029, U+FEFF): text that the YAML a run folder holds (scenario.yaml,
+// results.csv) writes back unchanged.
 inline bool IsPrintableUtf8(const std::string& s) {
   for (std::size_t i = 0; i < s.size();) {
     const auto c = static_cast<unsigned char>(s[i]);
-    const int extra = c < 0x80             ? 0
-                      : (c & 0xe0) == 0xc0 ? 1
-                      : (c & 0xf0) == 0xe0 ? 2
-                      : (c & 0xf8) == 0xf0 ? 3
-                                           : -1;
-    if (extra < 0 || (extra == 0 && (c < 0x20 || c == 0x7f))) return false;
+    int extra = 0;
+    std::uint32_t cp = c;
+    if (c >= 0xc2 && c <= 0xdf) {
+      extra = 1, cp = c & 0x1f;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      extra = 2, cp = c & 0x0f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      extra = 3, cp = c & 0x07;
+    } else if (c >= 0x80) {
+      return false;
+    }
     if (s.size() - i <= static_cast<std::size_t>(extra)) return false;
     for (int k = 1; k <= extra; ++k) {
-      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return false;
+      const auto b = static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]);
+      if ((b & 0xc0) != 0x80) return false;
+      cp = (cp << 6) | (b & 0x3f);
+    }
+    const std::uint32_t min_cp[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < min_cp[extra] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return false;
+    if (cp < 0x20 || (cp >= 0x7f && cp <= 0x9f) || cp == 0x2028 || cp == 0x2029 || cp == 0xfeff) {
+      return false;
     }
     i += static_cast<std::size_t>(extra) + 1;
   }

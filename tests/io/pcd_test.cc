@@ -254,6 +254,13 @@ TEST_F(PcdTest, InconsistentHeadersAreIoErrors) {
              "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 2\n"
              "DATA ascii\n1 2 3\n4 5\n");
   ExpectIoError(dir_ / "rows.pcd", "2 values, expected 3");
+  // A header line of blanks only: PCL's parser segfaulted on it (found by fuzz_pcd,
+  // fuzz/regressions/pcd/). Empty lines stay allowed.
+  WriteBytes(dir_ / "blank.pcd", "# .PCD v0.7\n\t\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n" + tail);
+  ExpectIoError(dir_ / "blank.pcd", "line 2 holds only blanks");
+  WriteBytes(dir_ / "empty_line.pcd",
+             "# .PCD v0.7\n\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n" + tail);
+  EXPECT_EQ(ReadPcd(dir_ / "empty_line.pcd").points.size(), 1u);
 }
 
 TEST_F(PcdTest, MutatedFilesLoadOrThrowIoErrorButNeverCrash) {

@@ -66,6 +66,12 @@ TEST(ScenarioTest, TextThatWouldNotReadBackIsRefused) {
             std::string::npos);
   EXPECT_NE(ErrorOf("vpg: {file: \"a\\x01.txt\"}").find("vpg.file: must be printable UTF-8"),
             std::string::npos);
+  // Bytes shaped like UTF-8 that are not: a lead byte past U+10FFFF, an overlong form, a
+  // surrogate, and a C1 control and a line separator, which YAML writes back otherwise.
+  for (const char* bad : {"name: \"a\xF6\x8C\x8B\x8Cb\"", "name: \"\xC0\xAF\"",
+                          "name: \"\xED\xA0\x80\"", "name: \"a\u0085b\"", "name: \"a\u2028b\""}) {
+    EXPECT_NE(ErrorOf(bad).find("name: must be printable UTF-8"), std::string::npos) << bad;
+  }
   // A list as a key escaped as yaml-cpp's own exception (found by fuzz_scenario).
   EXPECT_NE(ErrorOf("? [A, single]\n: 1\n").find("test.yaml: <root>: a key that is not a name"),
             std::string::npos)
