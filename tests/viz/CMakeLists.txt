@@ -24,5 +24,5 @@ if(PUSHGRASP_BUILD_SIM)
       "echo 'node not found: scripts/install-deps installs it' >&2; exit 1")
   endif()
   set_tests_properties(view_browser_test PROPERTIES FIXTURES_REQUIRED view_browser_run
-    LABELS browser TIMEOUT 120)
+    LABELS browser TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()

@@ -12,6 +12,13 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 
+// playwright-core 1.66 needs Node.js 20 or newer (its package.json's engines); Debian 12's own
+// nodejs is 18, so on a machine with only that the test is skipped (ctest SKIP_RETURN_CODE 77).
+if (Number.parseInt(process.versions.node, 10) < 20) {
+  console.log(`skipped: playwright-core needs Node.js >= 20, this is ${process.versions.node}`);
+  process.exit(77);
+}
+
 let chromium;
 try {
   ({ chromium } = await import('playwright-core'));
