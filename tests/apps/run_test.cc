@@ -169,8 +169,8 @@ TEST(RunTest, BoulderNearSideCollectsItsStone) {
 
 // The paper's E1 and its ablation, ten pile trials, two at a time: within the 40-action budget the
 // robot collects most of the 25 stones of seeds 1-5, and fewer on the same seeds with pushing
-// forbidden. A mechanism with a margin, not the measured value (23 and 15 stones at 3beafb0; the
-// claims are the eval's, on validation seeds, docs/RESULTS.md).
+// forbidden. A mechanism with a margin; the claims are the eval's, on validation seeds
+// (docs/RESULTS.md).
 TEST(RunTest, ThePileIsMostlyCollectedAndLessWithoutPushing) {
   const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_pile_e1";
   fs::remove_all(dir);

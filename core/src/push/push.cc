@@ -206,34 +206,39 @@ PushPlan PlanPush(const PushTarget& target, PushKind kind, const Eigen::Vector3d
                                               : std::numbers::pi / params.turn_steps;
   const int wall_turns = params.max_turn_rad > 0 ? params.turn_steps : 0;
   const int all_turns = static_cast<int>(std::ceil(std::numbers::pi / step - 1e-9));
-  std::vector<PushPlan> candidates = {plan_along(toward)};
+  std::vector<double> turns = {0.0};  // radians, in the order they are tried
   for (int k = 1; k <= all_turns; ++k) {
     for (const double sign : {1.0, -1.0}) {
       if (k * step > std::numbers::pi + 1e-9 || (sign < 0 && k * step >= std::numbers::pi - 1e-9))
         continue;  // the half turn once
-      candidates.push_back(plan_along(Eigen::Rotation2Dd(sign * k * step) * toward));
+      turns.push_back(sign * k * step);
     }
   }
-  const std::size_t within_wall_turns = 1 + 2 * static_cast<std::size_t>(wall_turns);
+  const auto plan_turned = [&](double a) { return plan_along(Eigen::Rotation2Dd(a) * toward); };
+  const std::size_t within_wall_turns =
+      std::min(turns.size(), 1 + 2 * static_cast<std::size_t>(wall_turns));
+  std::optional<PushPlan> first_clear;
   bool any_blocked = false;
-  for (std::size_t i = 0; i < std::min(within_wall_turns, candidates.size()); ++i) {
-    if (!clear(candidates[i])) {
+  for (std::size_t i = 0; i < within_wall_turns; ++i) {
+    PushPlan p = plan_turned(turns[i]);
+    if (!clear(p)) {
       any_blocked = true;
-    } else if (fits(candidates[i])) {
-      return candidates[i];
+    } else if (fits(p)) {
+      return p;
+    } else if (!first_clear) {
+      first_clear = p;
     }
   }
   if (any_blocked) {  // turning further only to keep clear of an obstacle
-    for (std::size_t i = within_wall_turns; i < candidates.size(); ++i) {
-      if (fits(candidates[i]) && clear(candidates[i])) return candidates[i];
+    for (std::size_t i = within_wall_turns; i < turns.size(); ++i) {
+      PushPlan p = plan_turned(turns[i]);
+      if (fits(p) && clear(p)) return p;
     }
   }
   // Nothing fits: the first clear one within the wall turns (it fails on the wall, which the
   // pipeline escalates), as the straight stroke does without obstacles.
-  for (std::size_t i = 0; i < std::min(within_wall_turns, candidates.size()); ++i) {
-    if (clear(candidates[i])) return candidates[i];
-  }
-  PushPlan blocked = candidates.front();
+  if (first_clear) return *first_clear;
+  PushPlan blocked = plan_turned(0.0);
   blocked.blocked = true;
   return blocked;
 }

@@ -102,9 +102,8 @@ struct ClusterParams {
 /// cluster has two or more, every other pixel of it is regrown (8-connected, breadth-first) from
 /// the nearest seed. Pixel sizes are given for 640-pixel-wide images and scale with the width.
 struct ConvexityParams {
-  /// Off by default: on the simulated gravel bed it cuts the bed into pieces (the single-stone
-  /// skill trial grasps a piece of the bed); on real tabletop scenes it finds far more objects.
-  /// The `organized-split` backend turns it on. false: the paper's clustering only.
+  /// Off by default: it also cuts a gravel bed along its relief into pieces (docs/RESULTS.md,
+  /// Segmentation). The `organized-split` backend turns it on. false: the paper's clustering only.
   bool enabled = false;
   /// Radius of the box window over which the gradients are averaged, pixels at 640 width, >= 1.
   int normal_radius_px = 3;
