@@ -122,8 +122,13 @@ class RunRecorder final : public robot::CollectionObserver {
   // Scoring only: every kWatchSteps physics steps, the stones lost since the last look.
   void OnStep(const sim::Simulation& sim) {
     if (++steps_ % kWatchSteps) return;
-    for (const sim::StoneLoss& l : watch_.Update(sim.Truth(sim::Simulation::TruthDetail::kPlaces),
-                                                 robot_.StonesInContainer())) {
+    const sim::GroundTruth truth = sim.Truth(sim::Simulation::TruthDetail::kPlaces);
+    for (const sim::StoneTruth& s : truth.stones) {  // how high each stone rose in this action
+      const std::size_t i = static_cast<std::size_t>(s.index);
+      if (i >= start_z_.size()) continue;
+      max_rise_[i] = std::max(max_rise_[i], s.X_WS.translation().z() - start_z_[i]);
+    }
+    for (const sim::StoneLoss& l : watch_.Update(truth, robot_.StonesInContainer())) {
       json j = {{"stone", l.stone},   {"from", sim::ToString(l.from)}, {"action", action_},
                 {"left_s", l.left_s}, {"sim_time_s", l.lost_s},        {"position_W", Vec(l.p_W)}};
       lost_.push_back(j);
@@ -194,14 +199,22 @@ class RunRecorder final : public robot::CollectionObserver {
     j["failed_W"] = std::move(failed);
     j["too_heavy_W"] = std::move(heavy);
     json truth = json::array();
-    for (const sim::StoneTruth& s : sim_.Truth().stones) {
+    const sim::GroundTruth now = sim_.Truth();
+    start_z_.assign(now.stones.size(), 0.0);
+    max_rise_.assign(now.stones.size(), 0.0);
+    for (const sim::StoneTruth& s : now.stones) {
+      start_z_[static_cast<std::size_t>(s.index)] = s.X_WS.translation().z();
       truth.push_back({{"stone", s.index},
                        {"position_W", Mm(s.X_WS.translation())},
                        {"quaternion_W", Quaternion(s.X_WS.linear())},
+                       {"top_above_bed_m", std::round(s.top_above_bed_m * 1e4) / 1e4},
                        {"in_workspace", s.in_workspace},
                        {"in_container", s.in_container}});
     }
     j["truth_stones"] = std::move(truth);
+    json touching = json::array();
+    for (const auto& [a, b] : now.touching) touching.push_back({a, b});
+    j["truth_touching"] = std::move(touching);
     j["timing_ms"] = {{"filter", d.timing.filter_ms},
                       {"action_selection", d.timing.action_selection_ms},
                       {"grasp_selection", d.timing.grasp_selection_ms},
@@ -334,9 +347,22 @@ class RunRecorder final : public robot::CollectionObserver {
     for (const sim::StoneTruth& s : sim_.Truth().stones) on_bed += s.in_workspace;
     const int in_container = static_cast<int>(robot_.StonesInContainer().size());
     const int total = static_cast<int>(sim_.spec().stones.size());
+    // Per stone: where it is now and how high it rose above its place at the decision during the
+    // action (sampled every kWatchSteps steps), for the failure analysis (eval/failures.h).
+    json stones = json::array();
+    for (const sim::StoneTruth& s : sim_.Truth(sim::Simulation::TruthDetail::kPlaces).stones) {
+      const std::size_t i = static_cast<std::size_t>(s.index);
+      stones.push_back(
+          {{"stone", s.index},
+           {"position_W", Mm(s.X_WS.translation())},
+           {"max_rise_m", i < max_rise_.size() ? std::round(max_rise_[i] * 1e4) / 1e4 : 0.0},
+           {"in_workspace", s.in_workspace},
+           {"in_container", s.in_container}});
+    }
     return {{"stones_on_bed", on_bed},
             {"stones_in_container", in_container},
-            {"stones_elsewhere", total - on_bed - in_container}};
+            {"stones_elsewhere", total - on_bed - in_container},
+            {"stones", std::move(stones)}};
   }
   void Write(const json& j) {
     log_ << j.dump() << "\n";
@@ -359,7 +385,8 @@ class RunRecorder final : public robot::CollectionObserver {
   bool quiet_;
   sim::StoneWatch watch_;
   long steps_ = 0;
-  int action_ = -1;  // the decision being carried out; -1 before the first
+  int action_ = -1;                         // the decision being carried out; -1 before the first
+  std::vector<double> start_z_, max_rise_;  // per stone, since the last decision
   json lost_ = json::array();
   json faults_ = json::object();
   std::ofstream log_;
@@ -378,6 +405,14 @@ class RunRecorder final : public robot::CollectionObserver {
   int frames_ = 0;
   int collected_ = 0;
 };
+
+// Scoring only: the boulder's axis-aligned box in W (its vertices at its pose).
+json BoulderJson(const sim::BodySpec& b) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& v : b.vertices) box.extend(b.X_WB * v);
+  if (box.isEmpty()) box.extend(b.X_WB.translation());
+  return {{"min_W", Mm(box.min())}, {"max_W", Mm(box.max())}};
+}
 
 std::string Indent(const std::string& text) {
   std::istringstream in(text);
@@ -529,6 +564,7 @@ int RunTrial(const RunOptions& o) {
          {"rod_radius_m", sim::kRodRadiusM},
          {"eps_discard_m", p.pipeline.selection.eps_discard_m},
          {"heavy_match_m", p.pipeline.heavy_match_m},
+         {"boulder", spec.boulder ? BoulderJson(*spec.boulder) : json(nullptr)},
          {"stones", std::move(stones)}});
   }
   sim_robot.set_step_callback([&recorder](sim::Simulation& s) { recorder.OnStep(s); });
