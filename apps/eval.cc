@@ -56,6 +56,8 @@ struct EvalOptions {
   std::string plan_file;
   std::vector<std::string> collect;
   std::uint64_t first_seed = 1;
+  std::string seeds;  // a named seed set (eval/plan.h), sets first_seed and trials; empty: none
+  bool trials_given = false, first_seed_given = false;
   std::optional<int> max_actions;  // unset: the run's
   std::string scenario;
   int bench_frames = 0;
@@ -624,10 +626,13 @@ std::vector<std::string> WritePlots(const fs::path& out,
 std::string EvalCommandLine(const EvalOptions& o) {
   std::vector<std::string> w = {"pushgrasp", "eval"};
   for (const std::string& e : o.experiments) w.insert(w.end(), {"--experiment", e});
-  w.insert(w.end(), {"--trials", std::to_string(o.trials), "--jobs", std::to_string(o.jobs),
-                     "--camera", o.camera});
+  if (!o.seeds.empty()) w.insert(w.end(), {"--seeds", o.seeds});
+  if (o.seeds.empty() || o.trials_given) w.insert(w.end(), {"--trials", std::to_string(o.trials)});
+  w.insert(w.end(), {"--jobs", std::to_string(o.jobs), "--camera", o.camera});
   if (o.backend != "organized") w.insert(w.end(), {"--backend", o.backend});
-  if (o.first_seed != 1) w.insert(w.end(), {"--first-seed", std::to_string(o.first_seed)});
+  if (o.seeds.empty() && o.first_seed != 1) {
+    w.insert(w.end(), {"--first-seed", std::to_string(o.first_seed)});
+  }
   if (o.max_actions) w.insert(w.end(), {"--max-actions", std::to_string(*o.max_actions)});
   if (!o.scenario.empty()) w.insert(w.end(), {"--scenario", o.scenario});
   if (o.bench_frames > 0) w.insert(w.end(), {"--bench-frames", std::to_string(o.bench_frames)});
@@ -781,9 +786,28 @@ void ValidateOptions(const EvalOptions& o) {
   }
 }
 
-int RunEval(const EvalOptions& o) {
+// The options with --seeds resolved into --first-seed and --trials (--trials N: the set's first
+// N seeds).
+EvalOptions WithSeeds(EvalOptions o) {
+  if (o.seeds.empty()) return o;
+  if (!o.collect.empty()) throw std::invalid_argument("--seeds and --collect exclude each other");
+  if (o.first_seed_given)
+    throw std::invalid_argument("--seeds and --first-seed exclude each other");
+  const eval::SeedSet set = eval::ResolveSeedSet(o.seeds);
+  if (o.trials_given && o.trials > set.count) {
+    throw std::invalid_argument("--trials " + std::to_string(o.trials) + " is more than the " +
+                                std::to_string(set.count) + " seeds of --seeds " + o.seeds);
+  }
+  o.first_seed = set.first;
+  if (!o.trials_given) o.trials = set.count;
+  return o;
+}
+
+int RunEval(const EvalOptions& options) {
   StartVersion();
+  EvalOptions o;
   try {
+    o = WithSeeds(options);
     ValidateOptions(o);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "pushgrasp eval: %s\n", e.what());
@@ -897,7 +921,8 @@ void AddEvalCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "eval",
       "The paper's experiments (section IV) as `pushgrasp run` trials, one process per trial,\n"
-      "up to --jobs at a time, each seeded from its index (seed = --first-seed + index), each in\n"
+      "up to --jobs at a time, each seeded from its index (seed = --first-seed + index, or the\n"
+      "--seeds set: tuning 1-20 for tuning, validation 1001-1020 for claims), each in\n"
       "DIR/trials/<experiment>-<variant>-s<seed>/, with a per-trial --timeout. Writes\n"
       "DIR/results.csv (one row per trial), DIR/report.md (the measured tables beside the\n"
       "paper's) and DIR/plots/*.png. Rerunning the same command resumes: trials with a complete\n"
@@ -917,7 +942,10 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--experiment", o->experiments,
                   "e1, e2, e3, ablations, faults or all (repeatable)")
       ->capture_default_str();
-  cmd->add_option("--trials", o->trials, "seeds per variant, >= 1")->capture_default_str();
+  CLI::Option* trials =
+      cmd->add_option("--trials", o->trials,
+                      "seeds per variant, >= 1 (with --seeds: the set's first N seeds)")
+          ->capture_default_str();
   cmd->add_option("--jobs,-j", o->jobs, "trials run at the same time, >= 1")->capture_default_str();
   cmd->add_option("--camera", o->camera, "head camera of every trial: A, S_H, S_M or S_L")
       ->capture_default_str();
@@ -926,9 +954,14 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--timeout", o->timeout_s,
                   "seconds a trial may take before its process group is killed (0: no limit)")
       ->capture_default_str();
-  cmd->add_option("--first-seed", o->first_seed, "seed of trial index 0, >= 0")
-      ->check(kNonNegativeSeed)
-      ->capture_default_str();
+  CLI::Option* first_seed =
+      cmd->add_option("--first-seed", o->first_seed, "seed of trial index 0, >= 0")
+          ->check(kNonNegativeSeed)
+          ->capture_default_str();
+  cmd->add_option("--seeds", o->seeds,
+                  "a named seed set instead of --first-seed and --trials: tuning (seeds 1-20, "
+                  "the parameters are tuned on these), validation (1001-1020, for claims) or "
+                  "A-B; results.csv and report.md name the set of every seed");
   cmd->add_option("--max-actions", o->max_actions,
                   "action budget of every trial, >= 1 (default: the run's)");
   cmd->add_option("--scenario", o->scenario,
@@ -945,7 +978,11 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--run-command", o->run_command,
                   "executable started for each trial instead of this pushgrasp (for tests)");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
-  cmd->callback([o] { RunCommand("eval", [&] { return RunEval(*o); }); });
+  cmd->callback([o, trials, first_seed] {
+    o->trials_given = trials->count() > 0;
+    o->first_seed_given = first_seed->count() > 0;
+    RunCommand("eval", [&] { return RunEval(*o); });
+  });
 }
 
 }  // namespace pushgrasp::apps

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
 #include <cstdio>
 #include <set>
 #include <stdexcept>
@@ -53,6 +54,39 @@ bool Needs(const char c) {
 }
 
 }  // namespace
+
+SeedSet ResolveSeedSet(const std::string& spec) {
+  if (spec == "tuning") return {"tuning", kTuningFirstSeed, kSeedSetSize};
+  if (spec == "validation") return {"validation", kValidationFirstSeed, kSeedSetSize};
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument("--seeds: '" + spec + "' " + why +
+                                 " (known: tuning = 1-20, validation = 1001-1020, or A-B)");
+  };
+  const std::size_t dash = spec.find('-');
+  if (dash == std::string::npos) throw bad("is not a seed set");
+  const auto number = [&](std::string_view text) {
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+      throw bad("is not a seed set");
+    }
+    return v;
+  };
+  const std::uint64_t a = number(std::string_view(spec).substr(0, dash));
+  const std::uint64_t b = number(std::string_view(spec).substr(dash + 1));
+  if (b < a) throw bad("ends before it starts");
+  if (b - a >= static_cast<std::uint64_t>(kMaxSeedRange)) {
+    throw bad("holds more than " + std::to_string(kMaxSeedRange) + " seeds");
+  }
+  return {spec, a, static_cast<int>(b - a + 1)};
+}
+
+std::string SeedSetOf(std::uint64_t seed) {
+  const auto in = [&](std::uint64_t first) { return seed >= first && seed - first < kSeedSetSize; };
+  if (in(kTuningFirstSeed)) return "tuning";
+  if (in(kValidationFirstSeed)) return "validation";
+  return "other";
+}
 
 void PlanParams::Validate() const {
   ResolveExperiments(experiments);

@@ -2,9 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "pushgrasp/eval/plan.h"
 
 namespace pushgrasp::eval {
 namespace {
@@ -69,6 +73,20 @@ std::string Scenarios(const std::vector<TrialResult>& results, const std::string
   return out.empty() ? "–" : out;
 }
 
+// The sentence under an experiment's heading that names its seeds and what they may be used for.
+std::string SeedsSentence(const std::vector<TrialResult>& results, const std::string& experiment) {
+  std::string out = "Seeds: " + DescribeSeeds(results, experiment) + ".";
+  bool tuning = false, validation = false;
+  for (const TrialResult& r : results) {
+    if (r.experiment != experiment) continue;
+    tuning |= SeedSetOf(r.seed) == "tuning";
+    validation |= SeedSetOf(r.seed) == "validation";
+  }
+  if (tuning) out += " The parameters were tuned on the tuning seeds: their figures are no claim.";
+  if (!validation) out += " Claims come from the validation seeds (1001–1020), not run here.";
+  return out + "\n\n";
+}
+
 void E1(const std::vector<GroupSummary>& groups, const std::vector<TrialResult>& results,
         std::ostringstream& out) {
   const GroupSummary* push = FindGroup(groups, "e1", "push");
@@ -78,7 +96,8 @@ void E1(const std::vector<GroupSummary>& groups, const std::vector<TrialResult>&
       << "Five stones poured into a pile (scenario of these trials: " << Scenarios(results, "e1")
       << "); the robot collects until the workspace is empty, the action budget is spent or "
          "nothing more can be done. Stones collected: mean [95 % CI, Student t] (min–max). Grasps "
-         "and pushes per trial: mean (coefficient of variation, min–max).\n\n";
+         "and pushes per trial: mean (coefficient of variation, min–max).\n\n"
+      << SeedsSentence(results, "e1");
   const auto cell = [](const GroupSummary* g, auto f) { return g ? f(*g) : std::string("–"); };
   out << Header({"metric", "paper, push", "measured, push", "paper, no push", "measured, no push"});
   out << Row({"trials", "5", cell(push, Count), "–", cell(no_push, Count)});
@@ -107,7 +126,8 @@ void E1(const std::vector<GroupSummary>& groups, const std::vector<TrialResult>&
   out << "\n";
 }
 
-void E2(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
+void E2(const std::vector<GroupSummary>& groups, const std::vector<TrialResult>& results,
+        std::ostringstream& out) {
   static const std::map<std::string, std::string> kPaper = {
       {"near", "succeeds reliably"},
       {"far", "fails (the boulder occludes the stone)"},
@@ -117,7 +137,8 @@ void E2(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
   if (!any) return;
   out << "## E2 boulder (paper IV-B, Fig. 6)\n\n"
       << "A stone beside a boulder too heavy to push. Success: the stone is in the container. "
-         "Border push used / marked too heavy: share of trials (mean count per trial).\n\n";
+         "Border push used / marked too heavy: share of trials (mean count per trial).\n\n"
+      << SeedsSentence(results, "e2");
   out << Header({"side", "paper", "trials", "success", "pushes per trial", "border push used",
                  "marked too heavy", "grasps per trial"});
   for (const char* v : {"near", "far", "line"}) {
@@ -131,7 +152,8 @@ void E2(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
   out << "\n";
 }
 
-void Ablations(const std::vector<GroupSummary>& groups, std::ostringstream& out) {
+void Ablations(const std::vector<GroupSummary>& groups, const std::vector<TrialResult>& results,
+               std::ostringstream& out) {
   static const std::map<std::string, std::string> kWhat = {
       {"no_trim", "no point-cloud trimming (grasp.trim_fraction: 0)"},
       {"no_filter", "no temporal filter (filter.kappa: 1, filter.l_min: 1)"},
@@ -143,7 +165,8 @@ void Ablations(const std::vector<GroupSummary>& groups, std::ostringstream& out)
   const GroupSummary* full = FindGroup(groups, "e1", "push");
   out << "## Ablations on E1\n\n"
       << "Each against the full system (E1 with pushing, the same seeds). Stones collected: "
-         "mean [95 % CI]; Δ: difference of the means to the full system.\n\n";
+         "mean [95 % CI]; Δ: difference of the means to the full system.\n\n"
+      << SeedsSentence(results, "ablations");
   out << Header({"variant", "trials", "all collected", "stones collected", "Δ stones",
                  "grasps per trial", "pushes per trial", "grasp success", "action efficiency"});
   const auto row = [&](const std::string& name, const GroupSummary& g) {
@@ -175,7 +198,8 @@ void Faults(const std::vector<GroupSummary>& groups, const std::vector<TrialResu
          "against the same seeds without faults (none). Completed: trials that ran to a stop "
          "reason and wrote their summary. Stones collected (simulation truth): mean [95 % CI]; "
          "Δ: difference of the means to none. Counted > held: trials whose robot counted more "
-         "stones than the container holds. Lost from the container: stones that left it.\n\n";
+         "stones than the container holds. Lost from the container: stones that left it.\n\n"
+      << SeedsSentence(results, "faults");
   out << Header({"faults", "trials", "completed", "all collected", "stones collected", "Δ stones",
                  "counted > held", "lost from the container", "lost elsewhere",
                  "faults injected per trial", "stop reasons"});
@@ -299,6 +323,30 @@ std::string Percent(double rate) {
   return buf;
 }
 
+std::string DescribeSeeds(const std::vector<TrialResult>& results, const std::string& experiment) {
+  std::map<std::string, std::set<std::uint64_t>> by_set;
+  for (const TrialResult& r : results) {
+    if (experiment.empty() || r.experiment == experiment) by_set[SeedSetOf(r.seed)].insert(r.seed);
+  }
+  std::string out;
+  for (const char* name : {"tuning", "validation", "other"}) {
+    const auto it = by_set.find(name);
+    if (it == by_set.end()) continue;
+    std::string ranges;
+    for (auto s = it->second.begin(); s != it->second.end();) {
+      auto e = s;
+      while (std::next(e) != it->second.end() && *std::next(e) == *e + 1) ++e;
+      ranges += (ranges.empty() ? "" : ", ") + std::to_string(*s) +
+                (e == s ? "" : "–" + std::to_string(*e));
+      s = std::next(e);
+    }
+    if (!out.empty()) out += " and ";
+    out += std::string(it->first == "other" ? "seeds " : it->first + " seeds ") + ranges +
+           (it->first == "other" ? " (neither set)" : "");
+  }
+  return out.empty() ? "–" : out;
+}
+
 std::vector<TimingRow> TimingRowsFromBench(const json& bench, const std::string& source) {
   const json& cameras = Field(bench, "cameras", source);
   if (!cameras.is_array()) throw std::invalid_argument(source + ": 'cameras' is not a list");
@@ -336,6 +384,8 @@ std::string RenderReport(const ReportInput& in) {
   int failed = 0;
   for (const TrialResult& r : in.results) failed += !r.ok;
   out << "- trials: " << in.results.size() << " (" << failed << " failed)\n";
+  out << "- seeds: " << DescribeSeeds(in.results, "")
+      << " (seed sets: tuning 1–20, validation 1001–1020; docs/RESULTS.md)\n";
   if (!in.commands.empty()) {
     out << "\nCommands:\n\n```sh\n";
     for (const std::string& c : in.commands) out << c << "\n";
@@ -343,8 +393,8 @@ std::string RenderReport(const ReportInput& in) {
   }
   out << "\n";
   E1(groups, in.results, out);
-  E2(groups, out);
-  Ablations(groups, out);
+  E2(groups, in.results, out);
+  Ablations(groups, in.results, out);
   Faults(groups, in.results, out);
   E3(in, groups, out);
   if (!in.plots.empty()) {

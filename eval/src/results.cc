@@ -106,6 +106,12 @@ const std::vector<Column>& Columns() {
       c.optional = true;
       all.push_back(std::move(c));
     }
+    // The named seed set of the seed (plan.h): a function of the seed, so it is not read back.
+    all.push_back(Column{"seed_set", [](const TrialResult& r) { return SeedSetOf(r.seed); },
+                         [](const std::string& s, TrialResult*) {
+                           return s == "tuning" || s == "validation" || s == "other";
+                         },
+                         true});
     return all;
   }();
   return kAll;

@@ -290,6 +290,33 @@ TEST(EvalPlanTest, PlanLinesRunInTheShellAndCollectGivesTheSameResults) {
   EXPECT_THAT(twice.out, HasSubstr("is in both"));
 }
 
+TEST(EvalSeedsTest, NamedSeedSetsRunTheirSeedsAndTheReportNamesTheSet) {
+  const fs::path dir = Fresh("seeds");
+  const std::string args = " eval --experiment e1 --quiet --run-command " + kFake;
+  testing::CliRun r = testing::RunCli(kCli + args + " --seeds validation --trials 3 --out " +
+                                      (dir / "validation").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::vector<eval::TrialResult> rows =
+      eval::ReadResultsCsv(Read(dir / "validation/results.csv"), "results.csv");
+  ASSERT_EQ(rows.size(), 6u);  // push and no_push, the set's first three seeds
+  EXPECT_EQ(rows[0].seed, 1001u);
+  EXPECT_EQ(rows[2].seed, 1003u);
+  EXPECT_THAT(Read(dir / "validation/results.csv"), HasSubstr(",validation"));
+  const std::string report = Read(dir / "validation/report.md");
+  EXPECT_THAT(report, HasSubstr("validation seeds 1001–1003"));
+  EXPECT_THAT(report, HasSubstr("--seeds validation --trials 3"));
+  EXPECT_THAT(report, ::testing::Not(HasSubstr("no claim")));
+  // A range, and the tuning set's warning.
+  r = testing::RunCli(kCli + args + " --seeds 19-22 --out " + (dir / "range").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  rows = eval::ReadResultsCsv(Read(dir / "range/results.csv"), "results.csv");
+  ASSERT_EQ(rows.size(), 8u);
+  EXPECT_EQ(rows[3].seed, 22u);
+  EXPECT_THAT(Read(dir / "range/report.md"),
+              HasSubstr("tuning seeds 19–20 and seeds 21–22 (neither set)"));
+  EXPECT_THAT(Read(dir / "range/report.md"), HasSubstr("no claim"));
+}
+
 TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
   const fs::path dir = Fresh("errors");
   struct Case {
@@ -311,6 +338,12 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
       {" eval --trials 1 --max-actions 0 --out " + dir.string(), 2, "--max-actions must be >= 1"},
       {" eval --trials 1 --first-seed -1 --out " + dir.string(), 2, "--first-seed"},
       {" eval --trials 1 --scenario nosuch --out " + dir.string(), 2, "--scenario"},
+      {" eval --seeds holdout --out " + dir.string(), 2, "--seeds: 'holdout' is not a seed set"},
+      {" eval --seeds 9-3 --out " + dir.string(), 2, "ends before it starts"},
+      {" eval --seeds tuning --first-seed 3 --out " + dir.string(), 2,
+       "--seeds and --first-seed exclude each other"},
+      {" eval --seeds tuning --trials 21 --out " + dir.string(), 2,
+       "--trials 21 is more than the 20 seeds"},
       {" eval --trials 1 --out /proc/pushgrasp_eval", 2, "--out /proc/pushgrasp_eval"},
       {" eval --trials 1 --out " + dir.string() + "/file/sub", 2, "Not a directory"},
       {" eval --trials 1 --plan /proc/plan.txt --out " + dir.string(), 2, "--plan"},
@@ -336,7 +369,7 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
   std::ofstream(dir / "bad.csv")
       << eval::WriteResultsCsv({eval::FailedResult("e1-push-s001", "x")})
       << "e1-push-s002,e1,push,pile,2,S_M,maybe,,0,0,0,0,0,0,0,0,0,0,0,0,"
-         ",0,0,0,0,0,0,0,0\n";
+         ",0,0,0,0,0,0,0,0,tuning\n";
   r = RunAll(" eval --collect " + (dir / "bad.csv").string() + " --out " + dir.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("bad.csv:3: column 'status': malformed value 'maybe'"));

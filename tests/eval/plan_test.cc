@@ -128,6 +128,36 @@ TEST(PlanTest, BadParamsNameTheOption) {
   EXPECT_THROW(MakePlan(p), std::invalid_argument);
 }
 
+TEST(PlanTest, NamedSeedSetsAndRanges) {
+  const SeedSet tuning = ResolveSeedSet("tuning");
+  EXPECT_EQ(tuning.first, 1u);
+  EXPECT_EQ(tuning.count, 20);
+  const SeedSet validation = ResolveSeedSet("validation");
+  EXPECT_EQ(validation.first, 1001u);
+  EXPECT_EQ(validation.count, 20);
+  const SeedSet range = ResolveSeedSet("7-9");
+  EXPECT_EQ(range.name, "7-9");
+  EXPECT_EQ(range.first, 7u);
+  EXPECT_EQ(range.count, 3);
+  EXPECT_EQ(ResolveSeedSet("5-5").count, 1);
+  for (const char* bad : {"", "tune", "5", "-5", "5-", "a-b", "9-3", "1-100000000", "1--2"}) {
+    try {
+      ResolveSeedSet(bad);
+      ADD_FAILURE() << "no error for '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--seeds")) << bad;
+    }
+  }
+  EXPECT_EQ(SeedSetOf(0), "other");
+  EXPECT_EQ(SeedSetOf(1), "tuning");
+  EXPECT_EQ(SeedSetOf(20), "tuning");
+  EXPECT_EQ(SeedSetOf(21), "other");
+  EXPECT_EQ(SeedSetOf(1000), "other");
+  EXPECT_EQ(SeedSetOf(1001), "validation");
+  EXPECT_EQ(SeedSetOf(1020), "validation");
+  EXPECT_EQ(SeedSetOf(1021), "other");
+}
+
 TEST(PlanTest, IdsRoundTrip) {
   const ParsedTrialId id = ParseTrialId(TrialId("ablations", "no_border_push", 42));
   EXPECT_EQ(id.experiment, "ablations");

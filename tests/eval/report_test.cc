@@ -52,6 +52,20 @@ TEST(ReportTest, E1TableBesideThePaper) {
   EXPECT_EQ(RenderReport(in), md);  // deterministic
 }
 
+TEST(ReportTest, NamesTheSeedSetOfEveryExperiment) {
+  ReportInput in;
+  in.results = {Ok("e1-push-s001", 5, 10, 2), Ok("e1-push-s002", 3, 6, 0),
+                Ok("e1-push-s004", 3, 6, 0),  Ok("e2-near-s1001", 1, 2, 0),
+                Ok("e2-near-s1002", 1, 2, 0), Ok("e2-near-s1500", 1, 2, 0)};
+  const std::string md = RenderReport(in);
+  EXPECT_THAT(md, HasSubstr("- seeds: tuning seeds 1–2, 4 and validation seeds 1001–1002 and "
+                            "seeds 1500 (neither set)"));
+  EXPECT_THAT(md, HasSubstr("Seeds: tuning seeds 1–2, 4. The parameters were tuned on the tuning "
+                            "seeds: their figures are no claim. Claims come from the validation"));
+  EXPECT_THAT(md, HasSubstr("Seeds: validation seeds 1001–1002 and seeds 1500 (neither set).\n"));
+  EXPECT_EQ(DescribeSeeds(in.results, "e3"), "–");
+}
+
 TEST(ReportTest, FaultsTablePerClassAgainstNoFaults) {
   ReportInput in;
   in.results = {Ok("faults-none-s1001", 5, 5, 0), Ok("faults-none-s1002", 5, 6, 0),

@@ -73,10 +73,11 @@ TEST(ResultsTest, ACsvFromBeforeTheFaultColumnsStillReads) {
   const std::string csv = WriteResultsCsv({ResultFromSummary("e1-push-s003", kSummary, "s")});
   const std::size_t header_end = csv.find('\n');
   std::string header = csv.substr(0, header_end), row = csv.substr(header_end + 1);
-  const std::string tail = ",stones_lost_container,faults_injected";
+  const std::string tail = ",stones_lost_container,faults_injected,seed_set";
   ASSERT_EQ(header.substr(header.size() - tail.size()), tail);
   header.resize(header.size() - tail.size());
-  row = row.substr(0, row.rfind(',', row.rfind(',') - 1)) + "\n";
+  for (int i = 0; i < 3; ++i) row = row.substr(0, row.rfind(','));
+  row += "\n";
   const std::vector<TrialResult> back = ReadResultsCsv(header + "\n" + row, "old.csv");
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].stones_lost_container, 0);
@@ -125,6 +126,20 @@ TEST(ResultsTest, CsvRoundTripsEveryField) {
   EXPECT_EQ(back[1].scenario, "boulder_near");
 }
 
+TEST(ResultsTest, EveryRowNamesTheSeedSetOfItsSeed) {
+  const std::string csv =
+      WriteResultsCsv({FailedResult("e1-push-s003", "x"), FailedResult("e1-push-s1003", "x"),
+                       FailedResult("e1-push-s300", "x")});
+  EXPECT_THAT(csv, HasSubstr(",seed_set\n"));
+  EXPECT_THAT(csv, HasSubstr(",tuning\n"));
+  EXPECT_THAT(csv, HasSubstr(",validation\n"));
+  EXPECT_THAT(csv, HasSubstr(",other\n"));
+  EXPECT_EQ(ReadResultsCsv(csv, "r.csv").size(), 3u);
+  std::string bad = csv;
+  bad.replace(bad.find(",tuning\n"), 8, ",tunin\n");
+  EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(bad, "r.csv"); }), HasSubstr("seed_set"));
+}
+
 TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
   const std::string good = WriteResultsCsv({ResultFromSummary("e1-push-s003", kSummary, "s")});
   EXPECT_THAT(ErrorOf([] { ReadResultsCsv("", "r.csv"); }), HasSubstr("r.csv: empty"));
@@ -135,7 +150,7 @@ TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
   std::string short_row = good.substr(0, good.size() - 1);
   short_row = short_row.substr(0, short_row.rfind(',')) + "\n";
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(short_row, "r.csv"); }),
-              AllOf(HasSubstr("r.csv:2"), HasSubstr("28 fields, the header has 29")));
+              AllOf(HasSubstr("r.csv:2"), HasSubstr("29 fields, the header has 30")));
   std::string no_column = good;
   no_column.replace(no_column.find("too_heavy"), 9, "too_light");
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(no_column, "r.csv"); }),

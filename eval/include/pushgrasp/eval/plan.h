@@ -18,6 +18,25 @@
 
 namespace pushgrasp::eval {
 
+/// A named set of seeds (docs/RESULTS.md, validation protocol): parameters are tuned on the
+/// tuning set and every claim is measured on the validation set, 20 seeds each.
+struct SeedSet {
+  std::string name;  ///< "tuning", "validation", or the range "A-B" as given
+  std::uint64_t first = 1;
+  int count = 0;  ///< seeds first .. first + count - 1
+};
+inline constexpr std::uint64_t kTuningFirstSeed = 1;
+inline constexpr std::uint64_t kValidationFirstSeed = 1001;
+inline constexpr int kSeedSetSize = 20;
+/// At most this many seeds in a range "A-B".
+inline constexpr int kMaxSeedRange = 100000;
+
+/// "tuning" (seeds 1-20), "validation" (1001-1020), or a range "A-B" (A <= B, at most
+/// kMaxSeedRange seeds). Throws std::invalid_argument naming --seeds.
+SeedSet ResolveSeedSet(const std::string& spec);
+/// The named set a seed is in: "tuning", "validation", or "other" (neither).
+std::string SeedSetOf(std::uint64_t seed);
+
 struct PlanParams {
   /// Experiment names (e1, e2, e3, ablations, faults, all), in any order; duplicates are ignored.
   std::vector<std::string> experiments = {"e1"};

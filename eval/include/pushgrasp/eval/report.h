@@ -46,6 +46,11 @@ struct ReportInput {
   std::vector<std::string> plots;     ///< PNG paths relative to the report
 };
 
+/// The seeds of the trials of `experiment` (all trials when empty) by named seed set (plan.h),
+/// as ranges: "tuning seeds 1–5", "validation seeds 1001–1020", "tuning seeds 1–3 and seeds 25,
+/// 27 (neither set)"; "–" without trials.
+std::string DescribeSeeds(const std::vector<TrialResult>& results, const std::string& experiment);
+
 /// The report's Markdown text. Deterministic in its input.
 std::string RenderReport(const ReportInput& input);
 
