@@ -27,6 +27,7 @@
 
 #include "commands.h"
 #include "pushgrasp/eval/aggregate.h"
+#include "pushgrasp/eval/failures.h"
 #include "pushgrasp/eval/plan.h"
 #include "pushgrasp/eval/report.h"
 #include "pushgrasp/eval/results.h"
@@ -649,12 +650,44 @@ const std::string& StartVersion() {
   return version;
 }
 
+// The failure analysis (eval/failures.h) of every trial that ran, from the log.jsonl in its folder
+// (trial_dirs: trial id -> folder); a trial without an analysable log gets a note.
+std::vector<eval::AnalysedTrial> AnalyseTrials(const std::vector<eval::TrialResult>& results,
+                                               const std::map<std::string, fs::path>& trial_dirs,
+                                               std::vector<std::string>* notes) {
+  std::vector<eval::AnalysedTrial> analysed;
+  std::vector<std::string> skipped;
+  for (const eval::TrialResult& r : results) {
+    const auto it = trial_dirs.find(r.id);
+    if (!r.ok || it == trial_dirs.end()) continue;
+    const fs::path log = it->second / "log.jsonl";
+    try {
+      eval::AnalysedTrial t{
+          r.id, r.experiment, r.variant, r.seed,
+          eval::AnalyseLog(ReadTextFile(log, std::uintmax_t{512} << 20), log.string())};
+      analysed.push_back(std::move(t));
+    } catch (const std::exception& e) {
+      skipped.push_back(r.id + " (" + e.what() + ")");
+    }
+  }
+  if (!skipped.empty()) {
+    std::string n = "failure analysis: " + std::to_string(skipped.size()) +
+                    " trial(s) left out, their log cannot be analysed: " + skipped.front();
+    if (skipped.size() > 1) n += " and " + std::to_string(skipped.size() - 1) + " more";
+    notes->push_back(n);
+  }
+  return analysed;
+}
+
 void WriteOutputs(const fs::path& out, std::vector<eval::TrialResult> results,
                   const std::vector<eval::TimingRow>& timing, int bench_frames,
-                  const std::vector<std::string>& commands, const std::vector<std::string>& notes) {
+                  const std::vector<std::string>& commands, std::vector<std::string> notes,
+                  const std::map<std::string, fs::path>& trial_dirs) {
   eval::SortResults(&results);
   fs::create_directories(out);
   WriteTextFile(out / "results.csv", eval::WriteResultsCsv(results));
+  const std::vector<eval::AnalysedTrial> analysed = AnalyseTrials(results, trial_dirs, &notes);
+  WriteTextFile(out / "failures.csv", eval::WriteFailuresCsv(analysed));
   eval::ReportInput in;
   in.results = results;
   in.timing = timing;
@@ -663,6 +696,7 @@ void WriteOutputs(const fs::path& out, std::vector<eval::TrialResult> results,
   in.version = StartVersion();
   in.commands = commands;
   in.plots = WritePlots(out, results, timing);
+  in.failure_tables = eval::RenderFailureTables(analysed);
   std::string md = eval::RenderReport(in);
   if (!notes.empty()) {
     md += "## Notes\n\n";
@@ -815,7 +849,7 @@ int RunEval(const EvalOptions& options) {
   }
   if (!o.collect.empty()) {
     std::vector<eval::TrialResult> results;
-    std::map<std::string, fs::path> seen;
+    std::map<std::string, fs::path> seen, analyse_dirs;
     std::vector<fs::path> dirs;
     for (const std::string& d : o.collect) {
       const fs::path dir(d);
@@ -856,6 +890,7 @@ int RunEval(const EvalOptions& options) {
           throw std::invalid_argument("trial " + id + " is in both " + it->second.string() +
                                       " and " + t.string());
         }
+        analyse_dirs[id] = t;
         const fs::path summary = t / "summary.json";
         if (fs::exists(summary)) {
           results.push_back(eval::ResultFromSummary(id, ReadFile(summary), summary.string()));
@@ -880,7 +915,7 @@ int RunEval(const EvalOptions& options) {
     std::vector<std::string> cmd = {"pushgrasp", "eval", "--collect"};
     cmd.insert(cmd.end(), o.collect.begin(), o.collect.end());
     if (!o.out.empty()) cmd.insert(cmd.end(), {"--out", o.out});
-    WriteOutputs(out, results, timing, frames, {eval::JoinCommand(cmd)}, {});
+    WriteOutputs(out, results, timing, frames, {eval::JoinCommand(cmd)}, {}, analyse_dirs);
     RunStats stats;
     stats.reused = static_cast<int>(results.size());
     for (const eval::TrialResult& r : results) stats.failed += !r.ok;
@@ -904,7 +939,9 @@ int RunEval(const EvalOptions& options) {
     RunBench(o, out, exe, &notes);
     timing = ReadBench({out}, &frames);
   }
-  WriteOutputs(out, results, timing, frames, {EvalCommandLine(o)}, notes);
+  std::map<std::string, fs::path> trial_dirs;
+  for (const eval::Trial& t : plan.trials) trial_dirs[t.id] = out / "trials" / t.id;
+  WriteOutputs(out, results, timing, frames, {EvalCommandLine(o)}, notes, trial_dirs);
   PrintSummary(results, stats, false, out);
   if (stats.failed || !notes.empty()) {
     std::fprintf(stderr, "pushgrasp eval: %d trial(s) failed%s; see %s\n", stats.failed,

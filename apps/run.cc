@@ -226,6 +226,9 @@ class RunRecorder final : public robot::CollectionObserver {
     if (d.type == ActionType::kPush) push_generation_.Add(d.timing.push_generation_ms);
     if (d.type == ActionType::kGrasp) {
       j["grasp"] = {{"position", Vec(d.grasp.X_FG.translation().cast<double>())},
+                    {"closing_W", VecF(d.grasp.X_FG.linear().col(0))},
+                    {"opening_m", d.grasp.opening_m},
+                    {"box_m", VecF(d.grasp.box.size())},
                     {"segment", d.grasp.segment_id}};
     } else if (d.type == ActionType::kPush) {
       j["push"] = {{"kind", ToString(d.push.kind)},

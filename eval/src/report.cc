@@ -397,6 +397,7 @@ std::string RenderReport(const ReportInput& in) {
   Ablations(groups, in.results, out);
   Faults(groups, in.results, out);
   E3(in, groups, out);
+  out << in.failure_tables;
   if (!in.plots.empty()) {
     out << "## Plots\n\n";
     for (const std::string& p : in.plots) out << "![" << p << "](" << p << ")\n\n";

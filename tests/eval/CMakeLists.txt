@@ -6,3 +6,4 @@ pushgrasp_add_test(report_test SOURCES report_test.cc DEPS pushgrasp::eval)
 pushgrasp_add_test(eval_segmentation_score_test SOURCES segmentation_score_test.cc
   DEPS pushgrasp::eval)
 pushgrasp_add_test(report_page_test SOURCES report_page_test.cc DEPS pushgrasp::eval)
+pushgrasp_add_test(failures_test SOURCES failures_test.cc DEPS pushgrasp::eval)

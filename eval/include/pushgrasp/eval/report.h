@@ -44,6 +44,7 @@ struct ReportInput {
   std::string version;                ///< the code's version (git commit), or empty
   std::vector<std::string> commands;  ///< the commands that produced the results
   std::vector<std::string> plots;     ///< PNG paths relative to the report
+  std::string failure_tables;         ///< RenderFailureTables (failures.h), or empty
 };
 
 /// The seeds of the trials of `experiment` (all trials when empty) by named seed set (plan.h),
