@@ -1,5 +1,6 @@
 #include "pushgrasp/eval/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -61,6 +62,26 @@ std::string Completed(const GroupSummary& g) {
          ")";
 }
 
+// Trials of the group whose robot's own count (stones_sensed) equals the container's, over the
+// trials that ran, and how far off the others were in all.
+std::string CountAgrees(const std::vector<TrialResult>& results, const GroupSummary& g) {
+  int ok = 0, agree = 0, under = 0, over = 0;
+  for (const TrialResult& r : results) {
+    if (r.experiment != g.experiment || r.variant != g.variant || !r.ok) continue;
+    ++ok;
+    agree += r.stones_sensed == r.stones_collected;
+    under += std::max(0, r.stones_collected - r.stones_sensed);
+    over += std::max(0, r.stones_sensed - r.stones_collected);
+  }
+  if (ok == 0) return "–";
+  std::string out = std::to_string(agree) + "/" + std::to_string(ok);
+  if (under || over) {
+    out += " (" + std::to_string(under) + " stones uncounted, " + std::to_string(over) +
+           " counted not held)";
+  }
+  return out;
+}
+
 // The scenarios the trials of `experiment` ran, comma-separated.
 std::string Scenarios(const std::vector<TrialResult>& results, const std::string& experiment) {
   std::string out;
@@ -115,6 +136,9 @@ void E1(const std::vector<GroupSummary>& groups, const std::vector<TrialResult>&
   const auto rates = [&](const char* name, auto f) {
     out << Row({name, "–", cell(push, f), "–", cell(no_push, f)});
   };
+  out << Row({"robot's count = container's (trials)", "–",
+              cell(push, [&](auto& g) { return CountAgrees(results, g); }), "–",
+              cell(no_push, [&](auto& g) { return CountAgrees(results, g); })});
   rates("grasp success rate", [](auto& g) { return Percent(g.grasp_success_rate); });
   rates("action efficiency (stones / actions)",
         [](auto& g) { return Fixed(g.action_efficiency, 2); });

@@ -47,6 +47,9 @@ TEST(ReportTest, E1TableBesideThePaper) {
   EXPECT_THAT(md, HasSubstr("2 (1 failed)"));
   EXPECT_THAT(md, HasSubstr("failed: timeout after 9 s"));
   EXPECT_THAT(md, HasSubstr("| e1-push-s002 | ok | 3/5 (2) | 1 |"));  // truth (robot's), lost
+  // Ok() counts one stone fewer than the container holds.
+  EXPECT_THAT(md, HasSubstr("| robot's count = container's (trials) | – | 0/2 (2 stones "
+                            "uncounted, 0 counted not held) | – | 0/1 (1 stones uncounted"));
   EXPECT_THAT(md, Not(HasSubstr("## E2")));
   EXPECT_THAT(md, Not(HasSubstr("## E3")));
   EXPECT_EQ(RenderReport(in), md);  // deterministic
