@@ -282,6 +282,8 @@ class RunRecorder final : public robot::CollectionObserver {
                  {"grasp", robot::ToString(g.outcome)},
                  {"transport", t ? std::string(robot::ToString(t->outcome)) : std::string("none")},
                  {"load_N", g.load_N},
+                 {"finger_sum_rad", g.finger_angle_sum_rad},
+                 {"empty_closed_sum_rad", robot_.robot().hand->EmptyClosedAngleSum()},
                  {"collected", report == GraspReport::kCollected},
                  {"sim_time_s", sim_.time()},
                  {"truth", Truth()}};

@@ -18,25 +18,14 @@ namespace {
 using nlohmann::json;
 using V3 = std::array<double, 3>;
 
-constexpr ActionCause kAllCauses[] = {ActionCause::kCollected,
-                                      ActionCause::kUnreachable,
-                                      ActionCause::kNoContact,
-                                      ActionCause::kMissedSegment,
-                                      ActionCause::kMergedSegment,
-                                      ActionCause::kStoneTooLow,
-                                      ActionCause::kClosedOnNeighbour,
-                                      ActionCause::kPushedAside,
-                                      ActionCause::kSlippedInLift,
-                                      ActionCause::kDroppedInCarry,
-                                      ActionCause::kCountedNotInBox,
-                                      ActionCause::kNotLifted,
-                                      ActionCause::kMoved,
-                                      ActionCause::kStoppedOnBoulder,
-                                      ActionCause::kStoppedAtWall,
-                                      ActionCause::kStoppedOnStones,
-                                      ActionCause::kStoppedOther,
-                                      ActionCause::kMovedNothing,
-                                      ActionCause::kPushedOffBed};
+constexpr ActionCause kAllCauses[] = {
+    ActionCause::kCollected,         ActionCause::kUnreachable,     ActionCause::kNoContact,
+    ActionCause::kMissedSegment,     ActionCause::kMergedSegment,   ActionCause::kStoneTooLow,
+    ActionCause::kClosedOnNeighbour, ActionCause::kPushedAside,     ActionCause::kSlippedInLift,
+    ActionCause::kJudgedEmpty,       ActionCause::kDroppedInCarry,  ActionCause::kCountedNotInBox,
+    ActionCause::kNotLifted,         ActionCause::kMoved,           ActionCause::kStoppedOnBoulder,
+    ActionCause::kStoppedAtWall,     ActionCause::kStoppedOnStones, ActionCause::kStoppedOther,
+    ActionCause::kMovedNothing,      ActionCause::kPushedOffBed};
 
 V3 Sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 double Norm(const V3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
@@ -57,6 +46,12 @@ double DistanceToSegmentXy(const V3& p, const V3& a, const V3& b) {
   double t = len2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2 : 0.0;
   t = std::clamp(t, 0.0, 1.0);
   return std::hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
+}
+
+std::string Fixed2(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
 }
 
 std::string Cm(double m) {
@@ -262,7 +257,16 @@ ActionAnalysis ClassifyGrasp(const Line& l, const json& outcome, const Decision&
     a.cause = ActionCause::kDroppedInCarry;
     if (!lost.empty()) a.detail += "; lost off the bed: stone " + TargetsText(lost);
   } else if (target >= 0 && rise(target) >= p.lifted_m) {
-    a.cause = ActionCause::kSlippedInLift;
+    // Fingers still blocked at the verdict after a stone rode the whole lift: the sensors missed
+    // a stone in the hand (old logs hold no finger angles: slipped).
+    const bool blocked = outcome.contains("finger_sum_rad") &&
+                         outcome.contains("empty_closed_sum_rad") &&
+                         l.Number(outcome, "finger_sum_rad") <
+                             l.Number(outcome, "empty_closed_sum_rad") - p.finger_margin_rad;
+    a.cause = rise(target) >= p.top_of_lift_m && blocked ? ActionCause::kJudgedEmpty
+                                                         : ActionCause::kSlippedInLift;
+    a.detail += "; load " + Fixed2(l.Number(outcome, "load_N")) + " N" +
+                (blocked ? ", fingers blocked" : "");
   } else if (neighbour >= 0 && rise(neighbour) >= p.lifted_m) {
     a.cause = ActionCause::kClosedOnNeighbour;
   } else if (a.targets.empty()) {
@@ -380,6 +384,8 @@ std::string_view ToString(ActionCause c) {
       return "pushed_aside";
     case ActionCause::kSlippedInLift:
       return "slipped_in_lift";
+    case ActionCause::kJudgedEmpty:
+      return "judged_empty_while_held";
     case ActionCause::kDroppedInCarry:
       return "dropped_in_carry";
     case ActionCause::kCountedNotInBox:
@@ -424,6 +430,8 @@ std::string_view Describe(ActionCause c) {
       return "the fingers shoved the stone away (3 cm or more)";
     case ActionCause::kSlippedInLift:
       return "the stone rose with the hand, then slipped out";
+    case ActionCause::kJudgedEmpty:
+      return "held to the top of the lift, fingers on it: the sensors judged it not lifted";
     case ActionCause::kDroppedInCarry:
       return "lifted, then lost on the way to the container";
     case ActionCause::kCountedNotInBox:
@@ -462,6 +470,11 @@ void FailureParams::Validate() const {
   positive(lifted_m, "lifted_m");
   positive(moved_m, "moved_m");
   positive(low_top_m, "low_top_m");
+  positive(finger_margin_rad, "finger_margin_rad");
+  if (!(top_of_lift_m > lifted_m) || !std::isfinite(top_of_lift_m)) {
+    throw std::invalid_argument("top_of_lift_m must be > lifted_m, got " +
+                                std::to_string(top_of_lift_m));
+  }
   positive(neighbour_m, "neighbour_m");
   positive(stroke_reach_m, "stroke_reach_m");
   positive(obstacle_m, "obstacle_m");

@@ -157,6 +157,20 @@ TEST(FailuresTest, NotLiftedGraspsByWhatTheStonesDid) {
   // A 4 cm tall stone that rose 6 cm with the hand and was back on the bed at the verdict.
   a = OneGrasp({{0.7, 0.0}}, 0.7, 0.0, "not_lifted", "none", false, {{0.7, 0.0, 0.77, 0.06}}, 0);
   EXPECT_EQ(a.cause, ActionCause::kSlippedInLift);
+  // Carried to the top of the 12 cm lift with the fingers blocked at the verdict (the log's
+  // finger angles 0.5 rad below the empty-closed sum): the sensors missed it. Fingers closed on
+  // nothing: it slipped out.
+  const std::vector<Stone> one = {{0.7, 0.0}};
+  for (const double sum : {2.5, 2.9}) {
+    json out = GraspOutcome(0, "not_lifted", "none", false, {{0.7, 0.0, 0.77, 0.12}}, 0);
+    out["finger_sum_rad"] = sum;
+    out["empty_closed_sum_rad"] = 3.0;
+    const TrialAnalysis t =
+        AnalyseLog(Log({TrialLine(1), GraspDecision(0, one, 0.7, 0.0), out}), "log.jsonl");
+    EXPECT_EQ(t.actions.at(0).cause,
+              sum < 2.7 ? ActionCause::kJudgedEmpty : ActionCause::kSlippedInLift);
+    EXPECT_THAT(t.actions.at(0).detail, HasSubstr("load 0.30 N"));
+  }
   // A stone shoved 5 cm sideways.
   a = OneGrasp({{0.7, 0.0}}, 0.7, 0.0, "not_lifted", "none", false, {{0.7, 0.05, 0.77, 0.005}}, 0);
   EXPECT_EQ(a.cause, ActionCause::kPushedAside);

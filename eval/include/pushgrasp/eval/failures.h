@@ -27,6 +27,7 @@ enum class ActionCause {
   kClosedOnNeighbour,  ///< grasp: the fingers moved or lifted a stone beside the box instead
   kPushedAside,        ///< grasp: the fingers shoved the stone away instead of closing on it
   kSlippedInLift,      ///< grasp: the stone rose with the hand and was out of it at the verdict
+  kJudgedEmpty,        ///< grasp: held to the top of the lift, fingers on it, verdict not lifted
   kDroppedInCarry,     ///< grasp: lifted, then lost on the way to the container
   kCountedNotInBox,    ///< grasp: the sensors said delivered, the container holds nothing new
   kNotLifted,          ///< grasp: one graspable stone in the box, not lifted, nothing else seen
@@ -55,6 +56,12 @@ struct FailureParams {
   /// A stone the fingers moved at least this far horizontally without lifting it was shoved
   /// aside, m, > moved_m.
   double shoved_m = 0.03;
+  /// A stone that rose at least this much went up with the hand to the top of the lift, m, >
+  /// lifted_m (3/4 of the skill's 12 cm lift).
+  double top_of_lift_m = 0.09;
+  /// The fingers were blocked by something at the verdict when their angle sum was below the
+  /// empty-closed sum less this, rad, > 0 (the skill's finger_margin_rad).
+  double finger_margin_rad = 0.3;
   /// A stone whose top stands less than this out of the gravel is too low to grasp, m, > 0 (the
   /// issue's 2.2 cm: the 3 cm stones standing 2 cm out of it).
   double low_top_m = 0.022;
