@@ -108,6 +108,12 @@ TEST_F(EvalTest, RunsEveryTrialAsAProcessAndWritesTheResults) {
   EXPECT_THAT(report, HasSubstr("## E1 collection"));
   EXPECT_THAT(report, HasSubstr("e1-no_push-s002"));
   EXPECT_TRUE(fs::exists(*reference_ / "plots/e1_stones.png"));
+  // Every trial's log was analysed: a table of the four trials' actions (one each at most), no
+  // note of a log left out, and failures.csv with its header.
+  EXPECT_THAT(report, HasSubstr("## Failure analysis"));
+  EXPECT_THAT(report, HasSubstr("| trials analysed | | 2 | 2 |"));
+  EXPECT_THAT(report, ::testing::Not(HasSubstr("left out")));
+  EXPECT_THAT(Read(*reference_ / "failures.csv"), ::testing::StartsWith("id,experiment,variant,"));
 }
 
 TEST_F(EvalTest, TwoEvalsWithTheSameSeedsGiveIdenticalPerTrialResults) {
