@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -76,6 +77,14 @@ class Line {
     if (!v.is_number()) throw Bad(key, "is not a number");
     return v.get<double>();
   }
+  // A whole number in [0, 10^6] (stone and action indices, counts).
+  int Int(const json& j, const char* key) const {
+    const json& v = Get(j, key);
+    if (!v.is_number_integer() || v.get<std::int64_t>() < 0 || v.get<std::int64_t>() > 1000000) {
+      throw Bad(key, "is not a whole number in [0, 1000000]");
+    }
+    return static_cast<int>(v.get<std::int64_t>());
+  }
   std::string String(const json& j, const char* key) const {
     const json& v = Get(j, key);
     if (!v.is_string()) throw Bad(key, "is not a string");
@@ -145,8 +154,8 @@ std::vector<StoneAfter> ReadAfter(const Line& l, const json& truth) {
   std::vector<StoneAfter> out;
   const json& stones = l.Array(truth, "stones");
   for (const json& s : stones) {
-    const int i = static_cast<int>(l.Number(s, "stone"));
-    if (i < 0 || i > 10000) throw l.Bad("stone", "is out of range");
+    const int i = l.Int(s, "stone");
+    if (i > 10000) throw l.Bad("stone", "is out of range (at most 10000 stones)");
     if (static_cast<std::size_t>(i) >= out.size()) out.resize(static_cast<std::size_t>(i) + 1);
     StoneAfter& a = out[static_cast<std::size_t>(i)];
     a.origin = l.Vector<3>(s, "position_W");
@@ -159,7 +168,7 @@ std::vector<StoneAfter> ReadAfter(const Line& l, const json& truth) {
 std::vector<StoneBefore> ReadBefore(const Line& l, const json& truth, const TrialLog& trial) {
   std::vector<StoneBefore> out;
   for (const json& s : truth) {
-    const int i = static_cast<int>(l.Number(s, "stone"));
+    const int i = l.Int(s, "stone");
     if (i < 0 || static_cast<std::size_t>(i) >= trial.centre_S.size()) {
       throw l.Bad("stone", "is not a stone of the trial line");
     }
@@ -529,25 +538,24 @@ TrialAnalysis AnalyseLog(const std::string& log_jsonl, const std::string& source
       if (!trial) throw std::invalid_argument(where + ": a decision before the trial line");
       Decision d;
       d.where = where;
-      d.action = static_cast<int>(l.Number(j, "action"));
+      d.action = l.Int(j, "action");
       d.type = l.String(j, "decision");
       d.stones = ReadBefore(l, l.Array(j, "truth_stones"), *trial);
       d.body = std::move(j);
       decision = std::move(d);
     } else if (type == "stone_lost") {
       if (l.String(j, "from") != "container") {
-        lost[static_cast<int>(l.Number(j, "action"))].push_back(
-            static_cast<int>(l.Number(j, "stone")));
+        lost[l.Int(j, "action")].push_back(l.Int(j, "stone"));
       }
     } else if (type == "outcome") {
-      const int action = static_cast<int>(l.Number(j, "action"));
+      const int action = l.Int(j, "action");
       if (!decision || decision->action != action) {
         throw std::invalid_argument(where + ": an outcome of action " + std::to_string(action) +
                                     " without its decision line");
       }
       const json& truth = l.Get(j, "truth");
       const std::vector<StoneAfter> after = ReadAfter(l, truth);
-      const int now = static_cast<int>(l.Number(truth, "stones_in_container"));
+      const int now = l.Int(truth, "stones_in_container");
       const std::string skill = l.String(j, "skill");
       const std::vector<int>& lost_here = lost[action];
       ActionAnalysis a;

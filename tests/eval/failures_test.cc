@@ -295,6 +295,13 @@ TEST(FailuresTest, BadLogsNameTheLineAndTheField) {
   EXPECT_THAT(
       error(Log({TrialLine(1), GraspOutcome(0, "not_lifted", "none", false, {{0.7, 0.0}}, 0)})),
       HasSubstr("t/log.jsonl:2: an outcome of action 0 without its decision line"));
+  for (const json& action : {json(1e300), json(-1), json(0.5), json("0")}) {
+    json bad = GraspDecision(0, one, 0.7, 0.0);
+    bad["action"] = action;
+    EXPECT_THAT(error(Log({TrialLine(1), bad})),
+                HasSubstr("t/log.jsonl:2: field 'action' is not a whole number"))
+        << action;
+  }
   json stranger = GraspDecision(0, {{0.7, 0.0}, {0.6, 0.0}}, 0.7, 0.0);
   EXPECT_THAT(error(Log({TrialLine(1), stranger})), HasSubstr("not a stone of the trial line"));
   FailureParams p;
