@@ -963,7 +963,7 @@ void AddEvalCommand(CLI::App& app) {
       "DIR/trials/<experiment>-<variant>-s<seed>/, with a per-trial --timeout. Writes\n"
       "DIR/results.csv (one row per trial), DIR/report.md (the measured tables beside the\n"
       "paper's, every failed grasp and push by cause), DIR/failures.csv (one row per failed\n"
-      "action, from each trial's log.jsonl and the simulator's truth) and DIR/plots/*.png. "
+      "action, from each trial's log.jsonl and the simulator's truth) and DIR/plots/*.png.\n"
       "Rerunning the same command resumes: trials with a complete\n"
       "summary.json are not run again.\n"
       "  e1         5-stone pile, with and without pushing\n"
