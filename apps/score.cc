@@ -165,14 +165,49 @@ struct Row {
 
 std::string Csv(const std::vector<Row>& rows) {
   std::ostringstream o;
-  o << "scene,backend,objects,segments,found,recall,precision,merges,fragmented,mean_iou,s1_ms\n";
-  char buf[256];
+  o << "scene,backend,objects,segments,found,recall,precision,merges,fragmented,false_pieces,"
+       "false_background,false_mixed,mean_iou,s1_ms\n";
+  char buf[320];
   for (const Row& r : rows) {
     const eval::SegmentationScore& s = r.score;
-    std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%d,%.4f,%.4f,%d,%d,%.4f,%.3f\n", r.scene.c_str(),
-                  r.backend.c_str(), s.num_objects(), s.num_segments(), s.found, s.recall(),
-                  s.precision(), s.merges, s.fragmented, s.mean_iou, r.s1_ms);
+    std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%d,%.4f,%.4f,%d,%d,%d,%d,%d,%.4f,%.3f\n",
+                  r.scene.c_str(), r.backend.c_str(), s.num_objects(), s.num_segments(), s.found,
+                  s.recall(), s.precision(), s.merges, s.fragmented, s.false_pieces,
+                  s.false_background, s.false_mixed, s.mean_iou, r.s1_ms);
     o << buf;
+  }
+  return o.str();
+}
+
+std::string_view KindName(eval::FalseSegmentKind k) {
+  switch (k) {
+    case eval::FalseSegmentKind::kNone:
+      return "finds";
+    case eval::FalseSegmentKind::kObjectPiece:
+      return "piece";
+    case eval::FalseSegmentKind::kBackground:
+      return "background";
+    case eval::FalseSegmentKind::kMixed:
+      return "mixed";
+  }
+  return "?";
+}
+
+// One row per segment: where it lies, for finding where the false segments come from.
+std::string SegmentsCsv(const std::vector<Row>& rows) {
+  std::ostringstream o;
+  o << "scene,backend,segment,pixels,kind,best_object,best_iou,main_object,main_object_share,"
+       "background_share,merge\n";
+  char buf[320];
+  for (const Row& r : rows) {
+    for (const eval::SegmentScore& g : r.score.segments) {
+      std::snprintf(buf, sizeof buf, "%s,%s,%d,%d,%s,%d,%.4f,%d,%.4f,%.4f,%d\n", r.scene.c_str(),
+                    r.backend.c_str(), g.label, g.pixels,
+                    std::string(KindName(eval::ClassifyFalseSegment(g))).c_str(), g.best_object,
+                    g.best_iou, g.main_object, g.main_object_share, g.background_share,
+                    g.merge ? 1 : 0);
+      o << buf;
+    }
   }
   return o.str();
 }
@@ -203,8 +238,9 @@ int RunScore(const ScoreOptions& opt) {
   std::map<std::string, eval::SegmentationTotals> totals;
   std::map<std::string, std::vector<double>> times;
   SegmentationResult seg;
-  std::printf("%-24s %-17s %7s %8s %5s %6s %9s %6s %9s %8s\n", "scene", "backend", "objects",
-              "segments", "found", "recall", "precision", "merges", "fragments", "S1 [ms]");
+  std::printf("%-24s %-17s %7s %8s %5s %6s %9s %6s %9s %6s %6s %6s %8s\n", "scene", "backend",
+              "objects", "segments", "found", "recall", "precision", "merges", "fragments",
+              "pieces", "bg", "mixed", "S1 [ms]");
   for (const SceneFiles& f : files) {
     const Scene scene = ReadInput([&] { return LoadScene(f); });
     eval::SegmentationScoreParams p = params;
@@ -216,28 +252,30 @@ int RunScore(const ScoreOptions& opt) {
       totals[backends[b]].Add(r.score);
       times[backends[b]].push_back(r.s1_ms);
       const eval::SegmentationScore& s = r.score;
-      std::printf("%-24s %-17s %7d %8d %5d %6.3f %9.3f %6d %9d %8.2f\n", r.scene.c_str(),
-                  r.backend.c_str(), s.num_objects(), s.num_segments(), s.found, s.recall(),
-                  s.precision(), s.merges, s.fragmented, r.s1_ms);
+      std::printf("%-24s %-17s %7d %8d %5d %6.3f %9.3f %6d %9d %6d %6d %6d %8.2f\n",
+                  r.scene.c_str(), r.backend.c_str(), s.num_objects(), s.num_segments(), s.found,
+                  s.recall(), s.precision(), s.merges, s.fragmented, s.false_pieces,
+                  s.false_background, s.false_mixed, r.s1_ms);
       rows.push_back(std::move(r));
     }
   }
-  std::printf("\n%-17s %6s %7s %8s %6s %9s %6s %9s %10s %14s\n", "backend", "scenes", "objects",
-              "segments", "recall", "precision", "merges", "fragments", "min recall",
-              "median S1 [ms]");
+  std::printf("\n%-17s %6s %7s %8s %6s %9s %6s %9s %6s %6s %6s %10s %14s\n", "backend", "scenes",
+              "objects", "segments", "recall", "precision", "merges", "fragments", "pieces", "bg",
+              "mixed", "min recall", "median S1 [ms]");
   for (const std::string& b : backends) {
     const eval::SegmentationTotals& t = totals[b];
     std::vector<double>& ms = times[b];
     std::sort(ms.begin(), ms.end());
     const double median = ms.empty() ? 0.0 : ms[ms.size() / 2];
-    std::printf("%-17s %6d %7d %8d %6.3f %9.3f %6d %9d %10.3f %14.2f\n", b.c_str(), t.scenes,
-                t.objects, t.segments, t.recall(), t.precision(), t.merges, t.fragmented,
-                t.min_recall, median);
+    std::printf("%-17s %6d %7d %8d %6.3f %9.3f %6d %9d %6d %6d %6d %10.3f %14.2f\n", b.c_str(),
+                t.scenes, t.objects, t.segments, t.recall(), t.precision(), t.merges, t.fragmented,
+                t.false_pieces, t.false_background, t.false_mixed, t.min_recall, median);
   }
   if (!opt.out.empty()) {
     fs::create_directories(opt.out);
     WriteTextFile(fs::path(opt.out) / "segmentation.csv", Csv(rows));
-    std::printf("wrote %s\n", (fs::path(opt.out) / "segmentation.csv").c_str());
+    WriteTextFile(fs::path(opt.out) / "segments.csv", SegmentsCsv(rows));
+    std::printf("wrote %s and segments.csv\n", (fs::path(opt.out) / "segmentation.csv").c_str());
   }
   return kExitOk;
 }
@@ -267,7 +305,9 @@ void AddScoreCommand(CLI::App& app) {
   cmd->add_option("--iou", opt->iou, "IoU at which a segment finds an object, in [0.5, 1]");
   cmd->add_option("--min-object-pixels", opt->min_object_pixels,
                   "leave out objects with fewer visible pixels (default: cluster.min_points)");
-  cmd->add_option("--out", opt->out, "write segmentation.csv (one row per scene and backend) here");
+  cmd->add_option("--out", opt->out,
+                  "write segmentation.csv (one row per scene and backend) and segments.csv\n"
+                  "(one row per segment: where it lies) here");
   cmd->callback([opt] { RunCommand("score", [&] { return RunScore(*opt); }); });
 }
 

@@ -73,6 +73,8 @@ SegmentationScore ScoreSegmentation(std::span<const std::uint16_t> truth,
     const double iou = static_cast<double>(n) / (o.pixels + s.pixels - n);
     if (iou > o.best_iou) o.best_iou = iou, o.best_segment = s.label;
     if (iou > s.best_iou) s.best_iou = iou, s.best_object = o.label;
+    if (n > s.main_object_share) s.main_object_share = n, s.main_object = o.label;
+    s.background_share += n;  // pixels on scored objects, turned into the share below
     if (2 * n >= o.pixels) ++covered[si];
     if (2 * n > s.pixels) ++inside[it->second];
   }
@@ -93,12 +95,34 @@ SegmentationScore ScoreSegmentation(std::span<const std::uint16_t> truth,
               score.objects[object_index.at(s.best_object)].best_segment == s.label;
     s.merge = covered[k] >= 2;
     score.merges += s.merge;
+    s.main_object_share /= s.pixels;
+    s.background_share = 1.0 - s.background_share / s.pixels;
+    switch (ClassifyFalseSegment(s)) {
+      case FalseSegmentKind::kObjectPiece:
+        ++score.false_pieces;
+        break;
+      case FalseSegmentKind::kBackground:
+        ++score.false_background;
+        break;
+      case FalseSegmentKind::kMixed:
+        ++score.false_mixed;
+        break;
+      case FalseSegmentKind::kNone:
+        break;
+    }
   }
   if (!score.objects.empty()) {
     score.min_iou = 1.0;
     for (const ObjectScore& o : score.objects) score.min_iou = std::min(score.min_iou, o.best_iou);
   }
   return score;
+}
+
+FalseSegmentKind ClassifyFalseSegment(const SegmentScore& s) {
+  if (s.finds) return FalseSegmentKind::kNone;
+  if (s.main_object_share > 0.5) return FalseSegmentKind::kObjectPiece;
+  if (s.background_share > 0.5) return FalseSegmentKind::kBackground;
+  return FalseSegmentKind::kMixed;
 }
 
 void SegmentationTotals::Add(const SegmentationScore& s) {
@@ -108,6 +132,9 @@ void SegmentationTotals::Add(const SegmentationScore& s) {
   found += s.found;
   merges += s.merges;
   fragmented += s.fragmented;
+  false_pieces += s.false_pieces;
+  false_background += s.false_background;
+  false_mixed += s.false_mixed;
   min_recall = std::min(min_recall, s.recall());
 }
 

@@ -62,6 +62,138 @@ void BoxCols(const std::vector<Eigen::Vector3f>& in, int w, int u0, int u1, int 
   }
 }
 
+std::int32_t FindRegion(std::vector<std::int32_t>& parent, std::int32_t i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// LCCP's test on points and normals averaged over a stretch of boundary. Below the concavity
+// tolerance the normals are parallel and the test cannot tell a smooth surface from a step
+// between two parallel faces (the tops of two boxes of different heights): then the two sides
+// are one surface only when the line between them runs within the tolerance of their tangent
+// plane.
+bool StretchIsConvex(const Eigen::Vector3f& x_a, const Eigen::Vector3f& n_a,
+                     const Eigen::Vector3f& x_b, const Eigen::Vector3f& n_b,
+                     const ConvexityParams& p) {
+  const float angle = AngleDeg(n_a, n_b);
+  const auto tolerance = static_cast<float>(p.concavity_tolerance_deg);
+  if (angle >= tolerance) return IsConvex(x_a, n_a, x_b, n_b, angle, p);
+  const Eigen::Vector3f d = x_a - x_b;
+  const float len = d.norm();
+  if (!(len > 0.0f)) return true;
+  const float off_plane = std::abs((n_a + n_b).normalized().dot(d)) / len;
+  return off_plane < std::sin(tolerance * static_cast<float>(std::numbers::pi / 180.0));
+}
+
+// The pixel test sees a crease wherever noise tilts two normals apart by more than the tolerance;
+// along a real crease between two objects the tilt holds along the boundary. So the boundary of
+// two regrown regions is cut into stretches (the image blocks it crosses), each stretch is tested
+// on the points and normals pair_offset_px to either side of it, averaged over the stretch, and
+// the two regions are joined again when most of the boundary's samples lie on convex stretches.
+void MergeConvexBoundaries(const PointCloud& cloud_C, const ConvexityParams& params,
+                           const std::vector<Eigen::Vector3f>& normal, int first_label,
+                           int last_label, int s, int u0, int u1, int v0, int v1,
+                           std::span<std::uint16_t> labels, ConcaveSplitWorkspace* ws) {
+  const int w = cloud_C.width;
+  const auto& P = cloud_C.points;
+  const int num_regions = last_label - first_label;
+  const int block = std::max(4, 4 * s);
+  const auto blocks_per_row = static_cast<std::uint64_t>(w / block + 1);
+  ws->samples.clear();
+  const auto region = [&](std::size_t i) { return static_cast<int>(labels[i]) - first_label - 1; };
+  constexpr int kDirs[2][2] = {{1, 0}, {0, 1}};
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (labels[i] <= first_label) continue;
+      for (const auto& d : kDirs) {
+        const int uq = u + d[0], vq = v + d[1];
+        if (uq >= u1 || vq >= v1) continue;
+        const std::size_t q = static_cast<std::size_t>(vq) * w + uq;
+        if (labels[q] <= first_label || labels[q] == labels[i]) continue;
+        // Samples s pixels apart across the boundary, perpendicular to it.
+        const int ua = u - (s - 1) * d[0], va = v - (s - 1) * d[1];
+        const int ub = uq + (s - 1) * d[0], vb = vq + (s - 1) * d[1];
+        if (ua < u0 || va < v0 || ub >= u1 || vb >= v1) continue;
+        const std::size_t a = static_cast<std::size_t>(va) * w + ua;
+        const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
+        if (labels[a] != labels[i] || labels[b] != labels[q]) continue;
+        if (normal[a].isZero() || normal[b].isZero()) continue;
+        std::int32_t ra = region(a), rb = region(b);
+        std::size_t sa = a, sb = b;
+        if (ra > rb) std::swap(ra, rb), std::swap(sa, sb);
+        const std::uint64_t pair = static_cast<std::uint64_t>(ra) * num_regions + rb;
+        const std::uint64_t cell =
+            static_cast<std::uint64_t>(v / block) * blocks_per_row + u / block;
+        ws->samples.push_back(
+            {(pair << 24) | cell, static_cast<std::int32_t>(sa), static_cast<std::int32_t>(sb)});
+      }
+    }
+  }
+  std::sort(ws->samples.begin(), ws->samples.end(),
+            [](const auto& x, const auto& y) { return x.key < y.key; });
+  ws->verdicts.clear();
+  const std::size_t m = ws->samples.size();
+  for (std::size_t k = 0; k < m;) {
+    const std::uint64_t pair = ws->samples[k].key >> 24;
+    int convex = 0, concave = 0;
+    while (k < m && ws->samples[k].key >> 24 == pair) {
+      const std::uint64_t key = ws->samples[k].key;
+      Eigen::Vector3f x_a = Eigen::Vector3f::Zero(), n_a = x_a, x_b = x_a, n_b = x_a;
+      int count = 0;
+      for (; k < m && ws->samples[k].key == key; ++k, ++count) {
+        const auto a = static_cast<std::size_t>(ws->samples[k].a);
+        const auto b = static_cast<std::size_t>(ws->samples[k].b);
+        x_a += P[a], n_a += normal[a], x_b += P[b], n_b += normal[b];
+      }
+      const float inv = 1.0f / static_cast<float>(count);
+      const bool ok =
+          StretchIsConvex(x_a * inv, n_a.normalized(), x_b * inv, n_b.normalized(), params);
+      (ok ? convex : concave) += count;
+    }
+    if (convex + concave < params.min_boundary_samples) continue;
+    ws->verdicts.push_back({static_cast<std::int32_t>(pair / num_regions),
+                            static_cast<std::int32_t>(pair % num_regions), convex + concave,
+                            convex >= params.merge_min_convex_share * (convex + concave)});
+  }
+  // Convex boundaries join their regions, the longest first; never two groups that a concave
+  // boundary separates (three regions with two convex boundaries and one concave one stay apart
+  // across the concave one).
+  std::sort(ws->verdicts.begin(), ws->verdicts.end(),
+            [](const auto& x, const auto& y) { return x.samples > y.samples; });
+  ws->region_parent.resize(static_cast<std::size_t>(num_regions));
+  for (int k = 0; k < num_regions; ++k) ws->region_parent[k] = k;
+  bool merged = false;
+  for (const ConcaveSplitWorkspace::Verdict& e : ws->verdicts) {
+    if (!e.convex) continue;
+    const std::int32_t ra = FindRegion(ws->region_parent, e.a);
+    const std::int32_t rb = FindRegion(ws->region_parent, e.b);
+    if (ra == rb) continue;
+    bool apart = false;
+    for (const ConcaveSplitWorkspace::Verdict& c : ws->verdicts) {
+      if (c.convex) continue;
+      const std::int32_t ca = FindRegion(ws->region_parent, c.a);
+      const std::int32_t cb = FindRegion(ws->region_parent, c.b);
+      if ((ca == ra && cb == rb) || (ca == rb && cb == ra)) {
+        apart = true;
+        break;
+      }
+    }
+    if (apart) continue;
+    ws->region_parent[std::max(ra, rb)] = std::min(ra, rb);
+    merged = true;
+  }
+  if (!merged) return;
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (labels[i] <= first_label) continue;
+      const std::int32_t root = FindRegion(ws->region_parent, region(i));
+      labels[i] = static_cast<std::uint16_t>(root + first_label + 1);
+    }
+  }
+}
+
 }  // namespace
 
 float EstimateFocalPx(const PointCloud& cloud_C) {
@@ -267,6 +399,9 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       if (ws->crease[i] == 2) labels[i] = 0;
     }
+  }
+  if (params.merge_convex_boundaries) {
+    MergeConvexBoundaries(cloud_C, params, normal, num_labels, next, s, u0, u1, v0, v1, labels, ws);
   }
   return next;
 }

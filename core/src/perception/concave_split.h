@@ -22,6 +22,17 @@ struct ConcaveSplitWorkspace {
   std::vector<std::int32_t> new_label;      // per piece: its new label, 0 = not a seed
   std::vector<std::int32_t> cluster_of;     // per new label: the cluster it was split from
   std::vector<std::int32_t> queue;          // breadth-first queue of pixel indices
+  struct BoundarySample {                   // a pixel pair across the boundary of two regions
+    std::uint64_t key = 0;                  // (region pair, image block)
+    std::int32_t a = 0, b = 0;              // its pixels, a in the lower-numbered region
+  };
+  std::vector<BoundarySample> samples;
+  struct Verdict {  // one boundary: its regions, samples, convexity
+    std::int32_t a = 0, b = 0, samples = 0;
+    bool convex = false;
+  };
+  std::vector<Verdict> verdicts;
+  std::vector<std::int32_t> region_parent;  // union-find over the regrown regions
 };
 
 /// Splits the clusters of `labels` (one per pixel of the organized cloud, 0 = none, k = cluster k

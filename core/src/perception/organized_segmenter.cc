@@ -425,11 +425,33 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
       }
     }
   }
+  // The minimum area: segments too small in m^2 are dropped and the rest renumbered in order.
+  const float f = params_.cluster.min_area_m2 > 0.0 && num_clusters > 0
+                      ? detail::EstimateFocalPx(cloud_C)
+                      : 0.0f;
+  int kept_segments = 0;
   for (int c = 0; c < num_clusters; ++c) {
     const int begin = ws.offset[c];
     const int end = c + 1 < num_clusters ? ws.offset[c + 1] : total;
-    AppendSegment(cloud_C, {ws.grouped.data() + begin, static_cast<std::size_t>(end - begin)},
-                  result);
+    const std::span<const std::int32_t> pixels(ws.grouped.data() + begin,
+                                               static_cast<std::size_t>(end - begin));
+    if (f > 0.0f) {
+      double z2 = 0.0;
+      for (const std::int32_t i : pixels) {
+        const double z = cloud_C.points[static_cast<std::size_t>(i)].z();
+        z2 += z * z;
+      }
+      if (z2 / (static_cast<double>(f) * f) < params_.cluster.min_area_m2) {
+        for (const std::int32_t i : pixels) result->labels[i] = 0;
+        continue;
+      }
+    }
+    ++kept_segments;
+    if (kept_segments != c + 1) {
+      const auto id = static_cast<std::uint16_t>(std::min(kept_segments, 65535));
+      for (const std::int32_t i : pixels) result->labels[i] = id;
+    }
+    AppendSegment(cloud_C, pixels, result);
   }
   result->timing.cluster_ms = detail::MsSince(t2);
   result->timing.total_ms = detail::MsSince(t0);

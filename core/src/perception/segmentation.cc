@@ -34,6 +34,8 @@ void ClusterParams::Validate() const {
         tolerance_m);
   Check(min_points >= 1, "min_points", "must be >= 1", min_points);
   Check(max_points >= min_points, "max_points", "must be >= min_points", max_points);
+  Check(Finite(min_area_m2) && min_area_m2 >= 0, "min_area_m2", "must be finite and >= 0",
+        min_area_m2);
   Check(neighbour_radius_px >= 1 && neighbour_radius_px <= 4, "neighbour_radius_px",
         "must be in [1, 4]", neighbour_radius_px);
 }
@@ -45,6 +47,9 @@ void ConvexityParams::Validate() const {
         "must be in [0, 90]", concavity_tolerance_deg);
   Check(Finite(min_piece_area_m2) && min_piece_area_m2 > 0, "min_piece_area_m2",
         "must be finite and > 0", min_piece_area_m2);
+  Check(min_boundary_samples >= 1, "min_boundary_samples", "must be >= 1", min_boundary_samples);
+  Check(merge_min_convex_share > 0 && merge_min_convex_share <= 1, "merge_min_convex_share",
+        "must be in (0, 1]", merge_min_convex_share);
 }
 
 void SegmentationParams::Validate() const {

@@ -42,7 +42,17 @@ struct SegmentScore {
   double best_iou = 0.0;
   bool finds = false;  ///< it finds best_object
   bool merge = false;  ///< it covers half or more of two or more objects
+  /// Where it lies: the object holding most of its pixels (0 if none) and that share, and the
+  /// share of its pixels on no scored object (background or an object too small to score).
+  int main_object = 0;
+  double main_object_share = 0.0;
+  double background_share = 0.0;
 };
+
+/// Why a segment that finds no object is wrong: it lies mostly (more than half its pixels) inside
+/// one object (a piece of it), mostly on the background, or across several without a majority.
+enum class FalseSegmentKind { kNone, kObjectPiece, kBackground, kMixed };
+FalseSegmentKind ClassifyFalseSegment(const SegmentScore& s);
 
 struct SegmentationScore {
   std::vector<ObjectScore> objects;    ///< scored objects, by label
@@ -50,6 +60,9 @@ struct SegmentationScore {
   int found = 0;                       ///< objects found (= segments that find one)
   int merges = 0;                      ///< segments that are merges
   int fragmented = 0;                  ///< objects that are fragmented
+  int false_pieces = 0;                ///< segments finding nothing, mostly inside one object
+  int false_background = 0;            ///< segments finding nothing, mostly on the background
+  int false_mixed = 0;                 ///< the other segments finding nothing
   double mean_iou = 0.0;               ///< over objects, the best IoU (0 when nothing overlaps)
   double min_iou = 0.0;                ///< the worst of those (0 without objects)
 
@@ -74,6 +87,9 @@ struct SegmentationTotals {
   int found = 0;
   int merges = 0;
   int fragmented = 0;
+  int false_pieces = 0;
+  int false_background = 0;
+  int false_mixed = 0;
   double min_recall = 1.0;  ///< the worst scene's recall
 
   void Add(const SegmentationScore& s);

@@ -84,6 +84,12 @@ struct ClusterParams {
   int min_points = 12;
   /// Clusters with more points are dropped, >= min_points.
   int max_points = 1'000'000;
+  /// Organized backend only: clusters whose pixels' footprints facing the camera (each (z / f)^2
+  /// at depth z, focal length f in pixels fitted from the cloud) add up to less than this are
+  /// dropped too, m^2, >= 0 (0 = off). A limit in area treats a stone alike at any depth and
+  /// resolution, where a point count does not: 1.5 cm^2 is 12 pixels at 1.15 m at S_M
+  /// (320x240), 30 at 1.2 m on a 640x480 Kinect, 130 at 0.6 m at A. min_points stays the floor.
+  double min_area_m2 = 1.5e-4;
   /// Organized backend only: pixels up to this many rows/columns apart are neighbour candidates,
   /// bridging small holes in the depth image, >= 1.
   int neighbour_radius_px = 1;
@@ -119,6 +125,19 @@ struct ConvexityParams {
   /// (10 cm^2: about 280 pixels at 1 m at 640x480, 70 at 320x240). Smaller pieces are regrown
   /// into their neighbours, so touching objects smaller than this are not split.
   double min_piece_area_m2 = 1e-3;
+  /// After regrowing, two adjacent pieces of one cluster are joined again when their boundary is
+  /// convex: it is cut into stretches (image blocks of 4 * pair_offset_px), each tested on the
+  /// points and normals pair_offset_px to either side averaged over the stretch (two parallel
+  /// faces are one surface only without a step between them), and the boundary is convex when
+  /// stretches holding at least merge_min_convex_share of its samples are. Noise makes crease
+  /// pixels on flat and smoothly curved faces; a crease between two objects holds along its
+  /// length. Joins never unite two groups of pieces that a concave boundary separates. false: the
+  /// pixel test alone decides.
+  bool merge_convex_boundaries = true;
+  /// Boundaries with fewer samples (pixel pairs across them) than this are left split, >= 1.
+  int min_boundary_samples = 8;
+  /// Share of a boundary's samples on convex stretches at which its pieces are joined, in (0, 1].
+  double merge_min_convex_share = 0.6;
 
   void Validate() const;
 };
