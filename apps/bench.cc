@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <new>
 #include <nlohmann/json.hpp>
 #include <span>
@@ -27,6 +28,7 @@
 #include "pushgrasp/core/perception/organized_segmenter.h"
 #include "pushgrasp/core/perception/workspace.h"
 #include "pushgrasp/io/config.h"
+#include "pushgrasp/io/error.h"
 #include "pushgrasp/io/image.h"
 #include "pushgrasp/io/pcd.h"
 #include "pushgrasp/reference/pcl_segmenter.h"
@@ -58,6 +60,8 @@ struct BenchOptions {
   std::string scenario = "scatter";
   std::string config;
   std::vector<std::string> inputs;
+  std::vector<std::string> data;      // folders of real frames
+  std::vector<std::string> backends;  // for --data; empty = all
   std::string scale_dir;
   bool json = false;
   bool crop = false;
@@ -267,6 +271,127 @@ json Summary(const BackendRun& r) {
   return j;
 }
 
+// The organized PCD/PLY frames under `dir` (recursively, sorted); unorganized clouds are left
+// out and named on stderr.
+std::vector<std::pair<std::string, PointCloud>> ReadDataFolder(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw IoError(dir + ": not a folder (--data)");
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+    const std::string ext = e.path().extension().string();
+    if (e.is_regular_file() && (ext == ".pcd" || ext == ".ply")) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<std::pair<std::string, PointCloud>> frames;
+  for (const fs::path& f : files) {
+    PointCloud cloud = ReadPointCloud(f);
+    if (!cloud.organized()) {
+      std::fprintf(stderr, "pushgrasp bench: %s: unorganized, left out\n", f.c_str());
+      continue;
+    }
+    frames.emplace_back(fs::relative(f, dir).string(), std::move(cloud));
+  }
+  if (frames.empty()) throw IoError(dir + ": no organized .pcd or .ply frame in it (--data)");
+  return frames;
+}
+
+// One backend on one real frame: the first call of a fresh segmenter (cold buffers), then
+// `repeat` steady calls (thread CPU ms, allocations).
+json RealFrameRun(const std::string& backend, const SegmentationParams& params,
+                  const GraspParams& grasp, const PointCloud& cloud_C, int repeat) {
+  std::unique_ptr<Segmenter> segmenter = MakeSegmenter(backend, params);
+  SegmentationResult seg;
+  GraspWorkspace ws;
+  GraspResult grasps;
+  BenchFrame frame;
+  frame.cloud_C = cloud_C;
+  BackendRun cold, steady;
+  RunOnce(*segmenter, frame, grasp, &seg, &ws, &grasps, &cold);
+  for (int r = 0; r < repeat; ++r) RunOnce(*segmenter, frame, grasp, &seg, &ws, &grasps, &steady);
+  json j = Summary(steady);
+  j["first_s1s2_cpu_ms"] = cold.total_ms.front();
+  const double s = Median(steady.total_ms);
+  j["first_over_steady"] = s > 0 ? cold.total_ms.front() / s : 0.0;
+  return j;
+}
+
+// Every backend on every real frame of the --data folders: per frame, and per backend the median
+// and the worst frame.
+json BenchRealFrames(const BenchOptions& o, const Config& config) {
+  std::vector<std::string> backends = o.backends;
+  if (backends.empty()) {
+    backends = {"organized", "organized-split", "organized-nosplit", "lccp", "pcl"};
+  }
+  json frames = json::array();
+  std::map<std::string, std::vector<double>> s1s2, s1, s2, ratio, allocs;
+  for (const std::string& dir : o.data) {
+    for (const auto& [name, cloud] : ReadInput([&] { return ReadDataFolder(dir); })) {
+      json f{{"folder", dir}, {"file", name}, {"width", cloud.width}, {"height", cloud.height}};
+      for (const std::string& b : backends) {
+        // PCL's own backends take seconds per VGA frame: one steady call is enough.
+        const int repeat = b == "pcl" || b == "lccp" ? 1 : o.repeat;
+        json r = RealFrameRun(b, config.segmentation, config.grasp, cloud, repeat);
+        s1s2[b].push_back(r["s1s2_cpu_ms"].get<double>());
+        s1[b].push_back(r["s1_cpu_ms"].get<double>());
+        s2[b].push_back(r["s2_cpu_ms"].get<double>());
+        ratio[b].push_back(r["first_over_steady"].get<double>());
+        if (!r["allocations_per_frame"].is_null()) {
+          allocs[b].push_back(r["max_allocations_per_frame"].get<double>());
+        }
+        f["backends"][b] = r;
+      }
+      frames.push_back(f);
+    }
+  }
+  json summary = json::object();
+  for (const std::string& b : backends) {
+    const auto worst = [](const std::vector<double>& v) {
+      return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+    };
+    summary[b] = {{"frames", s1s2[b].size()},
+                  {"median_s1_cpu_ms", Median(s1[b])},
+                  {"median_s2_cpu_ms", Median(s2[b])},
+                  {"median_s1s2_cpu_ms", Median(s1s2[b])},
+                  {"worst_s1s2_cpu_ms", worst(s1s2[b])},
+                  {"median_first_over_steady", Median(ratio[b])},
+                  {"worst_first_over_steady", worst(ratio[b])},
+                  {"max_allocations_per_steady_frame",
+                   allocs[b].empty() ? json(nullptr) : json(worst(allocs[b]))}};
+  }
+  return {{"frames", frames}, {"backends", summary}};
+}
+
+void PrintRealFrames(const json& j) {
+  std::printf(
+      "\nreal frames: S1 + S2 thread CPU ms, steady median of the repeats (first call of a "
+      "fresh segmenter / steady)\n");
+  std::printf("%-56s %-18s %8s %8s %8s %7s %7s\n", "frame", "backend", "S1", "S2", "S1+S2",
+              "first/x", "allocs");
+  for (const json& f : j["frames"]) {
+    for (const auto& [b, r] : f["backends"].items()) {
+      const std::string allocs = r["max_allocations_per_frame"].is_null()
+                                     ? "-"
+                                     : std::to_string(r["max_allocations_per_frame"].get<int>());
+      std::printf("%-56s %-18s %8.2f %8.2f %8.2f %7.2f %7s\n", f["file"].get<std::string>().c_str(),
+                  b.c_str(), r["s1_cpu_ms"].get<double>(), r["s2_cpu_ms"].get<double>(),
+                  r["s1s2_cpu_ms"].get<double>(), r["first_over_steady"].get<double>(),
+                  allocs.c_str());
+    }
+  }
+  std::printf("\n%-18s %6s %10s %10s %12s %12s %12s %8s\n", "backend", "frames", "S1 median",
+              "S2 median", "S1+S2 median", "S1+S2 worst", "first/x worst", "allocs");
+  for (const auto& [b, s] : j["backends"].items()) {
+    const std::string allocs =
+        s["max_allocations_per_steady_frame"].is_null()
+            ? "-"
+            : std::to_string(s["max_allocations_per_steady_frame"].get<int>());
+    std::printf("%-18s %6d %10.2f %10.2f %12.2f %12.2f %12.2f %8s\n", b.c_str(),
+                s["frames"].get<int>(), s["median_s1_cpu_ms"].get<double>(),
+                s["median_s2_cpu_ms"].get<double>(), s["median_s1s2_cpu_ms"].get<double>(),
+                s["worst_s1s2_cpu_ms"].get<double>(), s["worst_first_over_steady"].get<double>(),
+                allocs.c_str());
+  }
+}
+
 json BenchCamera(const std::string& name, const std::vector<BenchFrame>& frames,
                  const Config& config, int repeat) {
   std::vector<double> floor_ms;
@@ -456,6 +581,12 @@ int RunBench(const BenchOptions& o) {
   config.segmentation.Validate();
   config.grasp.Validate();
   if (o.frames < 1 || o.repeat < 1) throw ConfigError("--frames and --repeat must be >= 1");
+  for (const std::string& b : o.backends) {
+    if (b != "organized" && b != "organized-split" && b != "organized-nosplit" && b != "pcl" &&
+        b != "lccp")
+      throw ConfigError("--backend: unknown backend '" + b + "'");
+  }
+  if (!o.backends.empty() && o.data.empty()) throw ConfigError("--backend needs --data");
   if (o.inputs.empty()) {  // --scenario and --stones are the command line's: checked first
     try {
       BenchScenario(o, o.stones).Validate();
@@ -500,6 +631,10 @@ int RunBench(const BenchOptions& o) {
       PrintS3(report["s3"]);
     }
   }
+  if (!o.data.empty()) {
+    report["real"] = BenchRealFrames(o, config);
+    if (!o.json) PrintRealFrames(report["real"]);
+  }
   if (!o.scale_dir.empty()) report["scale_study"] = ScaleStudy(o, config);
   report["peak_rss_mb"] = PeakRssMb();
   report["allocation_counting"] = testing::AllocationCountingAvailable();
@@ -527,8 +662,18 @@ void AddBenchCommand(CLI::App& app) {
       "medians, per-hypothesis time, the pcl/organized ratio, quality against ground truth\n"
       "(object precision/recall at IoU >= 0.5), allocations per frame and peak RSS; S3 with IK\n"
       "for 50 hypotheses on the bed in front of the simulated robot.\n"
-      "Frames: simulated (a scatter scene of --stones stones) or organized PCD/PLY files.");
+      "Frames: simulated (a scatter scene of --stones stones) or organized PCD/PLY files.\n"
+      "--data DIR adds real frames (every organized .pcd/.ply under DIR, e.g. data/real/pcl or\n"
+      "the mOSD folder): each backend on each frame, the first call of a fresh segmenter and\n"
+      "the steady median, with the median and the worst frame per backend (\"real\" in --json).");
   cmd->add_option("INPUT", opt->inputs, "organized PCD/PLY frames instead of simulated ones");
+  cmd->add_option("--data", opt->data,
+                  "folder of real frames (organized .pcd/.ply, searched recursively), may be given "
+                  "several times; runs beside the simulated frames");
+  cmd->add_option("--backend", opt->backends,
+                  "with --data: backends to run, may be given several times (default all: "
+                  "organized, organized-split, organized-nosplit, lccp, pcl)")
+      ->check(CLI::IsMember({"organized", "organized-split", "organized-nosplit", "pcl", "lccp"}));
   cmd->add_option("--camera", opt->camera, "A, S_H, S_M, S_L or all")
       ->check(CLI::IsMember({"A", "S_H", "S_M", "S_L", "all"}));
   cmd->add_option("--frames", opt->frames, "frames per camera (noise realisations), default 10");
