@@ -96,8 +96,8 @@ std::size_t DropInsideOctagon(Eigen::Vector2f* p, std::size_t n, const Eigen::Ve
     for (int d = 0; d < 8; ++d) {
       const Eigen::Vector2f& o = oct[d];
       const Eigen::Vector2f& q = oct[(d + 1) % 8];
-      const V8 cross = Splat(q.x() - o.x()) * (y - Splat(o.y())) -
-                       Splat(q.y() - o.y()) * (x - Splat(o.x()));
+      const V8 cross =
+          Splat(q.x() - o.x()) * (y - Splat(o.y())) - Splat(q.y() - o.y()) * (x - Splat(o.x()));
       inside &= cross > Splat(0.0f);
     }
     const I8 keep = ~(in_box | inside);
@@ -152,7 +152,8 @@ void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>*
     const float box_x1 = std::min({oct[7].x(), oct[0].x(), oct[1].x()});
     const float box_y0 = std::max({oct[5].y(), oct[6].y(), oct[7].y()});
     const float box_y1 = std::min({oct[1].y(), oct[2].y(), oct[3].y()});
-    const std::size_t kept = DropInsideOctagon(points.data(), n, oct, box_x0, box_x1, box_y0, box_y1);
+    const std::size_t kept =
+        DropInsideOctagon(points.data(), n, oct, box_x0, box_x1, box_y0, box_y1);
     n = kept;
   }
   const auto pts = points.first(n);
@@ -171,6 +172,35 @@ void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>*
   }
   hull->resize(k > 1 ? k - 1 : k);
   if (hull->size() == 2 && (*hull)[0] == (*hull)[1]) hull->resize(1);
+}
+
+std::size_t KeepColumnExtremes(std::span<Eigen::Vector2f> points, int columns) {
+  constexpr int kMaxColumns = 1024;
+  columns = std::clamp(columns, 1, kMaxColumns);
+  const std::size_t n = points.size();
+  if (n <= 2 * static_cast<std::size_t>(columns)) return n;
+  float x0 = points[0].x(), x1 = x0;
+  for (const Eigen::Vector2f& p : points) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
+  if (!(x1 > x0)) return n;
+  const float scale = static_cast<float>(columns) / (x1 - x0);
+  std::array<std::int32_t, kMaxColumns> lo, hi;
+  std::fill(lo.begin(), lo.begin() + columns, -1);
+  std::fill(hi.begin(), hi.begin() + columns, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = std::min(columns - 1, static_cast<int>((points[i].x() - x0) * scale));
+    const auto k = static_cast<std::int32_t>(i);
+    if (lo[c] < 0 || points[i].y() < points[lo[c]].y()) lo[c] = k;
+    if (hi[c] < 0 || points[i].y() > points[hi[c]].y()) hi[c] = k;
+  }
+  std::array<Eigen::Vector2f, 2 * kMaxColumns> kept;
+  std::size_t m = 0;
+  for (int c = 0; c < columns; ++c) {
+    if (lo[c] < 0) continue;
+    kept[m++] = points[lo[c]];
+    if (hi[c] != lo[c]) kept[m++] = points[hi[c]];
+  }
+  std::copy(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(m), points.begin());
+  return m;
 }
 
 Rectangle2 MinAreaRectangle(std::span<const Eigen::Vector2f> hull) {

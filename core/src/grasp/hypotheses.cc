@@ -50,9 +50,14 @@ std::string_view ToString(BoxVerdict verdict) {
 
 namespace {
 
+// Hull candidates: the extremes of 512 columns, so the hull costs one pass over a large segment
+// and is within 1/512 of its x extent of the exact one (0.2 mm across a 10 cm stone).
+constexpr int kHullColumns = 512;
+
 OrientedBox FitBox(std::vector<Eigen::Vector2f>& projected, float height,
                    std::vector<Eigen::Vector2f>* hull) {
-  ConvexHull(projected, hull);
+  const std::size_t m = KeepColumnExtremes(projected, kHullColumns);
+  ConvexHull(std::span<Eigen::Vector2f>(projected).first(m), hull);
   OrientedBox box;
   box.footprint = MinAreaRectangle(*hull);
   box.height = std::max(height, 0.0f);

@@ -22,12 +22,19 @@ bool IsConvex(const Eigen::Vector3f& x_s, const Eigen::Vector3f& n_s, const Eige
               const Eigen::Vector3f& n_t, float normal_angle, const ConvexityParams& p) {
   const Eigen::Vector3f t_to_s = x_s - x_t;
   if (p.sanity_check) {
-    const float a = AngleDeg(n_s.cross(n_t), t_to_s);
-    const float min_angle = a < 90.0f ? a : 180.0f - a;
+    // The angle between the connection and the planes' intersection line, folded into [0, 90],
+    // below the threshold: compared as cosines.
+    const Eigen::Vector3f line = n_s.cross(n_t);
+    const float norms = line.norm() * t_to_s.norm();
     const float threshold = 60.0f / (1.0f + std::exp(-0.25f * (normal_angle - 25.0f)));
-    if (min_angle < threshold) return false;
+    if (!(norms > 0.0f)) return false;  // an angle of 0 (the threshold is always above 0)
+    if (std::abs(line.dot(t_to_s)) / norms >
+        std::cos(threshold * static_cast<float>(std::numbers::pi / 180.0))) {
+      return false;
+    }
   }
-  if (AngleDeg(t_to_s, n_s) - AngleDeg(t_to_s, n_t) <= 0.0f) return true;
+  // angle(t_to_s, n_s) <= angle(t_to_s, n_t), for unit normals.
+  if (t_to_s.dot(n_s) >= t_to_s.dot(n_t)) return true;
   return normal_angle < static_cast<float>(p.concavity_tolerance_deg);
 }
 
@@ -241,9 +248,19 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
 
   // 3D gradients between same-cluster neighbours, box-summed: their cross product is the normal
   // (PCL's average-3D-gradient estimate, restricted to the cluster).
-  ws->gh.assign(n, Eigen::Vector3f::Zero());
-  ws->gv.assign(n, Eigen::Vector3f::Zero());
+  // Buffers keep the frame's size; only the rows of the bounding box are cleared and used.
+  ws->gh.resize(n);
+  ws->gv.resize(n);
   ws->tmp.resize(n);
+  ws->crease.resize(n);
+  ws->piece.resize(n);
+  ws->queue.resize(n);
+  const std::size_t row0 = static_cast<std::size_t>(v0) * w,
+                    row1 = static_cast<std::size_t>(v1) * w;
+  std::fill(ws->gh.begin() + row0, ws->gh.begin() + row1, Eigen::Vector3f::Zero());
+  std::fill(ws->gv.begin() + row0, ws->gv.begin() + row1, Eigen::Vector3f::Zero());
+  std::fill(ws->crease.begin() + row0, ws->crease.begin() + row1, 0);
+  std::fill(ws->piece.begin() + row0, ws->piece.begin() + row1, -1);
   for (int v = v0; v < v1; ++v) {
     for (int u = u0; u < u1; ++u) {
       const std::uint16_t l = L(u, v);
@@ -277,7 +294,8 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
 
   // Crease pixels: of the pixel pairs straddling a pixel at +-s along 4 directions, the pair whose
   // normals differ most is the connection across the edge; a crease when LCCP calls it concave.
-  ws->crease.assign(n, 0);
+  const float cos_tolerance =
+      std::cos(static_cast<float>(params.concavity_tolerance_deg * std::numbers::pi / 180.0));
   constexpr int kDirs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
   for (int v = v0; v < v1; ++v) {
     for (int u = u0; u < u1; ++u) {
@@ -298,7 +316,9 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
         const float angle = 1.0f - c;  // monotone in the angle
         if (angle > best) best = angle, best_a = a, best_b = b;
       }
-      if (best < 0.0f) continue;
+      // Normals within the tolerance are convex whatever the geometry (the sanity criterion
+      // rejects no pair at such small angles but for noise in the tangent planes' intersection).
+      if (best < 0.0f || 1.0f - best > cos_tolerance) continue;
       const float normal_angle = AngleDeg(normal[best_a], normal[best_b]);
       if (!IsConvex(P[best_a], normal[best_a], P[best_b], normal[best_b], normal_angle, params)) {
         ws->crease[i] = 1;
@@ -307,10 +327,8 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
   }
 
   // Pieces: 4-connected non-crease pixels of one cluster.
-  ws->piece.assign(n, -1);
   ws->piece_size.clear();
   ws->piece_cluster.clear();
-  ws->queue.resize(n);
   const float f = EstimateFocalPx(cloud_C);
   const double area = params.min_piece_area_m2;
   for (int v = v0; v < v1; ++v) {

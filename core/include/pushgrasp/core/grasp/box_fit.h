@@ -25,6 +25,14 @@ float WrapAxisAngle(float yaw);
 /// non-collinear points give a degenerate hull of 0, 1 or 2 vertices.
 void ConvexHull(std::span<Eigen::Vector2f> points, std::vector<Eigen::Vector2f>* hull);
 
+/// Hull candidates of a large point set in one pass: of each of `columns` equal slices of the x
+/// extent, only the points of least and greatest y are kept (moved to the front, in slice
+/// order); returns how many (all of them, unchanged, when there are no more than 2 * columns or
+/// the x extent is empty). The hull of the kept points lies within one slice width (x extent /
+/// columns) of the hull of all: a dropped vertex has kept points of its slice below and above it.
+/// columns in [1, 1024].
+std::size_t KeepColumnExtremes(std::span<Eigen::Vector2f> points, int columns);
+
 /// Minimum-area enclosing rectangle of a convex polygon by rotating calipers (one edge of the
 /// optimal rectangle is collinear with a hull edge). Degenerate hulls give a zero-width rectangle.
 Rectangle2 MinAreaRectangle(std::span<const Eigen::Vector2f> hull);
