@@ -186,7 +186,7 @@ SyntheticScene MakeSyntheticScene(const SyntheticSceneParams& params) {
   for (const SyntheticObject& o : scene.objects) {
     Eigen::Isometry3d X_PO = Eigen::Isometry3d::Identity();
     X_PO.linear() = Eigen::AngleAxisd(o.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    X_PO.translation() << o.center_P.x(), o.center_P.y(), 0.0;
+    X_PO.translation() << o.center_P.x(), o.center_P.y(), o.base_m;
     const Eigen::Isometry3d X_OC = (X_CP * X_PO).inverse();
     cast.push_back({o.kind, X_OC.linear(), X_OC.translation(), o.size.cast<double>()});
   }

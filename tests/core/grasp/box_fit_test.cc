@@ -44,6 +44,40 @@ TEST(ConvexHullTest, SquareWithInteriorAndCollinearPoints) {
   EXPECT_NEAR(0.5f * area, 1.0f, 1e-6f);  // positive: counter-clockwise
 }
 
+TEST(ConvexHullTest, ColumnExtremesKeepTheHullWithinOneColumn) {
+  // 20000 points in a disc of radius 0.05 m: the hull of the kept column extremes is within one
+  // column width (0.1 m / 64) of the exact hull, and keeps far fewer points.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-0.05f, 0.05f);
+  std::vector<Eigen::Vector2f> pts;
+  while (pts.size() < 20000) {
+    const Eigen::Vector2f p(u(rng), u(rng));
+    if (p.norm() <= 0.05f) pts.push_back(p);
+  }
+  std::vector<Eigen::Vector2f> all = pts, exact, approx;
+  ConvexHull(all, &exact);
+  const std::size_t m = KeepColumnExtremes(pts, 64);
+  EXPECT_LE(m, 128u);
+  ConvexHull(std::span<Eigen::Vector2f>(pts).first(m), &approx);
+  // Every exact vertex lies within a column width of the approximate hull (inside or near it).
+  const float column = 0.1f / 64.0f;
+  for (const Eigen::Vector2f& v : exact) {
+    float worst_out = -1e9f;  // the largest signed distance outside any edge; <= 0 inside
+    float best = -1e9f;
+    for (std::size_t i = 0; i < approx.size(); ++i) {
+      const Eigen::Vector2f a = approx[i], b = approx[(i + 1) % approx.size()];
+      const Eigen::Vector2f e = (b - a).normalized();
+      const float out = (v - a).x() * e.y() - (v - a).y() * e.x();  // > 0 right of a->b: outside
+      worst_out = std::max(worst_out, out);
+      best = worst_out;
+    }
+    EXPECT_LE(best, column) << v.transpose();
+  }
+  // Small sets are left as they are.
+  std::vector<Eigen::Vector2f> few(pts.begin(), pts.begin() + 100);
+  EXPECT_EQ(KeepColumnExtremes(few, 64), 100u);
+}
+
 TEST(ConvexHullTest, DegenerateInputs) {
   std::vector<Eigen::Vector2f> hull;
   std::vector<Eigen::Vector2f> none;

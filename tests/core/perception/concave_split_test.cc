@@ -17,8 +17,9 @@ namespace {
 using Obj = testing::SyntheticObject;
 
 testing::SyntheticScene Scene(std::vector<Obj> objects, double noise_m = 0.001,
-                              std::uint64_t seed = 1) {
+                              std::uint64_t seed = 1, double tilt_rad = 0.26) {
   testing::SyntheticSceneParams p;
+  p.tilt_rad = tilt_rad;
   p.flying_fraction = 0.0;
   p.noise_sigma_m = noise_m;
   p.seed = seed;
@@ -70,6 +71,25 @@ TEST(ConcaveSplitTest, ThreeStonesTouchingInAHeap) {
   const auto split = SegmentScene(scene, true);
   EXPECT_EQ(split.found, 3) << Describe(split);
   EXPECT_EQ(split.merges, 0) << Describe(split);
+}
+
+TEST(ConcaveSplitTest, ABoxLyingOnABox) {
+  // A smaller box on the top face of a flat one, seen at 45 degrees as the mOSD scenes are (from
+  // above, the upper box's top is a depth step away from the lower one's and clustering alone
+  // separates them): they touch along a whole face, so Euclidean clustering joins them; the
+  // concave edge where the upper box stands on the lower one cuts.
+  constexpr double kTilt = 0.8;
+  const Eigen::Vector2f c =
+      (Scene({}, 0.001, 1, kTilt).X_CP.inverse() * Eigen::Vector3f(0.0f, 0.0f, 0.8f)).head<2>();
+  const auto scene = Scene({Obj{Obj::Kind::kBox, c, 0.0f, {0.16f, 0.12f, 0.04f}},
+                            Obj{Obj::Kind::kBox, c, 0.3f, {0.09f, 0.06f, 0.05f}, 0.04f}},
+                           0.001, 1, kTilt);
+  const auto joined = SegmentScene(scene, false);
+  EXPECT_EQ(joined.merges, 1) << Describe(joined);
+  const auto split = SegmentScene(scene, true);
+  EXPECT_EQ(split.found, 2) << Describe(split);
+  EXPECT_EQ(split.merges, 0) << Describe(split);
+  EXPECT_LE(split.num_segments(), 3) << Describe(split);
 }
 
 TEST(ConcaveSplitTest, OneConvexStoneWithNoiseStaysWhole) {

@@ -226,6 +226,55 @@ TEST(OrganizedSegmenterTest, SmallFramesTakeTheWideWindow) {
   }
 }
 
+TEST(OrganizedSegmenterTest, MinimumAreaTreatsAStoneAlikeAtAnyDepthAndResolution) {
+  // A 3 cm stone and a 1 cm pebble (1 cm^2 from above, below the 1.5 cm^2 limit), seen at 0.6 m
+  // at 640x480 and at 1.2 m at 320x240: the pebble covers about 90 pixels in the first frame and
+  // 6 in the second. A point count keeps it in one and drops it in the other; the area limit
+  // drops it in both and keeps the stone in both.
+  using Obj = testing::SyntheticObject;
+  for (const bool area : {false, true}) {
+    int pebbles_kept = 0;
+    for (const auto& [width, distance] : {std::pair{640, 0.6}, std::pair{320, 1.2}}) {
+      testing::SyntheticSceneParams sp;
+      sp.width = width;
+      sp.height = width * 3 / 4;
+      sp.distance_m = distance;
+      sp.flying_fraction = 0.0;
+      sp.objects = {Obj{Obj::Kind::kEllipsoid, {-0.05f, 0.0f}, 0.0f, {0.04f, 0.04f, 0.03f}},
+                    Obj{Obj::Kind::kBox, {0.05f, 0.0f}, 0.0f, {0.01f, 0.01f, 0.025f}}};
+      const testing::SyntheticScene scene = testing::MakeSyntheticScene(sp);
+      SegmentationParams params;
+      params.cluster.min_area_m2 = area ? 1.5e-4 : 0.0;
+      // On a bare plane the outlier statistic is narrow enough to strip a small stone's slopes
+      // at 320x240; this test is about the size limit alone.
+      params.outlier.enabled = false;
+      OrganizedSegmenter segmenter(params);
+      SegmentationResult r;
+      segmenter.Segment(scene.cloud_C, std::nullopt, &r);
+      ASSERT_EQ(r.status, SegmentationStatus::kOk);
+      std::map<int, int> objects_per_segment;  // label of the object under each segment
+      bool stone = false, pebble = false;
+      for (const Segment& s : r.segments) {
+        std::map<int, int> votes;
+        for (const std::int32_t i : r.SegmentIndices(s)) {
+          ++votes[scene.labels[i]];
+          EXPECT_EQ(r.labels[i], s.id);
+        }
+        const int label = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
+                            return a.second < b.second;
+                          })->first;
+        stone |= label == 1;
+        pebble |= label == 2;
+      }
+      EXPECT_TRUE(stone) << width << " px at " << distance << " m, " << r.segments.size()
+                         << " segments, " << r.num_valid_points << " valid";
+      if (area) EXPECT_FALSE(pebble) << width << " px at " << distance << " m";
+      pebbles_kept += pebble;
+    }
+    if (!area) EXPECT_EQ(pebbles_kept, 1);  // kept at 0.6 m only
+  }
+}
+
 TEST(OrganizedSegmenterTest, KnownPlaneSkipsEstimation) {
   const auto scene = Scene(320, 240, 8);
   OrganizedSegmenter segmenter;
