@@ -587,6 +587,9 @@ int RunBench(const BenchOptions& o) {
       throw ConfigError("--backend: unknown backend '" + b + "'");
   }
   if (!o.backends.empty() && o.data.empty()) throw ConfigError("--backend needs --data");
+  for (const std::string& d : o.data) {  // before the simulated frames take their time
+    if (!fs::is_directory(d)) throw IoError(d + ": not a folder (--data)");
+  }
   if (o.inputs.empty()) {  // --scenario and --stones are the command line's: checked first
     try {
       BenchScenario(o, o.stones).Validate();

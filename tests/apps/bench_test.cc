@@ -35,8 +35,35 @@ TEST(BenchTest, CrowdedSceneGivesTheWholeJsonReport) {
   EXPECT_GT(j["peak_rss_mb"].get<double>(), 0.0);
 }
 
+// Real frames: every backend asked for on each organized capture of a folder, with the first
+// call beside the steady median; steady frames of the organized backends allocate nothing.
+TEST(BenchTest, RealFramesOfAFolder) {
+  const auto r = Bench(std::string("--data ") + PUSHGRASP_REAL_DATA_DIR +
+                       "/pcl/grabber_sequences --backend organized-nosplit --backend "
+                       "organized-split --frames 1 --repeat 2 --camera S_L --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["real"]["frames"].size(), 3u);
+  for (const auto& f : j["real"]["frames"]) {
+    EXPECT_EQ(f["width"], 640);
+    for (const char* b : {"organized-nosplit", "organized-split"}) {
+      ASSERT_TRUE(f["backends"].contains(b)) << f.dump();
+      EXPECT_GT(f["backends"][b]["s1_cpu_ms"].get<double>(), 0.0);
+      EXPECT_GT(f["backends"][b]["first_s1s2_cpu_ms"].get<double>(), 0.0);
+      EXPECT_GE(f["backends"][b]["segments"].get<int>(), 1);
+      if (j["allocation_counting"].get<bool>()) {
+        EXPECT_EQ(f["backends"][b]["max_allocations_per_frame"].get<double>(), 0.0) << b;
+      }
+    }
+    EXPECT_FALSE(f["backends"].contains("pcl"));
+  }
+  EXPECT_EQ(j["real"]["backends"]["organized-split"]["frames"], 3);
+}
+
 TEST(BenchTest, BadInputNamesWhatIsWrong) {
   // Bad options are a bad command line (2), a bad input file is bad input (3).
+  EXPECT_EQ(BenchErr("--backend organized").code, 2);  // --backend needs --data
+  EXPECT_EQ(BenchErr("--data /nonexistent/folder --frames 1 --camera S_L").code, 3);
   auto r = BenchErr("--frames 0");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("--frames and --repeat must be >= 1"), std::string::npos) << r.out;
