@@ -22,12 +22,19 @@ bool IsConvex(const Eigen::Vector3f& x_s, const Eigen::Vector3f& n_s, const Eige
               const Eigen::Vector3f& n_t, float normal_angle, const ConvexityParams& p) {
   const Eigen::Vector3f t_to_s = x_s - x_t;
   if (p.sanity_check) {
-    const float a = AngleDeg(n_s.cross(n_t), t_to_s);
-    const float min_angle = a < 90.0f ? a : 180.0f - a;
+    // The angle between the connection and the planes' intersection line, folded into [0, 90],
+    // below the threshold: compared as cosines.
+    const Eigen::Vector3f line = n_s.cross(n_t);
+    const float norms = line.norm() * t_to_s.norm();
     const float threshold = 60.0f / (1.0f + std::exp(-0.25f * (normal_angle - 25.0f)));
-    if (min_angle < threshold) return false;
+    if (!(norms > 0.0f)) return false;  // an angle of 0 (the threshold is always above 0)
+    if (std::abs(line.dot(t_to_s)) / norms >
+        std::cos(threshold * static_cast<float>(std::numbers::pi / 180.0))) {
+      return false;
+    }
   }
-  if (AngleDeg(t_to_s, n_s) - AngleDeg(t_to_s, n_t) <= 0.0f) return true;
+  // angle(t_to_s, n_s) <= angle(t_to_s, n_t), for unit normals.
+  if (t_to_s.dot(n_s) >= t_to_s.dot(n_t)) return true;
   return normal_angle < static_cast<float>(p.concavity_tolerance_deg);
 }
 
@@ -58,6 +65,138 @@ void BoxCols(const std::vector<Eigen::Vector3f>& in, int w, int u0, int u1, int 
       if (v + r < v1) sum += at(v + r);
       if (v - r - 1 >= v0) sum -= at(v - r - 1);
       out[static_cast<std::size_t>(v) * w + u] = sum.cast<float>();
+    }
+  }
+}
+
+std::int32_t FindRegion(std::vector<std::int32_t>& parent, std::int32_t i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// LCCP's test on points and normals averaged over a stretch of boundary. Below the concavity
+// tolerance the normals are parallel and the test cannot tell a smooth surface from a step
+// between two parallel faces (the tops of two boxes of different heights): then the two sides
+// are one surface only when the line between them runs within the tolerance of their tangent
+// plane.
+bool StretchIsConvex(const Eigen::Vector3f& x_a, const Eigen::Vector3f& n_a,
+                     const Eigen::Vector3f& x_b, const Eigen::Vector3f& n_b,
+                     const ConvexityParams& p) {
+  const float angle = AngleDeg(n_a, n_b);
+  const auto tolerance = static_cast<float>(p.concavity_tolerance_deg);
+  if (angle >= tolerance) return IsConvex(x_a, n_a, x_b, n_b, angle, p);
+  const Eigen::Vector3f d = x_a - x_b;
+  const float len = d.norm();
+  if (!(len > 0.0f)) return true;
+  const float off_plane = std::abs((n_a + n_b).normalized().dot(d)) / len;
+  return off_plane < std::sin(tolerance * static_cast<float>(std::numbers::pi / 180.0));
+}
+
+// The pixel test sees a crease wherever noise tilts two normals apart by more than the tolerance;
+// along a real crease between two objects the tilt holds along the boundary. So the boundary of
+// two regrown regions is cut into stretches (the image blocks it crosses), each stretch is tested
+// on the points and normals pair_offset_px to either side of it, averaged over the stretch, and
+// the two regions are joined again when most of the boundary's samples lie on convex stretches.
+void MergeConvexBoundaries(const PointCloud& cloud_C, const ConvexityParams& params,
+                           const std::vector<Eigen::Vector3f>& normal, int first_label,
+                           int last_label, int s, int u0, int u1, int v0, int v1,
+                           std::span<std::uint16_t> labels, ConcaveSplitWorkspace* ws) {
+  const int w = cloud_C.width;
+  const auto& P = cloud_C.points;
+  const int num_regions = last_label - first_label;
+  const int block = std::max(4, 4 * s);
+  const auto blocks_per_row = static_cast<std::uint64_t>(w / block + 1);
+  ws->samples.clear();
+  const auto region = [&](std::size_t i) { return static_cast<int>(labels[i]) - first_label - 1; };
+  constexpr int kDirs[2][2] = {{1, 0}, {0, 1}};
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (labels[i] <= first_label) continue;
+      for (const auto& d : kDirs) {
+        const int uq = u + d[0], vq = v + d[1];
+        if (uq >= u1 || vq >= v1) continue;
+        const std::size_t q = static_cast<std::size_t>(vq) * w + uq;
+        if (labels[q] <= first_label || labels[q] == labels[i]) continue;
+        // Samples s pixels apart across the boundary, perpendicular to it.
+        const int ua = u - (s - 1) * d[0], va = v - (s - 1) * d[1];
+        const int ub = uq + (s - 1) * d[0], vb = vq + (s - 1) * d[1];
+        if (ua < u0 || va < v0 || ub >= u1 || vb >= v1) continue;
+        const std::size_t a = static_cast<std::size_t>(va) * w + ua;
+        const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
+        if (labels[a] != labels[i] || labels[b] != labels[q]) continue;
+        if (normal[a].isZero() || normal[b].isZero()) continue;
+        std::int32_t ra = region(a), rb = region(b);
+        std::size_t sa = a, sb = b;
+        if (ra > rb) std::swap(ra, rb), std::swap(sa, sb);
+        const std::uint64_t pair = static_cast<std::uint64_t>(ra) * num_regions + rb;
+        const std::uint64_t cell =
+            static_cast<std::uint64_t>(v / block) * blocks_per_row + u / block;
+        ws->samples.push_back(
+            {(pair << 24) | cell, static_cast<std::int32_t>(sa), static_cast<std::int32_t>(sb)});
+      }
+    }
+  }
+  std::sort(ws->samples.begin(), ws->samples.end(),
+            [](const auto& x, const auto& y) { return x.key < y.key; });
+  ws->verdicts.clear();
+  const std::size_t m = ws->samples.size();
+  for (std::size_t k = 0; k < m;) {
+    const std::uint64_t pair = ws->samples[k].key >> 24;
+    int convex = 0, concave = 0;
+    while (k < m && ws->samples[k].key >> 24 == pair) {
+      const std::uint64_t key = ws->samples[k].key;
+      Eigen::Vector3f x_a = Eigen::Vector3f::Zero(), n_a = x_a, x_b = x_a, n_b = x_a;
+      int count = 0;
+      for (; k < m && ws->samples[k].key == key; ++k, ++count) {
+        const auto a = static_cast<std::size_t>(ws->samples[k].a);
+        const auto b = static_cast<std::size_t>(ws->samples[k].b);
+        x_a += P[a], n_a += normal[a], x_b += P[b], n_b += normal[b];
+      }
+      const float inv = 1.0f / static_cast<float>(count);
+      const bool ok =
+          StretchIsConvex(x_a * inv, n_a.normalized(), x_b * inv, n_b.normalized(), params);
+      (ok ? convex : concave) += count;
+    }
+    if (convex + concave < params.min_boundary_samples) continue;
+    ws->verdicts.push_back({static_cast<std::int32_t>(pair / num_regions),
+                            static_cast<std::int32_t>(pair % num_regions), convex + concave,
+                            convex >= params.merge_min_convex_share * (convex + concave)});
+  }
+  // Convex boundaries join their regions, the longest first; never two groups that a concave
+  // boundary separates (three regions with two convex boundaries and one concave one stay apart
+  // across the concave one).
+  std::sort(ws->verdicts.begin(), ws->verdicts.end(),
+            [](const auto& x, const auto& y) { return x.samples > y.samples; });
+  ws->region_parent.resize(static_cast<std::size_t>(num_regions));
+  for (int k = 0; k < num_regions; ++k) ws->region_parent[k] = k;
+  bool merged = false;
+  for (const ConcaveSplitWorkspace::Verdict& e : ws->verdicts) {
+    if (!e.convex) continue;
+    const std::int32_t ra = FindRegion(ws->region_parent, e.a);
+    const std::int32_t rb = FindRegion(ws->region_parent, e.b);
+    if (ra == rb) continue;
+    bool apart = false;
+    for (const ConcaveSplitWorkspace::Verdict& c : ws->verdicts) {
+      if (c.convex) continue;
+      const std::int32_t ca = FindRegion(ws->region_parent, c.a);
+      const std::int32_t cb = FindRegion(ws->region_parent, c.b);
+      if ((ca == ra && cb == rb) || (ca == rb && cb == ra)) {
+        apart = true;
+        break;
+      }
+    }
+    if (apart) continue;
+    ws->region_parent[std::max(ra, rb)] = std::min(ra, rb);
+    merged = true;
+  }
+  if (!merged) return;
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (labels[i] <= first_label) continue;
+      const std::int32_t root = FindRegion(ws->region_parent, region(i));
+      labels[i] = static_cast<std::uint16_t>(root + first_label + 1);
     }
   }
 }
@@ -109,9 +248,19 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
 
   // 3D gradients between same-cluster neighbours, box-summed: their cross product is the normal
   // (PCL's average-3D-gradient estimate, restricted to the cluster).
-  ws->gh.assign(n, Eigen::Vector3f::Zero());
-  ws->gv.assign(n, Eigen::Vector3f::Zero());
+  // Buffers keep the frame's size; only the rows of the bounding box are cleared and used.
+  ws->gh.resize(n);
+  ws->gv.resize(n);
   ws->tmp.resize(n);
+  ws->crease.resize(n);
+  ws->piece.resize(n);
+  ws->queue.resize(n);
+  const std::size_t row0 = static_cast<std::size_t>(v0) * w,
+                    row1 = static_cast<std::size_t>(v1) * w;
+  std::fill(ws->gh.begin() + row0, ws->gh.begin() + row1, Eigen::Vector3f::Zero());
+  std::fill(ws->gv.begin() + row0, ws->gv.begin() + row1, Eigen::Vector3f::Zero());
+  std::fill(ws->crease.begin() + row0, ws->crease.begin() + row1, 0);
+  std::fill(ws->piece.begin() + row0, ws->piece.begin() + row1, -1);
   for (int v = v0; v < v1; ++v) {
     for (int u = u0; u < u1; ++u) {
       const std::uint16_t l = L(u, v);
@@ -145,7 +294,8 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
 
   // Crease pixels: of the pixel pairs straddling a pixel at +-s along 4 directions, the pair whose
   // normals differ most is the connection across the edge; a crease when LCCP calls it concave.
-  ws->crease.assign(n, 0);
+  const float cos_tolerance =
+      std::cos(static_cast<float>(params.concavity_tolerance_deg * std::numbers::pi / 180.0));
   constexpr int kDirs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
   for (int v = v0; v < v1; ++v) {
     for (int u = u0; u < u1; ++u) {
@@ -166,7 +316,9 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
         const float angle = 1.0f - c;  // monotone in the angle
         if (angle > best) best = angle, best_a = a, best_b = b;
       }
-      if (best < 0.0f) continue;
+      // Normals within the tolerance are convex whatever the geometry (the sanity criterion
+      // rejects no pair at such small angles but for noise in the tangent planes' intersection).
+      if (best < 0.0f || 1.0f - best > cos_tolerance) continue;
       const float normal_angle = AngleDeg(normal[best_a], normal[best_b]);
       if (!IsConvex(P[best_a], normal[best_a], P[best_b], normal[best_b], normal_angle, params)) {
         ws->crease[i] = 1;
@@ -175,10 +327,8 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
   }
 
   // Pieces: 4-connected non-crease pixels of one cluster.
-  ws->piece.assign(n, -1);
   ws->piece_size.clear();
   ws->piece_cluster.clear();
-  ws->queue.resize(n);
   const float f = EstimateFocalPx(cloud_C);
   const double area = params.min_piece_area_m2;
   for (int v = v0; v < v1; ++v) {
@@ -267,6 +417,9 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       if (ws->crease[i] == 2) labels[i] = 0;
     }
+  }
+  if (params.merge_convex_boundaries) {
+    MergeConvexBoundaries(cloud_C, params, normal, num_labels, next, s, u0, u1, v0, v1, labels, ws);
   }
   return next;
 }
