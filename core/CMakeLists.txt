@@ -11,6 +11,7 @@ pushgrasp_add_library(core
     src/action/selection.cc
     src/push/push.cc
     src/pipeline/pipeline.cc
+    src/scan/scan_views.cc
     src/grasp/hypotheses.cc
     src/filter/temporal_filter.cc
   PUBLIC_DEPS Eigen3::Eigen)

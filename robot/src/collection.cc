@@ -1,6 +1,8 @@
 #include "pushgrasp/robot/collection.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -21,10 +23,57 @@ void CollectionParams::Validate() const {
   if (max_frames_per_decision < 1) fail("max_frames_per_decision must be >= 1");
   if (max_base_failures < 1) fail("max_base_failures must be >= 1");
   if (workspace) workspace->Validate();
+  look.Validate();
   if (pipeline.num_views != static_cast<int>(views.size())) {
     fail("pipeline.num_views (" + std::to_string(pipeline.num_views) + ") must equal the " +
          std::to_string(views.size()) + " views");
   }
+}
+
+void CloserLookMoveParams::Validate() const {
+  if (!(std::isfinite(camera_distance_m) && camera_distance_m > 0)) {
+    throw std::invalid_argument("look.camera_distance_m must be > 0");
+  }
+  if (!(std::isfinite(max_advance_m) && max_advance_m >= 0)) {
+    throw std::invalid_argument("look.max_advance_m must be >= 0");
+  }
+  if (!camera_B.allFinite()) throw std::invalid_argument("look.camera_B must be finite");
+}
+
+std::vector<ScanView> ToScanViews(const std::vector<PlannedView>& planned) {
+  std::vector<ScanView> views;
+  for (const PlannedView& v : planned) {
+    views.push_back(
+        {Pose2d{v.base_W.x(), v.base_W.y(), v.base_yaw_rad}, v.look_at_W, v.coverage_W});
+  }
+  return views;
+}
+
+void SetScanViews(const std::vector<PlannedView>& planned, CollectionParams* params) {
+  params->views = ToScanViews(planned);
+  params->pipeline.num_views = static_cast<int>(planned.size());
+  params->pipeline.view_coverage_W.clear();
+  for (const PlannedView& v : planned) params->pipeline.view_coverage_W.push_back(v.coverage_W);
+}
+
+Pose2d CloserLookPose(const Pose2d& from, const Eigen::Vector3d& spot_W,
+                      const CloserLookMoveParams& params, const BasePlacementParams& placement) {
+  params.Validate();
+  placement.Validate();
+  const Eigen::Isometry3d X_WB = from.ToIsometry();
+  const Eigen::Vector2d camera = (X_WB * params.camera_B).head<2>();
+  const Eigen::Vector2d to_spot = spot_W.head<2>() - camera;
+  const double distance = to_spot.norm();
+  Pose2d pose = from;
+  if (distance > params.camera_distance_m) {
+    const double advance = std::min(params.max_advance_m, distance - params.camera_distance_m);
+    const Eigen::Vector2d step = advance * to_spot / distance;
+    pose.x_m = std::clamp(from.x_m + step.x(), std::min(placement.min_x_m, from.x_m),
+                          std::max(placement.max_x_m, from.x_m));
+    pose.y_m = std::clamp(from.y_m + step.y(), std::min(placement.min_y_m, from.y_m),
+                          std::max(placement.max_y_m, from.y_m));
+  }
+  return pose;
 }
 
 KinematicsReachability::KinematicsReachability(const Robot& robot, const SweepGraspParams& sweep,
@@ -85,33 +134,63 @@ bool Retreat(const Robot& robot, ArmSide side, const SafePoseParams& safe) {
   return (robot.arm(side).JointPositions() - safe.q_safe).norm() < kTolerance;
 }
 
-// False when the base did not get back to the view (it stopped short).
-bool ReturnToView(const Robot& robot, const ScanView& view) {
-  const Pose2d now = robot.base->Odometry();
-  bool ok = true;
-  if (std::abs(now.x_m - view.base.x_m) > 1e-3 || std::abs(now.y_m - view.base.y_m) > 1e-3 ||
-      std::abs(now.yaw_rad - view.base.yaw_rad) > 1e-3) {
-    ok = robot.base->MoveTo(view.base);
+// Base moves, measured: odometry distance and clock time, reported to the pipeline (its frames are
+// stale after any move, and its site memory's tolerances grow with the distance).
+struct Driver {
+  const Robot& robot;
+  const CollectionParams& params;
+  PipelineState& state;
+  CollectionResult& result;
+
+  // False when the base stopped short.
+  bool Drive(const Pose2d& target) {
+    const Pose2d before = robot.base->Odometry();
+    if (std::abs(before.x_m - target.x_m) <= 1e-3 && std::abs(before.y_m - target.y_m) <= 1e-3 &&
+        std::abs(std::remainder(before.yaw_rad - target.yaw_rad, 2 * std::numbers::pi)) <= 1e-3) {
+      return true;
+    }
+    const double t0 = params.clock_s ? params.clock_s() : 0.0;
+    const bool ok = robot.base->MoveTo(target);
+    const Pose2d after = robot.base->Odometry();
+    const double driven = std::hypot(after.x_m - before.x_m, after.y_m - before.y_m);
+    result.driven_m += driven;
+    if (params.clock_s) result.driving_s += params.clock_s() - t0;
+    ReportDrive(driven, &state);
+    return ok;
   }
-  robot.head->LookAt(view.look_at_W);
-  return ok;
-}
+
+  // False when the base did not get back to the view (it stopped short).
+  bool ReturnToView(int view) {
+    const ScanView& v = params.views[static_cast<std::size_t>(view)];
+    const bool ok = Drive(v.base);
+    robot.head->LookAt(v.look_at_W);
+    return ok;
+  }
+};
 
 }  // namespace
 
 CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
-                               const CollectionParams& params, CollectionObserver* observer) {
-  params.Validate();
+                               const CollectionParams& params_in, CollectionObserver* observer) {
+  params_in.Validate();
+  CollectionParams params = params_in;
+  if (params.pipeline.view_coverage_W.empty() &&
+      std::all_of(params.views.begin(), params.views.end(),
+                  [](const ScanView& v) { return v.coverage_W.has_value(); })) {
+    for (const ScanView& v : params.views) params.pipeline.view_coverage_W.push_back(*v.coverage_W);
+    params.Validate();
+  }
   CollectionObserver none;
   CollectionObserver& obs = observer ? *observer : none;
   PipelineState state = MakePipelineState(params.pipeline);
   const KinematicsReachability reachability(robot, params.sweep, params.placement);
   CollectionResult result;
+  Driver driver{robot, params, state, result};
 
   MoveToSafePose(robot, ArmSide::kRight, params.safe_right);
   MoveToSafePose(robot, ArmSide::kLeft, params.safe_left);
   int view = 0;
-  ReturnToView(robot, params.views[0]);
+  driver.ReturnToView(0);
 
   PointCloud cloud_C;
   SegmentationResult segmentation;
@@ -120,6 +199,8 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
   int waited = 0;
   int unusable = 0;       // frames in a row whose segmentation found no support plane
   int base_failures = 0;  // base moves in a row that stopped short
+  int relocated = 0;      // relocations since the last action
+  bool away = false;      // the base is not at the view's pose (relocated, or looking closer)
   for (;;) {
     robot.hand->Wait(params.frame_period_s);
     const CameraFrame frame = robot.camera->Capture();
@@ -165,9 +246,25 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
     }
     if (d.type == ActionType::kScan) {
       view = d.next_view;
-      ReturnToView(robot, params.views[static_cast<std::size_t>(view)]);
+      if (!driver.ReturnToView(view) && ++base_failures >= params.max_base_failures) {
+        result.stop = StopReason::kRobotFault;
+        result.stop_detail = "the base stopped short of its target " +
+                             std::to_string(base_failures) + " times in a row";
+        break;
+      }
+      away = false;
       ReportScan(view, &state);
       ++result.scans;
+      continue;
+    }
+    if (d.type == ActionType::kLook) {
+      const Pose2d target =
+          CloserLookPose(robot.base->Odometry(), d.look_at_W, params.look, params.placement);
+      driver.Drive(target);
+      robot.head->LookAt(d.look_at_W);
+      away = true;
+      ReportLook(d.look_at_W, params.pipeline, &state);
+      ++result.looks;
       continue;
     }
     result.planning_ms.push_back(planning_ms);
@@ -175,20 +272,37 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       const Eigen::Isometry3d X_WG = d.grasp.X_FG.cast<double>();
       const Candidate& chosen =
           d.selection.candidates[static_cast<std::size_t>(d.selection.chosen)];
-      if (!chosen.reach.reachable && RelocateBase(robot, ArmSide::kRight, X_WG, params.placement) ==
-                                         RelocateOutcome::kBaseFailed) {
-        // Stopped short: the grasp was chosen from elsewhere. Back to the view, perceive again.
-        if (++base_failures >= params.max_base_failures) {
-          result.stop = StopReason::kRobotFault;
-          result.stop_detail = "the base stopped short of its target " +
-                               std::to_string(base_failures) + " times in a row";
-          break;
+      if (!chosen.reach.reachable) {
+        // theta_reloc: drive to where the arm reaches it, then perceive again from there; the
+        // grasp is decided on the fresh frames (the odometry drifted on the way).
+        ++result.relocations;
+        const Eigen::VectorXd seed = robot.right_arm->JointPositions();
+        const std::optional<Pose2d> target =
+            FindBasePose(*robot.kinematics, ArmSide::kRight, X_WG, robot.base->Odometry(), seed,
+                         params.placement);
+        const bool moved = target && driver.Drive(*target);
+        robot.head->LookAt(X_WG.translation());
+        away = true;
+        if (moved) base_failures = 0;
+        if (!moved || ++relocated > params.max_base_failures) {
+          // Stopped short, or no closer to a grasp after relocating: back to the view.
+          if (++base_failures >= params.max_base_failures) {
+            result.stop = StopReason::kRobotFault;
+            result.stop_detail = !moved ? "the base stopped short of its target " +
+                                              std::to_string(base_failures) + " times in a row"
+                                        : "relocated " + std::to_string(relocated - 1) +
+                                              " times in a row without a reachable grasp";
+            break;
+          }
+          if (!driver.ReturnToView(view)) ++base_failures;
+          away = false;
+          relocated = 0;
+          ReportScan(view, &state);
         }
-        if (!ReturnToView(robot, params.views[static_cast<std::size_t>(view)])) ++base_failures;
-        ReportScan(view, &state);
         continue;
       }
       base_failures = 0;
+      relocated = 0;
       if (params.safe_right.q_ready.size() > 0) {
         MoveJoints(robot, ArmSide::kRight, params.safe_right.q_ready, params.safe_right.duration_s);
       }
@@ -203,8 +317,10 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       const bool collected = t && t->outcome == TransportOutcome::kDelivered;
       const auto outcome = collected ? GraspReport::kCollected : GraspReport::kFailed;
       const bool retreated = Retreat(robot, ArmSide::kRight, params.safe_right);
-      ReturnToView(robot, params.views[static_cast<std::size_t>(view)]);
       ReportGrasp(d.grasp, outcome, params.pipeline, &state);
+      if (away) driver.ReturnToView(view);
+      robot.head->LookAt(params.views[static_cast<std::size_t>(view)].look_at_W);
+      away = false;
       obs.OnGrasp(index, g, t ? &*t : nullptr, outcome);
       if (!retreated) {
         result.stop = StopReason::kRobotFault;
@@ -212,6 +328,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
         break;
       }
     } else {
+      relocated = 0;
       if (params.safe_left.q_ready.size() > 0) {
         MoveJoints(robot, ArmSide::kLeft, params.safe_left.q_ready, params.safe_left.duration_s);
       }
@@ -225,6 +342,9 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
               : PushReport::kTooHeavy;
       const bool retreated = Retreat(robot, ArmSide::kLeft, params.safe_left);
       ReportPush(d.push, outcome, params.pipeline, &state);
+      if (away) driver.ReturnToView(view);
+      robot.head->LookAt(params.views[static_cast<std::size_t>(view)].look_at_W);
+      away = false;
       obs.OnPush(index, p, outcome);
       if (!retreated) {
         result.stop = StopReason::kRobotFault;
@@ -235,6 +355,8 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
   }
   result.counts = state.counts;
   result.too_heavy = static_cast<int>(state.too_heavy_W.size());
+  result.view_status = state.view_status;
+  result.site = state.site;
   return result;
 }
 

@@ -521,6 +521,8 @@ void BasePlacementParams::Validate() const {
   Require(step_m > 0, "BasePlacementParams.step_m", "must be > 0");
   Require(min_limit_distance >= 0 && min_limit_distance < 0.5,
           "BasePlacementParams.min_limit_distance", "must be in [0, 0.5)");
+  Require(std::isfinite(max_target_distance_m) && max_target_distance_m >= 0,
+          "BasePlacementParams.max_target_distance_m", "must be >= 0");
 }
 
 bool Reachable(const Kinematics& k, ArmSide side, const Eigen::Isometry3d& X_WT, const Pose2d& X_WB,
@@ -542,6 +544,11 @@ std::optional<Pose2d> FindBasePose(const Kinematics& k, ArmSide side, const Eige
       const Pose2d c{x, y, current.yaw_rad};
       const double d = std::hypot(x - current.x_m, y - current.y_m);
       if (d >= best_d) continue;
+      if (p.max_target_distance_m > 0 &&
+          std::hypot(x - X_WT.translation().x(), y - X_WT.translation().y()) >
+              p.max_target_distance_m) {
+        continue;
+      }
       Eigen::VectorXd q;
       if (!Reachable(k, side, X_WT, c, q_seed, &q)) continue;
       if (LimitDistance(limits, q) < p.min_limit_distance) continue;

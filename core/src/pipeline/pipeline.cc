@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -12,6 +14,21 @@ namespace pushgrasp {
 
 using detail::Check;
 
+void SiteMemoryParams::Validate() const {
+  Check(detail::Finite(match_m) && match_m > 0, "match_m", "must be finite and > 0", match_m);
+  Check(detail::Finite(drift_per_m) && drift_per_m >= 0, "drift_per_m", "must be >= 0",
+        drift_per_m);
+  Check(detail::Finite(max_match_m) && max_match_m >= match_m, "max_match_m", "must be >= match_m",
+        max_match_m);
+}
+
+void CloserLookParams::Validate() const {
+  Check(max_per_view >= 0, "max_per_view", "must be >= 0", max_per_view);
+  Check(min_frames >= 1, "min_frames", "must be >= 1", min_frames);
+  Check(detail::Finite(min_width_m) && min_width_m >= 0, "min_width_m", "must be >= 0",
+        min_width_m);
+}
+
 void PipelineParams::Validate() const {
   detail::WithPrefix("filter.", [&] { filter.Validate(); });
   detail::WithPrefix("selection.", [&] { selection.Validate(); });
@@ -20,6 +37,16 @@ void PipelineParams::Validate() const {
   Check(max_actions >= 1, "max_actions", "must be >= 1", max_actions);
   Check(target_samples >= 0, "target_samples", "must be >= 0", target_samples);
   Check(num_views >= 1, "num_views", "must be >= 1", num_views);
+  Check(view_coverage_W.empty() || static_cast<int>(view_coverage_W.size()) == num_views,
+        "view_coverage_W", "must be empty or hold num_views boxes, holds", view_coverage_W.size());
+  for (const Eigen::AlignedBox2d& box : view_coverage_W) {
+    Check(box.min().allFinite() && box.max().allFinite() && !box.isEmpty(), "view_coverage_W",
+          "must hold finite, non-empty boxes", 0);
+  }
+  Check(detail::Finite(action_reach_m) && action_reach_m >= 0, "action_reach_m", "must be >= 0",
+        action_reach_m);
+  detail::WithPrefix("site.", [&] { site.Validate(); });
+  detail::WithPrefix("look.", [&] { look.Validate(); });
   Check(min_segment_frames >= 1 && min_segment_frames <= fresh_frames, "min_segment_frames",
         "must be in [1, fresh_frames]", min_segment_frames);
   Check(detail::Finite(heavy_match_m) && heavy_match_m > 0, "heavy_match_m",
@@ -40,6 +67,8 @@ std::string_view ToString(ActionType type) {
       return "scan";
     case ActionType::kStop:
       return "stop";
+    case ActionType::kLook:
+      return "look";
   }
   return "unknown";
 }
@@ -62,10 +91,68 @@ std::string_view ToString(StopReason reason) {
   return "unknown";
 }
 
+std::string_view ToString(SiteMarkKind kind) {
+  switch (kind) {
+    case SiteMarkKind::kSegment:
+      return "segment";
+    case SiteMarkKind::kTooHeavy:
+      return "too_heavy";
+    case SiteMarkKind::kFailedGrasp:
+      return "failed_grasp";
+    case SiteMarkKind::kCollected:
+      return "collected";
+    case SiteMarkKind::kLooked:
+      return "looked";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(ViewStatus status) {
+  switch (status) {
+    case ViewStatus::kUnseen:
+      return "unseen";
+    case ViewStatus::kEmpty:
+      return "empty";
+    case ViewStatus::kBlocked:
+      return "blocked";
+  }
+  return "unknown";
+}
+
+double MatchTolerance(const SiteMark& mark, double odometer_m, const SiteMemoryParams& params) {
+  const double driven = std::max(0.0, odometer_m - mark.odometer_m);
+  return std::min(params.max_match_m, params.match_m + params.drift_per_m * driven);
+}
+
+const SiteMark* FindMark(const SiteMemory& memory, SiteMarkKind kind, const Eigen::Vector3d& p_W,
+                         const SiteMemoryParams& params) {
+  const SiteMark* best = nullptr;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (const SiteMark& m : memory.marks) {
+    if (m.kind != kind) continue;
+    const double d = (m.p_W - p_W).head<2>().norm();
+    if (d < MatchTolerance(m, memory.odometer_m, params) && d < best_d) best = &m, best_d = d;
+  }
+  return best;
+}
+
+void NoteMark(SiteMemory* memory, SiteMarkKind kind, const Eigen::Vector3d& p_W, int view,
+              const SiteMemoryParams& params) {
+  if (const SiteMark* m = FindMark(*memory, kind, p_W, params)) {
+    SiteMark& mark = memory->marks[static_cast<std::size_t>(m - memory->marks.data())];
+    mark.p_W = p_W;
+    mark.odometer_m = memory->odometer_m;
+    mark.view = view;
+    return;
+  }
+  memory->marks.push_back({kind, p_W, memory->odometer_m, view});
+}
+
 PipelineState MakePipelineState(const PipelineParams& params) {
   params.Validate();
   PipelineState state;
   state.rng = Rng(params.seed);
+  state.view_status.assign(static_cast<std::size_t>(params.num_views), ViewStatus::kUnseen);
   return state;
 }
 
@@ -75,12 +162,19 @@ constexpr int kFootprintSample = 64;
 
 Eigen::Vector3d BoxCentreW(const PushTarget& t) { return t.X_WP * t.box.center_P().cast<double>(); }
 
+// Marked too heavy: in too_heavy_W (within heavy_match_m), or in the site memory (within its
+// drift-aware tolerance: the mark may come from another view, before a drive).
 bool IsTooHeavy(const PushTarget& t, const PipelineParams& params, const PipelineState& state) {
   const Eigen::Vector3d c = BoxCentreW(t);
   for (const Eigen::Vector3d& h : state.too_heavy_W) {
     if ((c - h).head<2>().norm() < params.heavy_match_m) return true;
   }
-  return false;
+  return FindMark(state.site, SiteMarkKind::kTooHeavy, c, params.site) != nullptr;
+}
+
+void MarkTooHeavy(const Eigen::Vector3d& c_W, const PipelineParams& params, PipelineState* state) {
+  state->too_heavy_W.push_back(c_W);
+  NoteMark(&state->site, SiteMarkKind::kTooHeavy, c_W, state->current_view, params.site);
 }
 
 // The newest frame's segment a hypothesis (in W) belongs to: the one whose box centre is nearest,
@@ -105,12 +199,36 @@ double DistanceToStroke(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (ap - t * ab).norm();
 }
 
-void AfterAction(PipelineState* state) {
+int CountDone(const PipelineState& state) {
+  return static_cast<int>(std::count_if(state.view_status.begin(), state.view_status.end(),
+                                        [](ViewStatus v) { return v != ViewStatus::kUnseen; }));
+}
+
+// An action whose footprint is the segment [a, b] of the floor plan: the views it may have
+// changed are unseen again.
+void AfterAction(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+                 const PipelineParams& params, PipelineState* state) {
   ClearFrames(&state->filter);
   state->fresh_frames = 0;
   state->recent.clear();
-  state->views_seen_empty = 0;
+  state->looks_in_view = 0;
+  state->view_status.resize(static_cast<std::size_t>(params.num_views), ViewStatus::kUnseen);
+  Eigen::AlignedBox2d footprint(a_W.head<2>());
+  footprint.extend(b_W.head<2>());
+  for (std::size_t v = 0; v < state->view_status.size(); ++v) {
+    if (params.view_coverage_W.empty() ||
+        params.view_coverage_W[v].exteriorDistance(footprint) <= params.action_reach_m) {
+      state->view_status[v] = ViewStatus::kUnseen;
+    }
+  }
+  state->views_seen_empty = CountDone(*state);
   ++state->counts.actions;
+}
+
+void ClearForNewViewpoint(PipelineState* state) {
+  ClearFrames(&state->filter);
+  state->fresh_frames = 0;
+  state->recent.clear();
 }
 
 // The segments a decision sees: those of the newest recent frame holding a persistent segment
@@ -143,6 +261,34 @@ void SelectTargets(const PipelineParams& params, PipelineState* state) {
   }
 }
 
+// The spot most worth a closer look: a segment too small to confirm seen in at least
+// look.min_frames recent frames, not looked at, marked too heavy or collected before; the one
+// seen in the most frames.
+std::optional<Eigen::Vector3d> LookSpot(const PipelineParams& params, const PipelineState& state) {
+  std::optional<Eigen::Vector3d> best;
+  int best_frames = 0;
+  for (const RecentSegments& f : state.recent) {
+    for (const Eigen::Vector3d& c : f.unconfirmed_W) {
+      int frames = 0;
+      for (const RecentSegments& g : state.recent) {
+        frames += std::any_of(g.unconfirmed_W.begin(), g.unconfirmed_W.end(),
+                              [&](const Eigen::Vector3d& u) {
+                                return (u - c).head<2>().norm() < params.heavy_match_m;
+                              });
+      }
+      if (frames < params.look.min_frames || frames <= best_frames) continue;
+      if (FindMark(state.site, SiteMarkKind::kLooked, c, params.site) ||
+          FindMark(state.site, SiteMarkKind::kTooHeavy, c, params.site) ||
+          FindMark(state.site, SiteMarkKind::kCollected, c, params.site)) {
+        continue;
+      }
+      best = c;
+      best_frames = frames;
+    }
+  }
+  return best;
+}
+
 Decision Stop(StopReason reason, std::string why, Decision d = {}) {
   d.type = ActionType::kStop;
   d.stop = reason;
@@ -170,6 +316,7 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
   const SegmentationResult& seg = *obs.segmentation;
   std::vector<PushTarget> targets;
   std::vector<BoxVerdict> verdicts;
+  std::vector<Eigen::Vector3d> unconfirmed;
   const Eigen::Isometry3d X_WP = obs.X_WC * seg.X_CP.cast<double>();
   for (std::size_t i = 0; i < seg.segments.size(); ++i) {
     const Segment& s = seg.segments[i];
@@ -180,9 +327,19 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
     for (const SegmentBox& b : obs.grasps->boxes) {
       if (b.segment_id == s.id) box = &b;
     }
+    const auto pts = seg.SegmentPoints(s);
+    if (!box || box->verdict == BoxVerdict::kTooFewPoints ||
+        box->verdict == BoxVerdict::kTooSmall) {
+      // A spot a closer look may confirm, unless it is a sliver.
+      Eigen::AlignedBox2f extent;
+      Eigen::Vector3d sum_P = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3f& q : pts) extent.extend(q.head<2>()), sum_P += q.cast<double>();
+      if (!pts.empty() && extent.sizes().minCoeff() >= params.look.min_width_m) {
+        unconfirmed.push_back(X_WP * (sum_P / static_cast<double>(pts.size())));
+      }
+    }
     if (!box || box->verdict == BoxVerdict::kTooFewPoints) continue;
     t.box = box->trimmed;
-    const auto pts = seg.SegmentPoints(s);
     const std::size_t step = std::max<std::size_t>(1, pts.size() / kFootprintSample);
     for (std::size_t k = 0; k < pts.size(); k += step) t.footprint_P.push_back(pts[k].head<2>());
     targets.push_back(std::move(t));
@@ -191,7 +348,7 @@ void Observe(const Observation& obs, const PipelineParams& params, PipelineState
   if (state->recent.size() >= static_cast<std::size_t>(params.fresh_frames)) {
     state->recent.erase(state->recent.begin());
   }
-  state->recent.push_back({std::move(targets), std::move(verdicts)});
+  state->recent.push_back({std::move(targets), std::move(verdicts), std::move(unconfirmed)});
 }
 
 Decision Decide(const PipelineParams& params, const ReachabilityModel& reachability,
@@ -209,6 +366,11 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     return d;
   }
   SelectTargets(params, state);
+  for (std::size_t i = 0; i < state->targets.size(); ++i) {
+    if (state->verdicts[i] == BoxVerdict::kTooSmall) continue;
+    NoteMark(&state->site, SiteMarkKind::kSegment, BoxCentreW(state->targets[i]),
+             state->current_view, params.site);
+  }
   Decision d;
   using Clock = std::chrono::steady_clock;
   const auto ms_since = [](Clock::time_point t0) {
@@ -237,7 +399,7 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     d.timing.push_generation_ms = ms_since(t0);
     if (!d.push.blocked) return d;
     // Its border cannot be pushed clear of a too-heavy segment: treat it as a failed border push.
-    state->too_heavy_W.push_back(BoxCentreW(*state->border_pending));
+    MarkTooHeavy(BoxCentreW(*state->border_pending), params, state);
     state->border_pending.reset();
     heavy = heavy_in_view();
     d = Decision{};
@@ -357,16 +519,35 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
       return *pushed;
     }
   }
-  if (!any_segment) {
-    ++state->views_seen_empty;
-    if (state->views_seen_empty >= params.num_views) {
-      return Stop(StopReason::kWorkspaceEmpty, "every view of the workspace is empty",
-                  std::move(d));
+  // Nothing to grasp or push here. Before the view is done, a closer look at a spot that may be a
+  // stone too small to confirm from here.
+  if (params.look.enabled && state->looks_in_view < params.look.max_per_view) {
+    if (const std::optional<Eigen::Vector3d> spot = LookSpot(params, *state)) {
+      d.type = ActionType::kLook;
+      d.look_at_W = *spot;
+      d.reason = "nothing to grasp or push, but a segment too small to confirm: look closer";
+      return d;
     }
+  }
+  state->view_status.resize(static_cast<std::size_t>(params.num_views), ViewStatus::kUnseen);
+  const int here = std::clamp(state->current_view, 0, params.num_views - 1);
+  state->view_status[static_cast<std::size_t>(here)] =
+      any_segment ? ViewStatus::kBlocked : ViewStatus::kEmpty;
+  state->views_seen_empty = CountDone(*state);
+  for (int k = 1; k < params.num_views; ++k) {
+    const int v = (here + k) % params.num_views;
+    if (state->view_status[static_cast<std::size_t>(v)] != ViewStatus::kUnseen) continue;
     d.type = ActionType::kScan;
-    d.next_view = (state->current_view + 1) % params.num_views;
-    d.reason = "no segment in this view: scan the next part of the workspace";
+    d.next_view = v;
+    d.reason = any_segment ? "segments here can be neither grasped nor pushed: scan the next "
+                             "part of the workspace"
+                           : "no segment in this view: scan the next part of the workspace";
     return d;
+  }
+  const bool all_empty = std::all_of(state->view_status.begin(), state->view_status.end(),
+                                     [](ViewStatus v) { return v == ViewStatus::kEmpty; });
+  if (all_empty) {
+    return Stop(StopReason::kWorkspaceEmpty, "every view of the workspace is empty", std::move(d));
   }
   return Stop(StopReason::kNothingToDo,
               !params.allow_push ? "segments remain but none can be grasped, and pushing is off"
@@ -376,16 +557,19 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
               std::move(d));
 }
 
-void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const PipelineParams&,
+void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const PipelineParams& params,
                  PipelineState* state) {
   ++state->counts.grasps;
+  const Eigen::Vector3d p_W = grasp_W.X_FG.translation().cast<double>();
   if (outcome == GraspReport::kCollected) {
     ++state->counts.samples;
+    NoteMark(&state->site, SiteMarkKind::kCollected, p_W, state->current_view, params.site);
   } else {
     ++state->counts.grasp_failures;
-    state->failed_W.push_back(grasp_W.X_FG.translation().cast<double>());
+    state->failed_W.push_back(p_W);
+    NoteMark(&state->site, SiteMarkKind::kFailedGrasp, p_W, state->current_view, params.site);
   }
-  AfterAction(state);
+  AfterAction(p_W, p_W, params, state);
 }
 
 void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& params,
@@ -401,7 +585,7 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
     });
   } else if (plan.kind == PushKind::kBorder && state->border_pending) {
     ++state->counts.push_failures;
-    state->too_heavy_W.push_back(BoxCentreW(*state->border_pending));
+    MarkTooHeavy(BoxCentreW(*state->border_pending), params, state);
     state->border_pending.reset();
   } else {
     ++state->counts.push_failures;
@@ -411,18 +595,32 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
         state->border_pending = t;
         state->border_cause = outcome;
       } else {
-        state->too_heavy_W.push_back(BoxCentreW(t));
+        MarkTooHeavy(BoxCentreW(t), params, state);
       }
     }
   }
-  AfterAction(state);
+  AfterAction(plan.start_W, plan.end_W, params, state);
 }
 
 void ReportScan(int view, PipelineState* state) {
   state->current_view = view;
-  ClearFrames(&state->filter);
-  state->fresh_frames = 0;
-  state->recent.clear();
+  state->looks_in_view = 0;
+  ClearForNewViewpoint(state);
+}
+
+void ReportDrive(double driven_m, PipelineState* state) {
+  if (!(driven_m >= 0) || !std::isfinite(driven_m)) {
+    throw std::invalid_argument("ReportDrive: driven_m must be finite and >= 0, got " +
+                                std::to_string(driven_m));
+  }
+  state->site.odometer_m += driven_m;
+  ClearForNewViewpoint(state);
+}
+
+void ReportLook(const Eigen::Vector3d& spot_W, const PipelineParams& params, PipelineState* state) {
+  NoteMark(&state->site, SiteMarkKind::kLooked, spot_W, state->current_view, params.site);
+  ++state->looks_in_view;
+  ClearForNewViewpoint(state);
 }
 
 }  // namespace pushgrasp

@@ -282,7 +282,7 @@ TEST(PipelineTest, EmptyViewsAreScannedThenTheRunStops) {
     EXPECT_EQ(d.next_view, view);
     ReportScan(d.next_view, &s);
   }
-  ObserveN(empty, p.fresh_frames, p, &s);
+  for (int i = 0; i < p.fresh_frames; ++i) Observe(empty.obs(2), p, &s);
   const Decision d = Decide(p, reach, &s);
   EXPECT_EQ(d.type, ActionType::kStop);
   EXPECT_EQ(d.stop, StopReason::kWorkspaceEmpty);

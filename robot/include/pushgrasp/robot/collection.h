@@ -16,17 +16,41 @@
 #include "pushgrasp/core/perception/segmentation.h"
 #include "pushgrasp/core/perception/workspace.h"
 #include "pushgrasp/core/pipeline/pipeline.h"
+#include "pushgrasp/core/scan/scan_views.h"
 #include "pushgrasp/robot/interfaces.h"
 #include "pushgrasp/robot/kinematics.h"
 #include "pushgrasp/robot/skills.h"
 
 namespace pushgrasp::robot {
 
-/// One view of the scanning strategy: where the base stands and where the head looks.
+/// One view of the scanning strategy: where the base stands and where the head looks, and the
+/// part of the workspace it covers (unset: the view does not say).
 struct ScanView {
   Pose2d base;
   Eigen::Vector3d look_at_W = Eigen::Vector3d::Zero();
+  std::optional<Eigen::AlignedBox2d> coverage_W = std::nullopt;
 };
+
+/// The views of PlanScanViews as ScanViews, in order.
+std::vector<ScanView> ToScanViews(const std::vector<PlannedView>& planned);
+
+/// How the loop takes a closer look (PipelineParams::look decides when).
+struct CloserLookMoveParams {
+  /// The base drives toward the spot until the camera is this far from it in the plane, metres,
+  /// > 0 (the head then looks at the spot) ...
+  double camera_distance_m = 0.45;
+  /// ... but by no more than this, metres, >= 0 (0: only the head turns to the spot).
+  double max_advance_m = 0.3;
+  /// The camera's position in the base frame (x forward), metres: ScanViewParams::camera_B.
+  Eigen::Vector3d camera_B = {0.1, 0.0, 1.6};
+  void Validate() const;
+};
+
+/// The base pose for a closer look at spot_W from `from` (heading kept): moved toward the spot
+/// along the line from the camera to it, by at most max_advance_m, and kept inside the placement
+/// region of `placement`.
+Pose2d CloserLookPose(const Pose2d& from, const Eigen::Vector3d& spot_W,
+                      const CloserLookMoveParams& params, const BasePlacementParams& placement);
 
 struct CollectionParams {
   PipelineParams pipeline;
@@ -39,8 +63,13 @@ struct CollectionParams {
   SafePoseParams safe_left;   ///< the rod arm's
   /// The area of interest: points outside it are removed from every frame before S1.
   std::optional<WorkspaceRegion> workspace;
-  /// The views of the workspace, >= 1; the run starts at the first.
+  /// The views of the workspace, >= 1; the run starts at the first. When every view has its
+  /// coverage and pipeline.view_coverage_W is empty, the loop gives the pipeline those coverages.
   std::vector<ScanView> views;
+  CloserLookMoveParams look;
+  /// The robot's clock in seconds (simulated time on a simulator), used to measure the time spent
+  /// driving; unset: CollectionResult::driving_s stays 0.
+  std::function<double()> clock_s;
   /// The carry path of a lifted stone in the base frame B (the container rides on the base): tool
   /// poses the hand passes through, the last one where it releases the stone; >= 1 pose.
   std::vector<Eigen::Isometry3d> carry_path_B = {Eigen::Isometry3d::Identity()};
@@ -80,7 +109,13 @@ struct CollectionResult {
   int too_heavy = 0;    ///< segments marked too heavy (to be avoided)
   int scans = 0;
   int frames = 0;
-  std::vector<double> planning_ms;  ///< Decide time of every action
+  int relocations = 0;     ///< base moves to reach a grasp (theta_reloc), done or stopped short
+  int looks = 0;           ///< closer looks
+  double driven_m = 0.0;   ///< metres the base drove (odometry, straight lines between poses)
+  double driving_s = 0.0;  ///< seconds spent in base moves (CollectionParams::clock_s)
+  std::vector<ViewStatus> view_status;  ///< per view, at the end
+  SiteMemory site;                      ///< the site memory at the end
+  std::vector<double> planning_ms;      ///< Decide time of every action
 };
 
 /// The reachability the pipeline asks for, answered with the robot's kinematics: IK for the
@@ -98,13 +133,21 @@ class KinematicsReachability final : public ReachabilityModel {
   BasePlacementParams placement_;
 };
 
+/// Sets params->views to the planned views, and pipeline.num_views and pipeline.view_coverage_W to
+/// match.
+void SetScanViews(const std::vector<PlannedView>& planned, CollectionParams* params);
+
 /// Runs the loop until the pipeline stops, or with StopReason::kRobotFault when an arm cannot get
 /// back to its safe pose (it would hide the workspace; one retry), the camera gives
 /// max_frames_per_decision frames in a row without a support plane (those frames are skipped, not
 /// decided on), or the base stops short max_base_failures times in a row. A stone counts as
 /// collected only when the grasp lifted it and the carry delivered it, both judged from the
-/// hand's sensors. Throws std::invalid_argument for bad params and std::runtime_error when a
-/// decision waits for usable frames forever.
+/// hand's sensors. A grasp chosen from theta_reloc (SelectGrasp takes it only when theta_noreloc is
+/// empty) is not executed on the pose it was seen from: the base relocates, the head looks at the
+/// spot, and the next decision is made on fresh frames from there (odometry drifted on the way).
+/// Every base move (scan, relocation, closer look, return to the view) is reported to the
+/// pipeline (ReportDrive) and counted. Throws std::invalid_argument for bad params and
+/// std::runtime_error when a decision waits for usable frames forever.
 CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
                                const CollectionParams& params, CollectionObserver* observer);
 

@@ -203,6 +203,9 @@ struct BasePlacementParams {
   double step_m = 0.05;  ///< grid step, > 0
   /// Required margin of LimitDistance at the found IK solution, in [0, 0.5).
   double min_limit_distance = 0.02;
+  /// Grid cells farther than this from the target (in the plane) are not tried, metres, >= 0;
+  /// 0 = all are. The arm's reach: on a large region it saves the IK of cells that cannot reach.
+  double max_target_distance_m = 0.0;
   void Validate() const;
 };
 /// A base pose (heading kept) inside the region from which the arm reaches X_WT, closest to the

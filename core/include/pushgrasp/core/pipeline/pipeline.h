@@ -23,6 +23,19 @@
 //   border push that cannot keep clear marks its segment too heavy at once.
 // - A graspable-sized segment none of theta' belongs to (the filter never confirmed it) is pushed
 //   through its centre when neither case applies, rather than ending the run beside it.
+// - Views (beyond the paper, for sites larger than one view): a view is empty when a decision there
+//   saw no segment that can be grasped or pushed (segments marked too heavy do not count) since
+//   the last action that could have changed it: an action changes the views whose coverage lies
+//   within `action_reach_m` of its footprint (every view when no coverage is given). A view whose
+//   segments are all blocked is done but not empty. Scans go to the next view in the planned order
+//   that is neither; the run ends when every view is: kWorkspaceEmpty when all are empty, else
+//   kNothingToDo.
+// - The site memory (SiteMemory) keeps what was seen where in W across views and base moves; its
+//   marks match a position within a tolerance that grows with the metres driven since the mark
+//   (odometry drifts with the distance travelled).
+// - A closer look (beyond the paper): a view holding persistent segments too small or with too few
+//   points to confirm gets one more look at such a spot from closer (kLook) before it is empty;
+//   one look per spot, at most `look.max_per_view` per view between actions.
 
 #include <optional>
 #include <string>
@@ -37,6 +50,33 @@
 
 namespace pushgrasp {
 
+/// How the site memory matches positions across views and base moves.
+struct SiteMemoryParams {
+  /// A mark matches a position within match_m + drift_per_m * (metres driven since the mark),
+  /// capped at max_match_m (metres, 0 < match_m <= max_match_m; drift_per_m >= 0). match_m is
+  /// heavy_match_m's default; drift_per_m is three standard deviations of the simulated odometry
+  /// (0.01 m per metre travelled per axis and 0.005 rad per metre at a 1 m lever arm:
+  /// 3 * sqrt(2 * 0.01^2 + 0.005^2) = 0.046); max_match_m keeps neighbouring stones apart.
+  double match_m = 0.04;
+  double drift_per_m = 0.046;
+  double max_match_m = 0.12;
+  void Validate() const;
+};
+
+/// When a view gets a closer look before it is called empty.
+struct CloserLookParams {
+  bool enabled = true;
+  /// Looks per view between two actions, >= 0.
+  int max_per_view = 2;
+  /// A spot is worth a look when a segment too small to confirm (box verdict too_small or
+  /// too_few_points) lies there in at least this many frames since the last action (>= 1) ...
+  int min_frames = 2;
+  /// ... and is at least this wide in both directions of the plane, metres, >= 0: a sliver of a
+  /// few millimetres is gravel relief, not the top of a stone.
+  double min_width_m = 0.01;
+  void Validate() const;
+};
+
 struct PipelineParams {
   TemporalFilterParams filter;
   SelectionParams selection;
@@ -48,8 +88,16 @@ struct PipelineParams {
   /// Stop after this many samples; 0 = until the workspace is empty.
   int target_samples = 0;
   /// Views the scanning strategy has (>= 1): the workspace is empty when all of them were seen
-  /// without a segment since the last action.
+  /// without a segment since the last action that could have changed them.
   int num_views = 1;
+  /// The part of the workspace each view covers (floor plan of W): num_views boxes, or none (then
+  /// every action may have changed every view).
+  std::vector<Eigen::AlignedBox2d> view_coverage_W;
+  /// An action changes the views whose coverage lies within this of its footprint (the grasp
+  /// position, the push stroke), metres, >= 0: a grasp or push disturbs its surroundings.
+  double action_reach_m = 0.1;
+  SiteMemoryParams site;
+  CloserLookParams look;
   /// A segment counts when segments were seen within heavy_match_m of its box centre in at least
   /// this many of the frames since the last action, in [1, fresh_frames]: a noise cluster shows
   /// in one frame, while a low stone's segment stays but drops below the size or point limits in
@@ -81,7 +129,8 @@ struct Observation {
   int view = 0;                                      ///< which scanning view it came from
 };
 
-enum class ActionType { kObserve, kGrasp, kPush, kScan, kStop };
+/// kLook: a closer look at Decision::look_at_W before the view is called empty.
+enum class ActionType { kObserve, kGrasp, kPush, kScan, kStop, kLook };
 enum class StopReason {
   kNone,
   kTargetReached,
@@ -107,9 +156,10 @@ struct Decision {
   ActionType type = ActionType::kObserve;
   StopReason stop = StopReason::kNone;
   std::string reason;
-  GraspHypothesis grasp;     ///< kGrasp: pose X_FG in W
-  PushPlan push;             ///< kPush
-  int next_view = 0;         ///< kScan: the view to move to
+  GraspHypothesis grasp;                                ///< kGrasp: pose X_FG in W
+  PushPlan push;                                        ///< kPush
+  int next_view = 0;                                    ///< kScan: the view to move to
+  Eigen::Vector3d look_at_W = Eigen::Vector3d::Zero();  ///< kLook: the spot to look at closer
   GraspSelection selection;  ///< the S3 result the decision came from (kGrasp, kPush)
   DecisionTiming timing;
 };
@@ -134,7 +184,44 @@ struct ActionCounts {
 struct RecentSegments {
   std::vector<PushTarget> targets;
   std::vector<BoxVerdict> verdicts;
+  /// Centres in W of the frame's segments too small or with too few points to confirm, at least
+  /// CloserLookParams::min_width_m wide (the spots a closer look may confirm).
+  std::vector<Eigen::Vector3d> unconfirmed_W;
 };
+
+enum class SiteMarkKind { kSegment, kTooHeavy, kFailedGrasp, kCollected, kLooked };
+std::string_view ToString(SiteMarkKind kind);
+
+/// One thing the robot noted about the site, at a position in W (odometry frame).
+struct SiteMark {
+  SiteMarkKind kind = SiteMarkKind::kSegment;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  double odometer_m = 0.0;  ///< SiteMemory::odometer_m when it was (last) noted
+  int view = 0;             ///< the view it was noted from
+};
+
+/// A memory of the site in W, kept across views and base moves (never cleared by a run).
+struct SiteMemory {
+  std::vector<SiteMark> marks;
+  double odometer_m = 0.0;  ///< metres the base has driven (ReportDrive)
+};
+
+/// The tolerance within which `mark` matches a position now (SiteMemoryParams).
+double MatchTolerance(const SiteMark& mark, double odometer_m, const SiteMemoryParams& params);
+/// The mark of `kind` matching p_W (in the plane) nearest to it; nullptr when none does.
+const SiteMark* FindMark(const SiteMemory& memory, SiteMarkKind kind, const Eigen::Vector3d& p_W,
+                         const SiteMemoryParams& params);
+/// Notes p_W: refreshes the matching mark of `kind` (position, odometer, view), else adds one.
+void NoteMark(SiteMemory* memory, SiteMarkKind kind, const Eigen::Vector3d& p_W, int view,
+              const SiteMemoryParams& params);
+
+/// What the pipeline knows of one view.
+enum class ViewStatus {
+  kUnseen,   ///< not decided on since the last action that could have changed it
+  kEmpty,    ///< seen without a segment that can be grasped or pushed
+  kBlocked,  ///< seen with segments, none of which can be grasped or pushed (done, not empty)
+};
+std::string_view ToString(ViewStatus status);
 
 /// The pipeline's mutable state, explicit.
 struct PipelineState {
@@ -151,8 +238,12 @@ struct PipelineState {
   PushReport border_cause = PushReport::kTooHeavy;  ///< how that first push failed
   int fresh_frames = 0;
   ActionCounts counts;
-  int views_seen_empty = 0;
+  int views_seen_empty = 0;  ///< views whose status is kEmpty or kBlocked
   int current_view = 0;
+  /// One per view (num_views; MakePipelineState sizes it).
+  std::vector<ViewStatus> view_status;
+  SiteMemory site;
+  int looks_in_view = 0;  ///< closer looks in the current view since the last action or scan
   Rng rng{1};
 };
 
@@ -177,5 +268,12 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
                 PipelineState* state);
 /// The robot moved to `view` (after a kScan).
 void ReportScan(int view, PipelineState* state);
+/// The base drove `driven_m` metres (>= 0) for any reason (a scan, a relocation, a closer look):
+/// the site memory's odometer advances, and the frames so far are stale (taken from elsewhere,
+/// and odometry drifted): the next decision waits for fresh ones.
+void ReportDrive(double driven_m, PipelineState* state);
+/// The robot looked closer at `spot_W` (after a kLook): the spot is marked, the frames so far are
+/// stale.
+void ReportLook(const Eigen::Vector3d& spot_W, const PipelineParams& params, PipelineState* state);
 
 }  // namespace pushgrasp
