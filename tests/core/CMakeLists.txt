@@ -19,3 +19,4 @@ pushgrasp_add_test(workspace_test SOURCES perception/workspace_test.cc DEPS push
 pushgrasp_add_test(concave_split_test SOURCES perception/concave_split_test.cc
   DEPS pushgrasp::core pushgrasp::eval pushgrasp::testing)
 target_include_directories(concave_split_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+pushgrasp_add_test(scan_views_test SOURCES scan/scan_views_test.cc DEPS pushgrasp::core)

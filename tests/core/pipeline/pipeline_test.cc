@@ -471,6 +471,243 @@ TEST(PipelineTest, ObserveRejectsMissingResults) {
   bad = p;
   bad.push_area_W = Eigen::AlignedBox2d(Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1));
   EXPECT_THAT(message(bad), HasSubstr("push_area_W"));
+  bad = p;
+  bad.num_views = 2;
+  bad.view_coverage_W = {Eigen::AlignedBox2d(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1))};
+  EXPECT_THAT(message(bad), HasSubstr("view_coverage_W"));
+  bad = p;
+  bad.site.max_match_m = 0.01;
+  EXPECT_THAT(message(bad), HasSubstr("site.max_match_m"));
+  bad = p;
+  bad.look.min_frames = 0;
+  EXPECT_THAT(message(bad), HasSubstr("look.min_frames"));
+  bad = p;
+  bad.action_reach_m = -1;
+  EXPECT_THAT(message(bad), HasSubstr("action_reach_m"));
+}
+
+// Views along x, 1 m each, sharing 0.2 m with the next.
+PipelineParams ViewParams(int views) {
+  PipelineParams p = Params();
+  p.num_views = views;
+  for (int v = 0; v < views; ++v) {
+    p.view_coverage_W.emplace_back(Eigen::Vector2d(0.8 * v, -0.5),
+                                   Eigen::Vector2d(0.8 * v + 1.0, 0.5));
+  }
+  return p;
+}
+
+void ObserveInView(const Frame& f, int view, const PipelineParams& p, PipelineState* s,
+                   const Eigen::Vector3d& shift_W = Eigen::Vector3d::Zero()) {
+  Observation o = f.obs(view);
+  o.X_WC.translation() = shift_W;  // where odometry puts the camera
+  for (int i = 0; i < p.fresh_frames; ++i) Observe(o, p, s);
+}
+
+// Marks the segment of `boulder` too heavy the way the loop does: a split push and a border push
+// stopped on force.
+void MarkTooHeavyByPushing(const Frame& boulder, int view, const PipelineParams& p,
+                           const ReachabilityModel& reach, PipelineState* s) {
+  for (int k = 0; k < 2; ++k) {
+    ObserveInView(boulder, view, p, s);
+    const Decision d = Decide(p, reach, s);
+    ASSERT_EQ(d.type, ActionType::kPush) << d.reason;
+    ReportPush(d.push, PushReport::kTooHeavy, p, s);
+  }
+  ASSERT_EQ(s->too_heavy_W.size(), 1u);
+}
+
+TEST(PipelineTest, ATooHeavySegmentInOneViewDoesNotEndTheRunWhileOtherViewsRemain) {
+  const PipelineParams p = ViewParams(2);
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  const Frame boulder = MakeFrame({{0.3, 0.0, 0.25, 0.2, 0.15}});
+  MarkTooHeavyByPushing(boulder, 0, p, reach, &s);
+  ObserveInView(boulder, 0, p, &s);
+  const Decision scan = Decide(p, reach, &s);
+  ASSERT_EQ(scan.type, ActionType::kScan) << scan.reason;  // not kNothingToDo
+  EXPECT_EQ(scan.next_view, 1);
+  EXPECT_EQ(s.view_status[0], ViewStatus::kBlocked);
+  ReportScan(1, &s);
+  ObserveInView(MakeFrame({{1.5, 0.1, 0.05, 0.04, 0.03}}), 1, p, &s);
+  const Decision grasp = Decide(p, reach, &s);
+  ASSERT_EQ(grasp.type, ActionType::kGrasp) << grasp.reason;
+  EXPECT_NEAR(grasp.grasp.X_FG.translation().x(), 1.5, 1e-3);
+  ReportGrasp(grasp.grasp, GraspReport::kCollected, p, &s);
+  // The grasp 1.2 m from view 0 did not change it: the run ends once view 1 is empty, saying
+  // that a segment is left.
+  EXPECT_EQ(s.view_status[0], ViewStatus::kBlocked);
+  ObserveInView(MakeFrame({}), 1, p, &s);
+  const Decision stop = Decide(p, reach, &s);
+  EXPECT_EQ(stop.type, ActionType::kStop);
+  EXPECT_EQ(stop.stop, StopReason::kNothingToDo) << stop.reason;
+  EXPECT_EQ(s.counts.samples, 1);
+}
+
+TEST(PipelineTest, TheRunEndsOnlyWhenEveryViewIsEmptyAndAnActionReopensTheViewsItTouched) {
+  for (const bool with_coverage : {true, false}) {
+    SCOPED_TRACE(with_coverage ? "with coverage" : "without coverage");
+    PipelineParams p = ViewParams(3);
+    if (!with_coverage) p.view_coverage_W.clear();
+    PipelineState s = MakePipelineState(p);
+    MockReachability reach;
+    EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+    const Frame empty = MakeFrame({});
+    for (int view = 0; view < 2; ++view) {
+      ObserveInView(empty, view, p, &s);
+      const Decision d = Decide(p, reach, &s);
+      ASSERT_EQ(d.type, ActionType::kScan) << d.reason;
+      ASSERT_EQ(d.next_view, view + 1);
+      ReportScan(d.next_view, &s);
+    }
+    // A stone where views 1 and 2 overlap.
+    ObserveInView(MakeFrame({{1.7, 0.0, 0.05, 0.04, 0.03}}), 2, p, &s);
+    const Decision grasp = Decide(p, reach, &s);
+    ASSERT_EQ(grasp.type, ActionType::kGrasp) << grasp.reason;
+    ReportGrasp(grasp.grasp, GraspReport::kCollected, p, &s);
+    EXPECT_EQ(s.view_status[1], ViewStatus::kUnseen);
+    EXPECT_EQ(s.view_status[0], with_coverage ? ViewStatus::kEmpty : ViewStatus::kUnseen);
+    ObserveInView(empty, 2, p, &s);
+    const Decision back = Decide(p, reach, &s);
+    ASSERT_EQ(back.type, ActionType::kScan) << back.reason;
+    // With coverage, view 0 has nothing new: the scan goes back to view 1 only.
+    EXPECT_EQ(back.next_view, with_coverage ? 1 : 0);
+    int decisions = 0;
+    Decision d = back;
+    while (d.type == ActionType::kScan) {
+      ReportScan(d.next_view, &s);
+      ObserveInView(empty, d.next_view, p, &s);
+      d = Decide(p, reach, &s);
+      ++decisions;
+      ASSERT_LE(decisions, 3);
+    }
+    EXPECT_EQ(decisions, with_coverage ? 1 : 2);
+    EXPECT_EQ(d.stop, StopReason::kWorkspaceEmpty) << d.reason;
+    for (const ViewStatus v : s.view_status) EXPECT_EQ(v, ViewStatus::kEmpty);
+  }
+}
+
+TEST(PipelineTest, SiteMarksMatchWithinAToleranceThatGrowsWithTheDistanceDriven) {
+  SiteMemoryParams p;
+  SiteMemory m;
+  NoteMark(&m, SiteMarkKind::kTooHeavy, {1.0, 0.0, 0.0}, 0, p);
+  EXPECT_DOUBLE_EQ(MatchTolerance(m.marks[0], 0.0, p), p.match_m);
+  EXPECT_EQ(FindMark(m, SiteMarkKind::kTooHeavy, {1.0 + 0.9 * p.match_m, 0, 0}, p), &m.marks[0]);
+  EXPECT_EQ(FindMark(m, SiteMarkKind::kTooHeavy, {1.0 + 1.1 * p.match_m, 0, 0}, p), nullptr);
+  EXPECT_EQ(FindMark(m, SiteMarkKind::kCollected, {1.0, 0, 0}, p), nullptr);  // another kind
+  m.odometer_m = 1.0;  // 1 m driven: the simulated odometry's 3 sigma is 0.046 m on top
+  const double tol = p.match_m + p.drift_per_m;
+  EXPECT_DOUBLE_EQ(MatchTolerance(m.marks[0], 1.0, p), tol);
+  EXPECT_NE(FindMark(m, SiteMarkKind::kTooHeavy, {1.0, 0.95 * tol, 0}, p), nullptr);
+  EXPECT_EQ(FindMark(m, SiteMarkKind::kTooHeavy, {1.0, 1.05 * tol, 0}, p), nullptr);
+  m.odometer_m = 50.0;  // capped: neighbouring stones stay apart
+  EXPECT_DOUBLE_EQ(MatchTolerance(m.marks[0], 50.0, p), p.max_match_m);
+  EXPECT_EQ(FindMark(m, SiteMarkKind::kTooHeavy, {1.0 + 1.05 * p.max_match_m, 0, 0}, p), nullptr);
+  // Noting it again refreshes the mark (position and odometer) instead of adding one.
+  NoteMark(&m, SiteMarkKind::kTooHeavy, {1.1, 0.0, 0.0}, 3, p);
+  ASSERT_EQ(m.marks.size(), 1u);
+  EXPECT_DOUBLE_EQ(m.marks[0].odometer_m, 50.0);
+  EXPECT_EQ(m.marks[0].view, 3);
+  EXPECT_DOUBLE_EQ(MatchTolerance(m.marks[0], 50.0, p), p.match_m);
+}
+
+// A boulder marked too heavy from view 0, seen from view 1 after a drive with its position
+// shifted by odometry drift: still marked within the tolerance of the distance driven, not
+// beyond.
+TEST(PipelineTest, ATooHeavyBoulderStaysMarkedWhenSeenFromAnotherViewUnderOdometryDrift) {
+  const PipelineParams p = ViewParams(2);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  const Frame boulder = MakeFrame({{0.9, 0.0, 0.25, 0.2, 0.15}});  // in both views
+  const Eigen::Vector3d drift(0.06, -0.02, 0.0);  // 6.3 cm: beyond heavy_match_m (4 cm)
+  for (const double driven : {1.0, 0.0}) {
+    SCOPED_TRACE("driven " + std::to_string(driven));
+    PipelineState s = MakePipelineState(p);
+    MarkTooHeavyByPushing(boulder, 0, p, reach, &s);
+    ObserveInView(boulder, 0, p, &s);
+    ASSERT_EQ(Decide(p, reach, &s).type, ActionType::kScan);
+    ReportDrive(driven, &s);
+    ReportScan(1, &s);
+    EXPECT_DOUBLE_EQ(s.site.odometer_m, driven);
+    ObserveInView(boulder, 1, p, &s, drift);
+    const Decision d = Decide(p, reach, &s);
+    if (driven > 0) {
+      EXPECT_EQ(d.type, ActionType::kStop) << d.reason;  // recognised: nothing to push
+      EXPECT_EQ(d.stop, StopReason::kNothingToDo);
+    } else {
+      EXPECT_EQ(d.type, ActionType::kPush) << d.reason;  // 6 cm off without a drive: another one
+    }
+  }
+}
+
+TEST(PipelineTest, ADriveMakesTheFramesStaleAndBadDistancesAreRejected) {
+  const PipelineParams p = Params();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  ObserveN(MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}}), p.fresh_frames, p, &s);
+  ReportDrive(0.5, &s);
+  EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kObserve);
+  EXPECT_DOUBLE_EQ(s.site.odometer_m, 0.5);
+  EXPECT_THROW(ReportDrive(-0.1, &s), std::invalid_argument);
+  EXPECT_THROW(ReportDrive(std::nan(""), &s), std::invalid_argument);
+}
+
+TEST(PipelineTest, ACloserLookComesOnceAtASpotTooSmallToConfirmThenTheViewIsEmpty) {
+  const PipelineParams p = Params();
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  const Frame low = MakeFrame({{0.4, 0.1, 0.03, 0.03, 0.008}});  // lower than min_height_m
+  ASSERT_EQ(low.grasps.boxes.at(0).verdict, BoxVerdict::kTooSmall);
+  {
+    PipelineState s = MakePipelineState(p);
+    ObserveN(low, p.fresh_frames, p, &s);
+    const Decision look = Decide(p, reach, &s);
+    ASSERT_EQ(look.type, ActionType::kLook) << look.reason;
+    EXPECT_NEAR(look.look_at_W.x(), 0.4, 0.005);
+    EXPECT_NEAR(look.look_at_W.y(), 0.1, 0.005);
+    ReportLook(look.look_at_W, p, &s);
+    EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kObserve);  // fresh frames from there
+    ObserveN(low, p.fresh_frames, p, &s);
+    const Decision stop = Decide(p, reach, &s);
+    EXPECT_EQ(stop.stop, StopReason::kWorkspaceEmpty) << stop.reason;  // one look per spot
+  }
+  {
+    // From closer, the stone shows whole and is grasped.
+    PipelineState s = MakePipelineState(p);
+    ObserveN(low, p.fresh_frames, p, &s);
+    const Decision look = Decide(p, reach, &s);
+    ASSERT_EQ(look.type, ActionType::kLook);
+    ReportLook(look.look_at_W, p, &s);
+    ObserveN(MakeFrame({{0.4, 0.1, 0.03, 0.03, 0.02}}), p.fresh_frames, p, &s);
+    EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kGrasp);
+  }
+  {
+    // Bounded per view; off when disabled.
+    PipelineParams one = p;
+    one.look.max_per_view = 1;
+    PipelineState s = MakePipelineState(one);
+    const Frame two = MakeFrame({{0.4, 0.1, 0.03, 0.03, 0.008}, {-0.4, 0.1, 0.03, 0.03, 0.008}});
+    ObserveN(two, p.fresh_frames, one, &s);
+    const Decision look = Decide(one, reach, &s);
+    ASSERT_EQ(look.type, ActionType::kLook);
+    ReportLook(look.look_at_W, one, &s);
+    ObserveN(two, p.fresh_frames, one, &s);
+    EXPECT_EQ(Decide(one, reach, &s).stop, StopReason::kWorkspaceEmpty);
+    PipelineParams off = p;
+    off.look.enabled = false;
+    PipelineState t = MakePipelineState(off);
+    ObserveN(low, p.fresh_frames, off, &t);
+    EXPECT_EQ(Decide(off, reach, &t).stop, StopReason::kWorkspaceEmpty);
+  }
+  {
+    // A sliver of gravel relief gets no look, nor does a spot seen in one frame only.
+    PipelineState s = MakePipelineState(p);
+    Observe(low.obs(), p, &s);
+    ObserveN(MakeFrame({{0.3, 0.0, 0.02, 0.005, 0.02}}), p.fresh_frames - 1, p, &s);
+    EXPECT_EQ(Decide(p, reach, &s).stop, StopReason::kWorkspaceEmpty);
+  }
 }
 
 }  // namespace
