@@ -276,9 +276,13 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
         // theta_reloc: drive to where the arm reaches it, then perceive again from there; the
         // grasp is decided on the fresh frames (the odometry drifted on the way).
         ++result.relocations;
+        // Placed for the pre-grasp, the harder of the two poses (higher, farther up the arm's
+        // reach); the next decision checks both from there.
         const Eigen::VectorXd seed = robot.right_arm->JointPositions();
+        Eigen::Isometry3d X_pre = X_WG;
+        X_pre.translation() -= params.sweep.approach_height_m * X_WG.linear().col(2);
         const std::optional<Pose2d> target =
-            FindBasePose(*robot.kinematics, ArmSide::kRight, X_WG, robot.base->Odometry(), seed,
+            FindBasePose(*robot.kinematics, ArmSide::kRight, X_pre, robot.base->Odometry(), seed,
                          params.placement);
         const bool moved = target && driver.Drive(*target);
         robot.head->LookAt(X_WG.translation());

@@ -33,7 +33,8 @@ class FakeKinematics final : public Kinematics {
     r.q = seed;
     const Eigen::Vector3d z = X.linear().col(2), x = X.linear().col(0);
     r.q.head<3>() = X.translation();
-    r.q[3] = std::atan2(x.y(), x.x());
+    // The heading nearest the seed's (a seeded solver does not jump a turn).
+    r.q[3] = seed[3] + std::remainder(std::atan2(x.y(), x.x()) - seed[3], 2 * M_PI);
     r.reachable = X.translation().norm() <= reach_m && z.z() < -0.999;
     return r;
   }

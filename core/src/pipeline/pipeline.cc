@@ -205,8 +205,9 @@ int CountDone(const PipelineState& state) {
 }
 
 // An action whose footprint is the segment [a, b] of the floor plan: the views it may have
-// changed are unseen again.
-void AfterAction(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
+// changed are unseen again. A push stopped on force or out of reach moved nothing (`changed`
+// false): it leaves them as they are.
+void AfterAction(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, bool changed,
                  const PipelineParams& params, PipelineState* state) {
   ClearFrames(&state->filter);
   state->fresh_frames = 0;
@@ -215,7 +216,7 @@ void AfterAction(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W,
   state->view_status.resize(static_cast<std::size_t>(params.num_views), ViewStatus::kUnseen);
   Eigen::AlignedBox2d footprint(a_W.head<2>());
   footprint.extend(b_W.head<2>());
-  for (std::size_t v = 0; v < state->view_status.size(); ++v) {
+  for (std::size_t v = 0; v < state->view_status.size() && changed; ++v) {
     if (params.view_coverage_W.empty() ||
         params.view_coverage_W[v].exteriorDistance(footprint) <= params.action_reach_m) {
       state->view_status[v] = ViewStatus::kUnseen;
@@ -569,7 +570,7 @@ void ReportGrasp(const GraspHypothesis& grasp_W, GraspReport outcome, const Pipe
     state->failed_W.push_back(p_W);
     NoteMark(&state->site, SiteMarkKind::kFailedGrasp, p_W, state->current_view, params.site);
   }
-  AfterAction(p_W, p_W, params, state);
+  AfterAction(p_W, p_W, true, params, state);
 }
 
 void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& params,
@@ -599,7 +600,7 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
       }
     }
   }
-  AfterAction(plan.start_W, plan.end_W, params, state);
+  AfterAction(plan.start_W, plan.end_W, outcome == PushReport::kDone, params, state);
 }
 
 void ReportScan(int view, PipelineState* state) {
