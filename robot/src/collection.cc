@@ -286,6 +286,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
                          params.placement);
         const bool moved = target && driver.Drive(*target);
         robot.head->LookAt(X_WG.translation());
+        ReportRelocation(&state);
         away = true;
         if (moved) base_failures = 0;
         if (!moved || ++relocated > params.max_base_failures) {
@@ -324,6 +325,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       ReportGrasp(d.grasp, outcome, params.pipeline, &state);
       if (away) driver.ReturnToView(view);
       robot.head->LookAt(params.views[static_cast<std::size_t>(view)].look_at_W);
+      if (away) ReportScan(view, &state);
       away = false;
       obs.OnGrasp(index, g, t ? &*t : nullptr, outcome);
       if (!retreated) {
@@ -348,6 +350,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       ReportPush(d.push, outcome, params.pipeline, &state);
       if (away) driver.ReturnToView(view);
       robot.head->LookAt(params.views[static_cast<std::size_t>(view)].look_at_W);
+      if (away) ReportScan(view, &state);
       away = false;
       obs.OnPush(index, p, outcome);
       if (!retreated) {

@@ -523,6 +523,10 @@ void BasePlacementParams::Validate() const {
           "BasePlacementParams.min_limit_distance", "must be in [0, 0.5)");
   Require(std::isfinite(max_target_distance_m) && max_target_distance_m >= 0,
           "BasePlacementParams.max_target_distance_m", "must be >= 0");
+  for (const Eigen::AlignedBox2d& box : keep_out_W) {
+    Require(box.min().allFinite() && box.max().allFinite() && !box.isEmpty(),
+            "BasePlacementParams.keep_out_W", "must hold finite, non-empty boxes");
+  }
 }
 
 bool Reachable(const Kinematics& k, ArmSide side, const Eigen::Isometry3d& X_WT, const Pose2d& X_WB,
@@ -547,6 +551,12 @@ std::optional<Pose2d> FindBasePose(const Kinematics& k, ArmSide side, const Eige
       if (p.max_target_distance_m > 0 &&
           std::hypot(x - X_WT.translation().x(), y - X_WT.translation().y()) >
               p.max_target_distance_m) {
+        continue;
+      }
+      if (std::any_of(p.keep_out_W.begin(), p.keep_out_W.end(),
+                      [&](const Eigen::AlignedBox2d& box) {
+                        return box.contains(Eigen::Vector2d(x, y));
+                      })) {
         continue;
       }
       Eigen::VectorXd q;

@@ -201,6 +201,53 @@ TEST(BasePlacementTest, FindsTheClosestBasePoseThatReaches) {
   EXPECT_FALSE(FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p));
 }
 
+// A kinematics that counts its IK calls.
+class CountingKinematics final : public Kinematics {
+ public:
+  int num_joints(ArmSide s) const override { return k.num_joints(s); }
+  JointLimits Limits(ArmSide s) const override { return k.Limits(s); }
+  Eigen::Isometry3d ToolPose(ArmSide s, const Eigen::VectorXd& q) const override {
+    return k.ToolPose(s, q);
+  }
+  IkResult SolveIk(ArmSide s, const Eigen::Isometry3d& X, const Eigen::VectorXd& q) const override {
+    ++calls;
+    return k.SolveIk(s, X, q);
+  }
+  testing::FakeKinematics k;
+  mutable int calls = 0;
+};
+
+TEST(BasePlacementTest, KeepOutBoxesAndTheTargetDistanceLimitTheCellsTried) {
+  CountingKinematics k;
+  k.k.reach_m = 0.8;
+  const Eigen::Isometry3d X = RodPose({1.2, 0.0, 0.1}, Eigen::Vector3d::UnitX());
+  BasePlacementParams p;
+  p.max_x_m = 1.0;
+  const auto all = FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p);
+  const int all_calls = k.calls;
+  ASSERT_TRUE(all.has_value());
+  // The same answer with only the cells within the arm's reach of the target tried.
+  k.calls = 0;
+  p.max_target_distance_m = 0.85;
+  const auto near = FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p);
+  ASSERT_TRUE(near.has_value());
+  EXPECT_NEAR(near->x_m, all->x_m, 1e-9);
+  EXPECT_LT(k.calls, all_calls / 2);
+  // A keep-out box over the nearest cells pushes the base beyond it.
+  p.keep_out_W = {Eigen::AlignedBox2d(Eigen::Vector2d(0.3, -1.0), Eigen::Vector2d(0.7, 1.0))};
+  const auto kept = FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p);
+  ASSERT_TRUE(kept.has_value());
+  EXPECT_GT(kept->x_m, 0.7);
+  EXPECT_TRUE(Reachable(k, ArmSide::kRight, X, *kept, Eigen::VectorXd::Zero(7)));
+  p.keep_out_W = {Eigen::AlignedBox2d(Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1))};
+  EXPECT_THROW(FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p),
+               std::invalid_argument);
+  p.keep_out_W.clear();
+  p.max_target_distance_m = -1;
+  EXPECT_THROW(FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p),
+               std::invalid_argument);
+}
+
 TEST(BasePlacementTest, RelocateMovesOnlyWhenNeeded) {
   FakeRobot f;
   f.kin.reach_m = 0.8;

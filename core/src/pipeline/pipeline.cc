@@ -530,8 +530,15 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
       return d;
     }
   }
-  state->view_status.resize(static_cast<std::size_t>(params.num_views), ViewStatus::kUnseen);
   const int here = std::clamp(state->current_view, 0, params.num_views - 1);
+  if (state->away_from_view) {
+    // Seen from where a relocation left the base, not from the view's pose: look again from there.
+    d.type = ActionType::kScan;
+    d.next_view = here;
+    d.reason = "nothing to do from the relocated pose: back to the view before calling it done";
+    return d;
+  }
+  state->view_status.resize(static_cast<std::size_t>(params.num_views), ViewStatus::kUnseen);
   state->view_status[static_cast<std::size_t>(here)] =
       any_segment ? ViewStatus::kBlocked : ViewStatus::kEmpty;
   state->views_seen_empty = CountDone(*state);
@@ -603,8 +610,11 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
   AfterAction(plan.start_W, plan.end_W, outcome == PushReport::kDone, params, state);
 }
 
+void ReportRelocation(PipelineState* state) { state->away_from_view = true; }
+
 void ReportScan(int view, PipelineState* state) {
   state->current_view = view;
+  state->away_from_view = false;
   state->looks_in_view = 0;
   ClearForNewViewpoint(state);
 }

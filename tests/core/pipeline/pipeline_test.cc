@@ -641,6 +641,24 @@ TEST(PipelineTest, ATooHeavyBoulderStaysMarkedWhenSeenFromAnotherViewUnderOdomet
   }
 }
 
+TEST(PipelineTest, AViewIsNotCalledEmptyFromWhereARelocationLeftTheBase) {
+  const PipelineParams p = ViewParams(2);
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  ReportRelocation(&s);
+  ObserveInView(MakeFrame({}), 0, p, &s);
+  const Decision back = Decide(p, reach, &s);
+  ASSERT_EQ(back.type, ActionType::kScan) << back.reason;
+  EXPECT_EQ(back.next_view, 0);
+  EXPECT_EQ(s.view_status[0], ViewStatus::kUnseen);
+  ReportScan(0, &s);
+  ObserveInView(MakeFrame({}), 0, p, &s);
+  const Decision next = Decide(p, reach, &s);
+  ASSERT_EQ(next.type, ActionType::kScan);
+  EXPECT_EQ(next.next_view, 1);
+  EXPECT_EQ(s.view_status[0], ViewStatus::kEmpty);
+}
+
 TEST(PipelineTest, ADriveMakesTheFramesStaleAndBadDistancesAreRejected) {
   const PipelineParams p = Params();
   PipelineState s = MakePipelineState(p);

@@ -206,6 +206,9 @@ struct BasePlacementParams {
   /// Grid cells farther than this from the target (in the plane) are not tried, metres, >= 0;
   /// 0 = all are. The arm's reach: on a large region it saves the IK of cells that cannot reach.
   double max_target_distance_m = 0.0;
+  /// Floor-plan boxes of W the base origin may not stand in (a walled bed, say, grown by the
+  /// base's radius), each finite and non-empty.
+  std::vector<Eigen::AlignedBox2d> keep_out_W = {};
   void Validate() const;
 };
 /// A base pose (heading kept) inside the region from which the arm reaches X_WT, closest to the

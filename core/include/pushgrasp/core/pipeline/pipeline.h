@@ -244,6 +244,9 @@ struct PipelineState {
   std::vector<ViewStatus> view_status;
   SiteMemory site;
   int looks_in_view = 0;  ///< closer looks in the current view since the last action or scan
+  /// The base relocated for a grasp and has not returned to the view's pose: the view is not
+  /// called empty from there (Decide asks to scan the current view again instead).
+  bool away_from_view = false;
   Rng rng{1};
 };
 
@@ -272,6 +275,8 @@ void ReportScan(int view, PipelineState* state);
 /// the site memory's odometer advances, and the frames so far are stale (taken from elsewhere,
 /// and odometry drifted): the next decision waits for fresh ones.
 void ReportDrive(double driven_m, PipelineState* state);
+/// The base relocated (theta_reloc) away from the current view's pose; ReportScan ends that.
+void ReportRelocation(PipelineState* state);
 /// The robot looked closer at `spot_W` (after a kLook): the spot is marked, the frames so far are
 /// stale.
 void ReportLook(const Eigen::Vector3d& spot_W, const PipelineParams& params, PipelineState* state);
