@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -177,6 +178,7 @@ class DriftingBase final : public MobileBase {
     error_x_m += drift_per_m * d;
     w_->time_s += d / speed_mps;
     ++moves;
+    if (on_move) on_move();
     return true;
   }
   Pose2d Odometry() const override { return odom; }
@@ -186,6 +188,7 @@ class DriftingBase final : public MobileBase {
   double drift_per_m = 0.0;
   double speed_mps = 0.5;
   int moves = 0;
+  std::function<void()> on_move;
 
  private:
   testing::FakeWorld* w_;
@@ -479,6 +482,26 @@ TEST(CollectionFieldTest, AStoneOutOfReachIsGraspedAfterARelocationAndFreshFrame
   // Grasped where the stone truly is (a grasp on the stale perception misses it by the drift).
   ASSERT_FALSE(rig.site.grasped_at_W.empty());
   EXPECT_LT((rig.site.grasped_at_W[0] - Eigen::Vector2d(1.25, 0.0)).norm(), 0.01);
+}
+
+// The stone is gone when the base gets there (taken, rolled off): the view is not called empty
+// from the relocated pose, the robot goes back and looks from the view's own.
+TEST(CollectionFieldTest, NothingToDoAfterARelocationSendsTheRobotBackToTheViewBeforeItEnds) {
+  FieldRig rig;
+  rig.site.stones = {{{1.25, 0.0}}};
+  rig.site.view_half_m = 0.6;
+  rig.base.on_move = [&] {
+    if (rig.base.odom.x_m > 0.1) rig.site.stones[0].present = false;
+  };
+  CollectionParams p = rig.Params(Strip(0.4));
+  ASSERT_EQ(p.views.size(), 1u);
+  const CollectionResult r = RunCollection(rig.fake.robot, rig.segmenter, p, nullptr);
+  EXPECT_EQ(r.stop, StopReason::kWorkspaceEmpty) << r.stop_detail;
+  EXPECT_EQ(r.relocations, 1);
+  EXPECT_EQ(r.scans, 1);  // back to view 0
+  EXPECT_EQ(r.counts.actions, 0);
+  EXPECT_NEAR(rig.base.odom.x_m, p.views[0].base.x_m, 1e-9);
+  EXPECT_NEAR(rig.camera.poses_W.back().x_m, p.views[0].base.x_m, 1e-9);  // the last look
 }
 
 TEST(CollectionFieldTest, ABoulderMarkedInOneViewIsRecognisedFromTheNextUnderOdometryDrift) {
