@@ -322,9 +322,9 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       const bool collected = t && t->outcome == TransportOutcome::kDelivered;
       const auto outcome = collected ? GraspReport::kCollected : GraspReport::kFailed;
       const bool retreated = Retreat(robot, ArmSide::kRight, params.safe_right);
+      // Back to the view's pose (also when the grasp's forces nudged the base) and its target.
+      driver.ReturnToView(view);
       ReportGrasp(d.grasp, outcome, params.pipeline, &state);
-      if (away) driver.ReturnToView(view);
-      robot.head->LookAt(params.views[static_cast<std::size_t>(view)].look_at_W);
       if (away) ReportScan(view, &state);
       away = false;
       obs.OnGrasp(index, g, t ? &*t : nullptr, outcome);
@@ -348,9 +348,10 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
               : PushReport::kTooHeavy;
       const bool retreated = Retreat(robot, ArmSide::kLeft, params.safe_left);
       ReportPush(d.push, outcome, params.pipeline, &state);
-      if (away) driver.ReturnToView(view);
-      robot.head->LookAt(params.views[static_cast<std::size_t>(view)].look_at_W);
-      if (away) ReportScan(view, &state);
+      if (away) {
+        driver.ReturnToView(view);
+        ReportScan(view, &state);
+      }
       away = false;
       obs.OnPush(index, p, outcome);
       if (!retreated) {
