@@ -36,7 +36,8 @@ ScenarioType ParseType(const Reader& r, const std::string& s) {
   if (s == "boulder") return ScenarioType::kBoulder;
   if (s == "single") return ScenarioType::kSingle;
   if (s == "vpg") return ScenarioType::kVpg;
-  r.Fail("type", "unknown scenario type '" + s + "' (pile, scatter, boulder, single, vpg)");
+  if (s == "field") return ScenarioType::kField;
+  r.Fail("type", "unknown scenario type '" + s + "' (pile, scatter, boulder, single, vpg, field)");
 }
 
 BoulderSide ParseSide(const Reader& r, const std::string& s) {
@@ -101,6 +102,8 @@ std::string ToString(ScenarioType type) {
       return "single";
     case ScenarioType::kVpg:
       return "vpg";
+    case ScenarioType::kField:
+      return "field";
   }
   return "?";
 }
@@ -117,8 +120,49 @@ std::string ToString(BoulderSide side) {
   return "?";
 }
 
-void ScenarioParams::Validate(const WorldParams& world) const {
+WorldParams ScenarioWorld(const ScenarioParams& params, const WorldParams& world) {
+  WorldParams w = world;
+  if (params.type != ScenarioType::kField) return w;
+  const FieldParams& f = params.field;
+  const double near_x = world.bed.center_x_m - 0.5 * world.bed.length_m;
+  w.bed.length_m = f.depth_m;
+  w.bed.width_m = f.length_m;
+  w.bed.center_x_m = near_x + 0.5 * f.depth_m;
+  w.bed.center_y_m = 0.5 * f.length_m - f.start_offset_m;
+  return w;
+}
+
+void ScenarioParams::Validate(const WorldParams& base_world) const {
   const StoneSetParams& s = stones;
+  if (type == ScenarioType::kField) {
+    const FieldParams& f = field;
+    Require(std::isfinite(f.length_m) && f.length_m >= 0.6 && f.length_m <= 6.0, "field.length_m",
+            "must be in [0.6, 6] m");
+    Require(std::isfinite(f.depth_m) && f.depth_m >= 0.3 && f.depth_m <= 2.0, "field.depth_m",
+            "must be in [0.3, 2] m");
+    Require(f.start_offset_m >= 0 && f.start_offset_m <= f.length_m, "field.start_offset_m",
+            "must be in [0, field.length_m]");
+    Require(f.stone_depth_m > 0 && f.stone_depth_m <= f.depth_m, "field.stone_depth_m",
+            "must be in (0, field.depth_m]");
+    Require(f.piles >= 0 && f.piles <= 3, "field.piles", "must be in [0, 3]");
+    Require(f.pile_stones >= 2 && f.pile_stones <= 10, "field.pile_stones", "must be in [2, 10]");
+    Require(f.pile_radius_m > 0 && f.pile_radius_m < 0.5 * f.stone_depth_m, "field.pile_radius_m",
+            "must be in (0, field.stone_depth_m / 2)");
+    Require(f.boulders >= 0 && f.boulders <= 2, "field.boulders", "must be in [0, 2]");
+    Require(f.beside_boulder >= 0 && f.beside_boulder <= f.boulders, "field.beside_boulder",
+            "must be in [0, field.boulders]");
+    if (f.boulders > 0) {
+      Require(f.boulder_size_m > s.max_size_m && f.boulder_size_m < f.stone_depth_m,
+              "field.boulder_size_m", "must be > stones.max_size_m and < field.stone_depth_m");
+      Require(f.boulder_gap_m >= 0, "field.boulder_gap_m", "must be >= 0");
+      Require(f.boulder_sink_m >= 0 && f.boulder_sink_m < 0.5 * f.boulder_size_m,
+              "field.boulder_sink_m", "must be in [0, field.boulder_size_m / 2)");
+    }
+    Require(f.piles * f.pile_stones + f.beside_boulder <= s.count, "stones.count",
+            "must be >= field.piles * field.pile_stones + field.beside_boulder (" +
+                std::to_string(f.piles * f.pile_stones + f.beside_boulder) + ")");
+  }
+  const WorldParams world = ScenarioWorld(*this, base_world);
   Require(s.count >= 0 && s.count <= 50, "stones.count",
           "must be in [0, 50], got " + std::to_string(s.count));
   if (type == ScenarioType::kSingle)
@@ -162,6 +206,9 @@ void ScenarioParams::Validate(const WorldParams& world) const {
   Require(scatter.min_gap_m >= 0, "scatter.min_gap_m", "must be >= 0");
   Require(scatter.margin_m >= 0 && 2 * scatter.margin_m + s.max_size_m < bed_min,
           "scatter.margin_m", "must be >= 0 and leave room for a stone");
+  if (type == ScenarioType::kField)
+    Require(scatter.margin_m + s.max_size_m < field.stone_depth_m, "scatter.margin_m",
+            "must leave room for a stone within field.stone_depth_m");
 
   if (type == ScenarioType::kBoulder) {
     Require(boulder.size_m > s.max_size_m, "boulder.size_m", "must be > stones.max_size_m");
@@ -178,7 +225,8 @@ void ScenarioParams::Validate(const WorldParams& world) const {
 }
 
 std::vector<std::string> ScenarioPresetNames() {
-  return {"pile", "scatter", "single", "boulder", "boulder_near", "boulder_far", "boulder_line"};
+  return {"pile",         "scatter",     "single",       "boulder",
+          "boulder_near", "boulder_far", "boulder_line", "field"};
 }
 
 ScenarioParams ScenarioPreset(const std::string& name) {
@@ -206,6 +254,9 @@ ScenarioParams ScenarioPreset(const std::string& name) {
     // With the boulder at (0, 0.12) that line passed 9 cm from the boulder's centre (10 cm
     // radius), so "near" was partly the line case; at (0.12, 0.12) it passes 13 cm away.
     if (p.boulder.side == BoulderSide::kNear) p.boulder.offset_m = {0.12, 0.12};
+  } else if (name == "field") {
+    p.type = ScenarioType::kField;
+    p.stones.count = 12;
   } else {
     std::string list;
     for (const auto& n : ScenarioPresetNames()) list += (list.empty() ? "" : ", ") + n;
@@ -228,7 +279,7 @@ ScenarioParams ParseScenario(const std::string& yaml_text, const std::string& so
   if (!root || root.IsNull()) return p;
   const Reader r(root, "", source_name);
   r.Keys({"name", "type", "seed", "settle_time_s", "max_settle_time_s", "rest_speed_mps", "stones",
-          "pile", "scatter", "boulder", "vpg"});
+          "pile", "scatter", "boulder", "vpg", "field"});
   r.Get("name", &p.name);
   if (r.Has("type")) {
     std::string t;
@@ -284,6 +335,25 @@ ScenarioParams ParseScenario(const std::string& yaml_text, const std::string& so
     s.Get("offset_m", &p.boulder.offset_m);
     s.Get("gap_m", &p.boulder.gap_m);
     s.Get("sink_m", &p.boulder.sink_m);
+  }
+  if (r.Has("field")) {
+    const Reader s = r.Child("field");
+    s.Keys({"length_m", "depth_m", "start_offset_m", "stone_depth_m", "piles", "pile_stones",
+            "pile_radius_m", "boulders", "beside_boulder", "boulder_size_m", "boulder_gap_m",
+            "boulder_sink_m"});
+    FieldParams& f = p.field;
+    s.Get("length_m", &f.length_m);
+    s.Get("depth_m", &f.depth_m);
+    s.Get("start_offset_m", &f.start_offset_m);
+    s.Get("stone_depth_m", &f.stone_depth_m);
+    s.Get("piles", &f.piles);
+    s.Get("pile_stones", &f.pile_stones);
+    s.Get("pile_radius_m", &f.pile_radius_m);
+    s.Get("boulders", &f.boulders);
+    s.Get("beside_boulder", &f.beside_boulder);
+    s.Get("boulder_size_m", &f.boulder_size_m);
+    s.Get("boulder_gap_m", &f.boulder_gap_m);
+    s.Get("boulder_sink_m", &f.boulder_sink_m);
   }
   if (r.Has("vpg")) {
     const Reader s = r.Child("vpg");
@@ -368,6 +438,21 @@ std::string ScenarioToYaml(const ScenarioParams& p) {
   y << YAML::Key << "file" << YAML::Value << p.vpg.file;
   y << YAML::Key << "mesh_dir" << YAML::Value << p.vpg.mesh_dir;
   y << YAML::EndMap;
+  const FieldParams& f = p.field;
+  y << YAML::Key << "field" << YAML::Value << YAML::BeginMap;
+  y << YAML::Key << "length_m" << YAML::Value << f.length_m;
+  y << YAML::Key << "depth_m" << YAML::Value << f.depth_m;
+  y << YAML::Key << "start_offset_m" << YAML::Value << f.start_offset_m;
+  y << YAML::Key << "stone_depth_m" << YAML::Value << f.stone_depth_m;
+  y << YAML::Key << "piles" << YAML::Value << f.piles;
+  y << YAML::Key << "pile_stones" << YAML::Value << f.pile_stones;
+  y << YAML::Key << "pile_radius_m" << YAML::Value << f.pile_radius_m;
+  y << YAML::Key << "boulders" << YAML::Value << f.boulders;
+  y << YAML::Key << "beside_boulder" << YAML::Value << f.beside_boulder;
+  y << YAML::Key << "boulder_size_m" << YAML::Value << f.boulder_size_m;
+  y << YAML::Key << "boulder_gap_m" << YAML::Value << f.boulder_gap_m;
+  y << YAML::Key << "boulder_sink_m" << YAML::Value << f.boulder_sink_m;
+  y << YAML::EndMap;
   y << YAML::EndMap;
   return std::string(y.c_str()) + "\n";
 }
@@ -403,13 +488,120 @@ struct PlacementFailed {
   std::string what;
 };
 
+// A static boulder of the given size, random shape and yaw.
+BodySpec MakeBoulder(const std::string& name, double size_m, Rng& rng) {
+  BodySpec boulder;
+  boulder.name = name;
+  RandomStoneParams shape;
+  shape.num_points = 40;
+  shape.min_ratio = 0.75;
+  shape.flatness = 0.9;
+  shape.jitter = 0.1;
+  boulder.vertices = RandomStone(rng, size_m, shape);
+  boulder.X_WB.linear() = RandomYaw(rng);
+  return boulder;
+}
+
+// The field's layout (FieldParams), its stones already drawn in spec.stones: pile centres first,
+// then boulders with a stone beside each of the first beside_boulder, then the scattered stones,
+// all in the near band of the bed and clear of each other.
+void PlaceField(const ScenarioParams& params, const WorldParams& world, Rng& rng, WorldSpec& spec) {
+  const FieldParams& f = params.field;
+  const BedParams& bed = world.bed;
+  const double margin = params.scatter.margin_m;
+  const double near_x = bed.center_x_m - 0.5 * bed.length_m;
+  const Eigen::Vector2d lo(near_x + margin, bed.center_y_m - 0.5 * bed.width_m + margin);
+  const Eigen::Vector2d hi(near_x + f.stone_depth_m, bed.center_y_m + 0.5 * bed.width_m - margin);
+  std::vector<Disc> placed;
+  // A free spot for a disc of radius r inside [lo, hi], or PlacementFailed.
+  auto spot = [&](double r, double gap, const std::string& what) {
+    for (int attempt = 0; attempt < 2000; ++attempt) {
+      if (hi.x() - lo.x() < 2 * r || hi.y() - lo.y() < 2 * r) break;
+      const Eigen::Vector2d xy(rng.Uniform(lo.x() + r, hi.x() - r),
+                               rng.Uniform(lo.y() + r, hi.y() - r));
+      if (Free(placed, xy, r, gap)) {
+        placed.push_back({xy, r});
+        return xy;
+      }
+    }
+    throw PlacementFailed{"cannot place " + what +
+                          " in the field's stone band; lower stones.count, field.piles or sizes, "
+                          "or raise field.stone_depth_m"};
+  };
+  std::size_t next = 0;  // the next stone of spec.stones to place
+  // Piles: stones stacked as spheres in a column over the centre, lowest first, then dropped.
+  for (int k = 0; k < f.piles; ++k) {
+    const double reach = f.pile_radius_m + 0.5 * params.stones.max_size_m;
+    const Eigen::Vector2d c = spot(reach, params.scatter.min_gap_m, "pile " + std::to_string(k));
+    const double floor_z = SupportHeight(world, spec.bed, c, reach);
+    struct Ball {
+      Eigen::Vector3d c;
+      double r;
+    };
+    std::vector<Ball> balls;
+    for (int i = 0; i < f.pile_stones; ++i, ++next) {
+      BodySpec& b = spec.stones[next];
+      const double r = Radius(b.vertices);
+      const double hr = std::min(r, f.pile_radius_m);
+      bool ok = false;
+      for (double z = floor_z + 0.005 + r; z < floor_z + 0.5 && !ok; z += 0.01) {
+        for (int attempt = 0; attempt < 40 && !ok; ++attempt) {
+          const double a = rng.Uniform(-M_PI, M_PI),
+                       d = (f.pile_radius_m - 0.5 * hr) * std::sqrt(rng.Uniform());
+          const Eigen::Vector3d p(c.x() + d * std::cos(a), c.y() + d * std::sin(a), z);
+          ok = std::all_of(balls.begin(), balls.end(),
+                           [&](const Ball& o) { return (o.c - p).norm() >= o.r + r + 0.002; });
+          if (ok) {
+            balls.push_back({p, r});
+            b.X_WB.translation() = p;
+          }
+        }
+      }
+      if (!ok)
+        throw PlacementFailed{
+            "the stones of a field pile do not stack; raise "
+            "field.pile_radius_m or lower field.pile_stones"};
+    }
+  }
+  for (int k = 0; k < f.boulders; ++k) {
+    BodySpec boulder =
+        MakeBoulder(k == 0 ? "boulder" : "boulder_" + std::to_string(k), f.boulder_size_m, rng);
+    const double br = HorizontalRadius(boulder.vertices, boulder.X_WB.linear());
+    const bool beside = k < f.beside_boulder;
+    // Room for the stone beside it: the boulder's disc grows by a stone and the gap.
+    const double stone_r =
+        beside ? HorizontalRadius(spec.stones[next].vertices, spec.stones[next].X_WB.linear())
+               : 0.0;
+    const double room = beside ? 2 * stone_r + f.boulder_gap_m : 0.0;
+    const Eigen::Vector2d around =
+        spot(br + room, params.scatter.min_gap_m, "boulder " + std::to_string(k));
+    // The boulder sits off the centre of its disc, the stone on the other side, at a random
+    // bearing.
+    const double bearing = rng.Uniform(-M_PI, M_PI);
+    const Eigen::Vector2d dir(std::cos(bearing), std::sin(bearing));
+    const Eigen::Vector2d bxy = around - 0.5 * room * dir;
+    RestOnBed(world, spec.bed, bxy, -f.boulder_sink_m, &boulder);
+    if (beside) {
+      const Eigen::Vector2d sxy = bxy + (br + f.boulder_gap_m + stone_r) * dir;
+      RestOnBed(world, spec.bed, sxy, 0.003, &spec.stones[next]);
+      ++next;
+    }
+    spec.boulders.push_back(std::move(boulder));
+  }
+  for (; next < spec.stones.size(); ++next) {
+    BodySpec& b = spec.stones[next];
+    const double r = HorizontalRadius(b.vertices, b.X_WB.linear());
+    RestOnBed(world, spec.bed, spot(r, params.scatter.min_gap_m, "a scattered stone"), 0.003, &b);
+  }
+}
+
 // The stones (and boulder, pour box) of one random draw from rng, added to spec (which holds the
 // bed). Throws PlacementFailed when this draw does not fit.
 void PlaceStones(const ScenarioParams& params, const WorldParams& world, const Vertices& scanned,
                  Rng& rng, WorldSpec& spec) {
   const Eigen::Vector2d centre(world.bed.center_x_m, world.bed.center_y_m);
   const double hl = 0.5 * world.bed.length_m, hw = 0.5 * world.bed.width_m;
-  const bool tumble = params.type == ScenarioType::kPile;
+  const bool tumble = params.type == ScenarioType::kPile || params.type == ScenarioType::kField;
   for (int i = 0; i < params.stones.count; ++i) {
     BodySpec b;
     b.name = "stone_" + std::to_string(i);
@@ -448,15 +640,7 @@ void PlaceStones(const ScenarioParams& params, const WorldParams& world, const V
       scatter_stone(&spec.stones[0], 0.0, 0.1, 0.1, centre);
       break;
     case ScenarioType::kBoulder: {
-      BodySpec boulder;
-      boulder.name = "boulder";
-      RandomStoneParams shape;
-      shape.num_points = 40;
-      shape.min_ratio = 0.75;
-      shape.flatness = 0.9;
-      shape.jitter = 0.1;
-      boulder.vertices = RandomStone(rng, params.boulder.size_m, shape);
-      boulder.X_WB.linear() = RandomYaw(rng);
+      BodySpec boulder = MakeBoulder("boulder", params.boulder.size_m, rng);
       const Eigen::Vector2d bxy =
           centre + Eigen::Vector2d(params.boulder.offset_m[0], params.boulder.offset_m[1]);
       RestOnBed(world, spec.bed, bxy, -params.boulder.sink_m, &boulder);
@@ -476,9 +660,12 @@ void PlaceStones(const ScenarioParams& params, const WorldParams& world, const V
       RestOnBed(world, spec.bed, sxy, 0.003, &s);
       for (std::size_t i = 1; i < spec.stones.size(); ++i)
         scatter_stone(&spec.stones[i], params.scatter.margin_m, hl, hw, centre);
-      spec.boulder = std::move(boulder);
+      spec.boulders.push_back(std::move(boulder));
       break;
     }
+    case ScenarioType::kField:
+      PlaceField(params, world, rng, spec);
+      break;
     case ScenarioType::kPile: {
       PourBoxSpec box;
       box.center_xy = centre + Eigen::Vector2d(params.pile.offset_m[0], params.pile.offset_m[1]);
@@ -528,10 +715,12 @@ void PlaceStones(const ScenarioParams& params, const WorldParams& world, const V
 
 }  // namespace
 
-WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world,
+WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& base_world,
                              ScenarioReport* report) {
+  base_world.Validate();
+  params.Validate(base_world);
+  const WorldParams world = ScenarioWorld(params, base_world);
   world.Validate();
-  params.Validate(world);
   WorldSpec spec;
   spec.params = world;
   spec.bed = MakeGravelBed(world.bed, params.seed);

@@ -16,8 +16,8 @@ Simulation::Simulation(WorldSpec spec) : spec_(std::move(spec)), model_(LoadWorl
   for (int g = 0; g < m->ngeom; ++g) {
     if (m->geom_type[g] == mjGEOM_HFIELD) geom_labels_[g] = kLabelBed;
   }
-  if (spec_.boulder) {
-    const int g = mj_name2id(m, mjOBJ_GEOM, "boulder");
+  for (const BodySpec& b : spec_.boulders) {
+    const int g = mj_name2id(m, mjOBJ_GEOM, b.name.c_str());
     if (g >= 0) geom_labels_[g] = kLabelBoulder;
   }
   for (std::size_t i = 0; i < spec_.stones.size(); ++i) {

@@ -210,7 +210,7 @@ std::string WorldToMjcf(const WorldSpec& spec) {
     << "    <hfield name=\"bed\" nrow=\"" << spec.bed.rows << "\" ncol=\"" << spec.bed.cols
     << "\" size=\"" << Vec({0.5 * bed.length_m, 0.5 * bed.width_m, elev, kBedBase}) << "\"/>\n";
   for (const auto& s : spec.stones) x << MeshAsset(s.name, s.vertices);
-  if (spec.boulder) x << MeshAsset("boulder", spec.boulder->vertices);
+  for (const auto& b : spec.boulders) x << MeshAsset(b.name, b.vertices);
   x << spec.extra_assets << "  </asset>\n  <worldbody>\n"
     << "    <light pos=\"0.5 0 3\" dir=\"0 0 -1\" directional=\"true\"/>\n";
 
@@ -254,9 +254,10 @@ std::string WorldToMjcf(const WorldSpec& spec) {
   x << Box("container_wall_3", cf - Eigen::Vector3d(0, 0.5 * (c.inner_y_m + ct), -chz),
            {0.5 * c.inner_x_m, 0.5 * ct, chz}, "");
 
-  if (spec.boulder) {
-    x << "    <body name=\"boulder\" " << PoseAttrs(spec.boulder->X_WB) << ">\n"
-      << "      <geom name=\"boulder\" type=\"mesh\" mesh=\"boulder\" rgba=\"0.5 0.5 0.5 1\"/>\n"
+  for (const auto& b : spec.boulders) {
+    x << "    <body name=\"" << b.name << "\" " << PoseAttrs(b.X_WB) << ">\n"
+      << "      <geom name=\"" << b.name << "\" type=\"mesh\" mesh=\"" << b.name
+      << "\" rgba=\"0.5 0.5 0.5 1\"/>\n"
       << "    </body>\n";
   }
   for (const auto& s : spec.stones) {

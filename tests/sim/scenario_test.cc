@@ -183,8 +183,8 @@ TEST(ScenarioTest, BoulderSidesPutTheStoneWhereTheyShould) {
                                    {"boulder_far", BoulderSide::kFar},
                                    {"boulder_line", BoulderSide::kLine}}) {
     const WorldSpec s = BuildScenarioWorld(ScenarioPreset(name));
-    ASSERT_TRUE(s.boulder.has_value());
-    const Eigen::Vector2d b = s.boulder->X_WB.translation().head<2>();
+    ASSERT_EQ(s.boulders.size(), 1u);
+    const Eigen::Vector2d b = s.boulders[0].X_WB.translation().head<2>();
     const Eigen::Vector2d st = s.stones[0].X_WB.translation().head<2>();
     const Eigen::Vector2d d = st - b;
     // The boulder's distance from the line through the stone and the workspace centre.
@@ -194,7 +194,7 @@ TEST(ScenarioTest, BoulderSidesPutTheStoneWhereTheyShould) {
     if (side == BoulderSide::kNear) {
       EXPECT_LT(d.x(), -0.05) << name;  // nearer the robot
       // and the stone's push toward the centre clears the boulder
-      EXPECT_GT(off_line, HorizontalRadius(s.boulder->vertices, s.boulder->X_WB.linear()) +
+      EXPECT_GT(off_line, HorizontalRadius(s.boulders[0].vertices, s.boulders[0].X_WB.linear()) +
                               HorizontalRadius(s.stones[0].vertices, s.stones[0].X_WB.linear()))
           << name;
     }
@@ -209,6 +209,85 @@ TEST(ScenarioTest, BoulderSidesPutTheStoneWhereTheyShould) {
       EXPECT_LT(off_line, 1e-9) << name;
     }
   }
+}
+
+TEST(ScenarioTest, TheFieldIsALongBedWithPilesBouldersAndScatteredStonesInItsNearBand) {
+  const ScenarioParams p = ScenarioPreset("field");
+  const WorldParams base;
+  const WorldParams w = ScenarioWorld(p, base);
+  // 2.4 m along the drive (y), 1.2 m deep, its near edge where the default bed's is, the robot's
+  // start (the origin) 0.3 m from its right end.
+  EXPECT_DOUBLE_EQ(w.bed.width_m, 2.4);
+  EXPECT_DOUBLE_EQ(w.bed.length_m, 1.2);
+  EXPECT_DOUBLE_EQ(w.bed.center_x_m - 0.6, base.bed.center_x_m - 0.5 * base.bed.length_m);
+  EXPECT_DOUBLE_EQ(w.bed.center_y_m - 1.2, -0.3);
+  EXPECT_EQ(ScenarioWorld(ScenarioPreset("pile"), base).bed.width_m, base.bed.width_m);
+
+  const WorldSpec s = BuildScenarioWorld(p);
+  EXPECT_DOUBLE_EQ(s.params.bed.width_m, 2.4);
+  ASSERT_EQ(s.stones.size(), 12u);
+  ASSERT_EQ(s.boulders.size(), 2u);
+  EXPECT_EQ(s.boulders[0].name, "boulder");
+  EXPECT_EQ(s.boulders[1].name, "boulder_1");
+  EXPECT_FALSE(s.pour_box.has_value());
+  const double near_x = w.bed.center_x_m - 0.5 * w.bed.length_m;
+  for (const BodySpec& b : s.stones) {
+    const Eigen::Vector3d t = b.X_WB.translation();
+    EXPECT_GT(t.x(), near_x) << b.name;
+    EXPECT_LT(t.x(), near_x + p.field.stone_depth_m) << b.name;
+    EXPECT_LT(std::abs(t.y() - w.bed.center_y_m), 0.5 * w.bed.width_m) << b.name;
+  }
+  // Stones 0-2 and 3-5 are the two piles: each within its pile radius (and a stone) of its
+  // centre; the piles lie apart.
+  auto centre = [&](int first) {
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (int i = first; i < first + 3; ++i) c += s.stones[i].X_WB.translation().head<2>() / 3.0;
+    return c;
+  };
+  for (int first : {0, 3})
+    for (int i = first; i < first + 3; ++i)
+      EXPECT_LT((s.stones[i].X_WB.translation().head<2>() - centre(first)).norm(),
+                p.field.pile_radius_m + 0.5 * p.stones.max_size_m)
+          << i;
+  EXPECT_GT((centre(0) - centre(3)).norm(), 2 * p.field.pile_radius_m);
+  // Stone 6 lies beside the first boulder (within the gap and a few mm), stones 7-11 are scattered
+  // clear of every boulder.
+  const auto gap_to_boulder = [&](const BodySpec& st, const BodySpec& b) {
+    return (st.X_WB.translation() - b.X_WB.translation()).head<2>().norm() -
+           HorizontalRadius(b.vertices, b.X_WB.linear()) -
+           HorizontalRadius(st.vertices, st.X_WB.linear());
+  };
+  EXPECT_LT(gap_to_boulder(s.stones[6], s.boulders[0]), p.field.boulder_gap_m + 0.005);
+  for (int i = 7; i < 12; ++i)
+    for (const BodySpec& b : s.boulders)
+      EXPECT_GT(gap_to_boulder(s.stones[i], b), p.scatter.min_gap_m - 1e-9) << i;
+}
+
+TEST(ScenarioTest, FieldParametersAreValidatedByName) {
+  EXPECT_EQ(ErrorOf("type: field\nstones: {count: 12}"), "");
+  EXPECT_NE(ErrorOf("type: field\nfield: {width_m: 2}").find("field.width_m: unknown key"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nfield: {length_m: 0.1}").find("field.length_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nfield: {depth_m: 9}").find("field.depth_m"), std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nfield: {stone_depth_m: 1.5}").find("field.stone_depth_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nfield: {piles: 4}").find("field.piles"), std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nfield: {boulders: 0}").find("field.beside_boulder"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nstones: {count: 5}").find("stones.count: must be >= "),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nfield: {boulder_size_m: 0.05}").find("field.boulder_size_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nfield: {start_offset_m: 3}").find("field.start_offset_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("type: field\nfield: {piles: many}").find("field.piles: has the wrong type"),
+            std::string::npos);
+  // A layout that fits no draw is an error naming what did not fit.
+  ScenarioParams crowded = ScenarioPreset("field");
+  crowded.field.length_m = 0.6;
+  crowded.stones.count = 30;
+  EXPECT_THROW(BuildScenarioWorld(crowded), ScenarioError);
 }
 
 TEST(ScenarioTest, PhaseTimesAreBounded) {

@@ -2,7 +2,7 @@
 // Scenarios as data: what is in the bed and how it got there. A scenario is a YAML file (see
 // config/scenarios/*.yaml) or a built-in preset of the same name; every value has a default here.
 //
-//   type: pile                 # pile | scatter | boulder | single | vpg
+//   type: pile                 # pile | scatter | boulder | single | vpg | field
 //   seed: 1
 //   settle_time_s: 1.5
 //   stones: {count: 5, min_size_m: 0.03, max_size_m: 0.08, density_kg_m3: 2600, num_scanned: 1}
@@ -11,6 +11,9 @@
 //   scatter: {min_gap_m: 0.04, margin_m: 0.06}
 //   boulder: {side: near, size_m: 0.2, offset_m: [0.0, 0.12], gap_m: 0.01, sink_m: 0.03}
 //   vpg: {file: test-10-obj-00.txt, mesh_dir: ../blocks}
+//   field: {length_m: 2.4, depth_m: 1.2, start_offset_m: 0.3, stone_depth_m: 0.55, piles: 2,
+//           pile_stones: 3, pile_radius_m: 0.06, boulders: 2, beside_boulder: 1,
+//           boulder_size_m: 0.2, boulder_gap_m: 0.01, boulder_sink_m: 0.03}
 //
 // Unknown keys, wrong types and out-of-range values are ScenarioError naming the file and key.
 
@@ -31,7 +34,7 @@ class ScenarioError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-enum class ScenarioType { kPile, kScatter, kBoulder, kSingle, kVpg };
+enum class ScenarioType { kPile, kScatter, kBoulder, kSingle, kVpg, kField };
 /// Where the stone lies relative to the boulder, seen from the robot: nearer the robot, farther
 /// away, or beyond the boulder on the line from the workspace centre through the boulder (so the
 /// boulder blocks a push toward the centre).
@@ -84,6 +87,31 @@ struct VpgParams {
   bool operator==(const VpgParams&) const = default;
 };
 
+/// A site larger than one view (issue 19): a long gravel bed beside which the robot drives, the
+/// robot starting at its right end (the bed reaches start_offset_m to the robot's right, -y, and
+/// the rest of length_m to its left). Stones: `piles` small piles of pile_stones each, poured from
+/// just above the gravel within pile_radius_m of a centre (no box: they slump and roll), one
+/// stone beside each of the first beside_boulder boulders, the rest scattered (scatter.min_gap_m,
+/// scatter.margin_m). Stones and boulders lie within stone_depth_m of the near wall: the part of
+/// the bed the arm reaches from the strip the base drives on (the far part is only seen).
+/// The field sets the world's bed (BuildScenarioWorld): near inner edge where the default bed's
+/// is, inner size depth_m (x) by length_m (y).
+struct FieldParams {
+  double length_m = 2.4;         ///< bed inner size along the drive (y), in [0.6, 6]
+  double depth_m = 1.2;          ///< bed inner size away from the robot (x), in [0.3, 2]
+  double start_offset_m = 0.3;   ///< bed extent to the robot's right of its start, [0, length_m]
+  double stone_depth_m = 0.55;   ///< stones lie within this of the near wall, (0, depth_m]
+  int piles = 2;                 ///< small poured piles, in [0, 3]
+  int pile_stones = 3;           ///< stones per pile, in [2, 10]
+  double pile_radius_m = 0.06;   ///< a pile is poured within this of its centre, > 0
+  int boulders = 2;              ///< in [0, 2]
+  int beside_boulder = 1;        ///< stones laid beside a boulder (one each), [0, boulders]
+  double boulder_size_m = 0.2;   ///< longest extent, > stones.max_size_m
+  double boulder_gap_m = 0.01;   ///< clearance between boulder and the stone beside it, >= 0
+  double boulder_sink_m = 0.03;  ///< depth in the gravel, [0, boulder_size_m / 2)
+  bool operator==(const FieldParams&) const = default;
+};
+
 /// The longest simulated time a scenario's phases may take (settle_time_s, max_settle_time_s,
 /// pile.hold_s, pile.lift_s), in seconds: a minute of physics is minutes of wall time.
 inline constexpr double kMaxScenarioTimeS = 60.0;
@@ -100,6 +128,7 @@ struct ScenarioParams {
   ScatterParams scatter;
   BoulderParams boulder;
   VpgParams vpg;
+  FieldParams field;
 
   /// Throws ScenarioError naming the field; checks sizes against the world (stones that do not fit
   /// the box or the bed).
@@ -108,7 +137,8 @@ struct ScenarioParams {
 };
 
 /// Built-in scenarios: pile (default, the paper's E1: 5 stones), scatter, single, boulder
-/// (= boulder_near), boulder_near, boulder_far, boulder_line. Throws ScenarioError for others.
+/// (= boulder_near), boulder_near, boulder_far, boulder_line, field (12 stones on 2.4 m x 1.2 m).
+/// Throws ScenarioError for others.
 ScenarioParams ScenarioPreset(const std::string& name);
 std::vector<std::string> ScenarioPresetNames();
 
@@ -136,10 +166,15 @@ struct ScenarioReport {
 /// Random draws of stones BuildScenarioWorld tries before it calls the parameters impossible.
 inline constexpr int kScenarioDraws = 32;
 
-/// The world of a scenario, before any simulation: bed, stones at their initial poses, boulder,
-/// pour box. Deterministic in (params, world). When the seed's draw of stones does not fit (the
-/// pour box, the bed, the boulder's side), draws again from streams derived from the seed. Throws
-/// ScenarioError (bad params, stones that fit in no draw, malformed VPG files).
+/// The world a scenario is built in: `world` itself, except that a field scenario sets the bed's
+/// size and centre (FieldParams).
+WorldParams ScenarioWorld(const ScenarioParams& params, const WorldParams& world = {});
+
+/// The world of a scenario (in ScenarioWorld(params, world)), before any simulation: bed, stones at
+/// their initial poses, boulder, pour box. Deterministic in (params, world). When the seed's draw
+/// of stones does not fit (the pour box, the bed, the boulder's side), draws again from streams
+/// derived from the seed. Throws ScenarioError (bad params, stones that fit in no draw, malformed
+/// VPG files).
 WorldSpec BuildScenarioWorld(const ScenarioParams& params, const WorldParams& world = {},
                              ScenarioReport* report = nullptr);
 

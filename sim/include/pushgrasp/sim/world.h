@@ -1,6 +1,6 @@
 #pragma once
 // The simulated world: a gravel bed (seeded heightfield) in a walled box on a table in front of the
-// robot, stones, an optional boulder, an optional pouring box, and the sample container.
+// robot, stones, boulders, an optional pouring box, and the sample container.
 //
 // World frame W (SI units): origin on the floor below the centre of the robot's base, z up, x
 // forward (the robot stands at the origin facing +x), y to the robot's left. Default layout:
@@ -128,7 +128,9 @@ struct WorldSpec {
   WorldParams params;
   Heightfield bed;
   std::vector<BodySpec> stones;
-  std::optional<BodySpec> boulder;  ///< static (immovable); density unused
+  /// Static (immovable) boulders; density unused. Their geoms and bodies take their names (the
+  /// first is "boulder").
+  std::vector<BodySpec> boulders;
   std::optional<PourBoxSpec> pour_box;
   /// MJCF fragments spliced in verbatim (the robot issue adds its model here): inside <asset>,
   /// inside <worldbody>, and top-level sections after </worldbody> (<actuator>, <sensor>,
