@@ -1,5 +1,5 @@
 # What `cmake --install` puts under the prefix besides the targets (which pushgrasp_add_library,
-# pushgrasp_add_module and apps/ install): the scenarios, the faults and the teach-in data, the licences, and
+# pushgrasp_add_module and apps/ install): the scenarios, the faults, the robot profiles and the teach-in data, the licences, and
 # the CMake package for find_package(pushgrasp CONFIG).
 include(CMakePackageConfigHelpers)
 
@@ -8,6 +8,8 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/scenarios
   DESTINATION ${PUSHGRASP_INSTALL_DATADIR}/config FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/faults
+  DESTINATION ${PUSHGRASP_INSTALL_DATADIR}/config FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/robots
   DESTINATION ${PUSHGRASP_INSTALL_DATADIR}/config FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/teach_in DESTINATION ${PUSHGRASP_INSTALL_DATADIR}/data)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/real/vpg

@@ -18,6 +18,7 @@ pushgrasp_add_library(sim
     src/grasp_survey.cc
     src/stone_watch.cc
     src/faults.cc
+    src/robot_profile.cc
   PUBLIC_DEPS pushgrasp::core pushgrasp::robot mujoco::mujoco
   PRIVATE_DEPS pushgrasp::io $<BUILD_INTERFACE:pushgrasp_osmesa> ${CMAKE_DL_LIBS} yaml-cpp)
 

@@ -313,8 +313,9 @@ MyRobot::MyRobot(std::vector<CameraFrame> frames, const pushgrasp::WorkspaceRegi
       hand_(&scene_, &robot_),
       left_ft_(ArmSide::kLeft, &scene_, &left_arm_, &robot_, &hand_),
       right_ft_(ArmSide::kRight, &scene_, &right_arm_, &robot_, &hand_),
-      robot_{&camera_,   &head_, &left_arm_, &right_arm_, &left_ft_,
-             &right_ft_, &hand_, &base_,     &kinematics_} {}
+      clock_(&scene_),
+      robot_{&camera_,   &head_, &left_arm_, &right_arm_,  &left_ft_,
+             &right_ft_, &hand_, &base_,     &kinematics_, &clock_} {}
 
 pushgrasp::WorkspaceRegion RecordedBed() {
   pushgrasp::WorkspaceRegion bed;

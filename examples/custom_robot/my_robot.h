@@ -148,6 +148,17 @@ class StandInHand final : public pushgrasp::robot::Hand {
   Eigen::Vector3d picked_W_ = Eigen::Vector3d::Zero();
 };
 
+/// The scene's time: it passes when the robot waits (the stand-in's commands are instantaneous).
+class SceneClock final : public pushgrasp::robot::Clock {
+ public:
+  explicit SceneClock(Scene* scene) : scene_(scene) {}
+  double Now() const override { return scene_->time_s; }
+  void Wait(double duration_s) override { scene_->time_s += duration_s; }
+
+ private:
+  Scene* scene_;
+};
+
 /// Force in the tool frame's axes: the weight below the wrist (hand or rod, and a held stone),
 /// and a contact force where the tool tip is below the scene's surface: up against the hand,
 /// against the motion for the rod (a stone sliding, at most kSlideN). No torque.
@@ -190,6 +201,7 @@ class MyRobot {
   OdometryBase base_;
   StandInHand hand_;
   WristFt left_ft_, right_ft_;
+  SceneClock clock_;
   pushgrasp::robot::Robot robot_;
 };
 

@@ -102,6 +102,7 @@ bool ReturnToView(const Robot& robot, const ScanView& view) {
 CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
                                const CollectionParams& params, CollectionObserver* observer) {
   params.Validate();
+  if (!robot.clock) throw std::invalid_argument("RunCollection: Robot.clock is not set");
   CollectionObserver none;
   CollectionObserver& obs = observer ? *observer : none;
   PipelineState state = MakePipelineState(params.pipeline);
@@ -121,7 +122,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
   int unusable = 0;       // frames in a row whose segmentation found no support plane
   int base_failures = 0;  // base moves in a row that stopped short
   for (;;) {
-    robot.hand->Wait(params.frame_period_s);
+    robot.clock->Wait(params.frame_period_s);
     const CameraFrame frame = robot.camera->Capture();
     DepthToCloud(frame.depth, frame.intrinsics, &cloud_C);
     if (params.workspace) CropToWorkspace(frame.X_WC, *params.workspace, &cloud_C);

@@ -280,6 +280,18 @@ class SimRobot::FtImpl final : public robot::ForceTorqueSensor {
   robot::Wrench bias_;
 };
 
+class SimRobot::ClockImpl final : public robot::Clock {
+ public:
+  explicit ClockImpl(SimRobot& r) : r_(r) {}
+  double Now() const override { return r_.sim_.time(); }
+  void Wait(double duration_s) override {
+    if (duration_s > 0) r_.Step(Steps(r_.sim_.model(), duration_s));
+  }
+
+ private:
+  SimRobot& r_;
+};
+
 class SimRobot::BaseImpl final : public robot::MobileBase {
  public:
   BaseImpl(SimRobot& r, std::uint64_t seed)
@@ -522,6 +534,7 @@ SimRobot::SimRobot(Simulation& sim, const SimRobotParams& params) : sim_(sim), p
   base_ = std::make_unique<BaseImpl>(*this, DeriveSeed(params_.seed, 0xba5e));
   head_ = std::make_unique<HeadImpl>(*this);
   camera_ = std::make_unique<CameraImpl>(*this, DeriveSeed(params_.seed, 0xca3e7a));
+  clock_ = std::make_unique<ClockImpl>(*this);
   robot_.camera = camera_.get();
   robot_.head = head_.get();
   robot_.left_arm = arms_[0].get();
@@ -531,6 +544,7 @@ SimRobot::SimRobot(Simulation& sim, const SimRobotParams& params) : sim_(sim), p
   robot_.hand = hand_.get();
   robot_.base = base_.get();
   robot_.kinematics = kinematics_.get();
+  robot_.clock = clock_.get();
   if (params_.faults.slip.probability > 0) slip_ = std::make_unique<SlipInjector>(*this);
 
   const int root = Id(m, mjOBJ_BODY, RobotNames::kRootBody);

@@ -87,6 +87,16 @@ TEST(CollectionTest, AnEmptyFloorEndsTheRunAfterOneDecisionsWorthOfFrames) {
   EXPECT_THAT(rig.observer.decisions, ::testing::ElementsAre(ActionType::kStop));
 }
 
+TEST(CollectionTest, FramesArePacedByTheRobotsClock) {
+  Rig rig(0);
+  const CollectionParams p = Params();
+  const CollectionResult r = RunCollection(rig.fake.robot, rig.segmenter, p, &rig.observer);
+  // The fake's hand never waits on its own; the clock advanced one frame period per frame.
+  EXPECT_NEAR(rig.fake.clock.now_s, r.frames * p.frame_period_s, 1e-9);
+  rig.fake.robot.clock = nullptr;
+  EXPECT_THROW(RunCollection(rig.fake.robot, rig.segmenter, p, nullptr), std::invalid_argument);
+}
+
 TEST(CollectionTest, ABlindCameraIsARobotFaultNotAnEmptyWorkspace) {
   Rig rig(1000);
   CollectionParams p = Params();

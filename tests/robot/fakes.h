@@ -108,6 +108,14 @@ class FixedBase final : public MobileBase {
   int moves = 0;
 };
 
+/// Time that passes only when waited for.
+class ManualClock final : public Clock {
+ public:
+  double Now() const override { return now_s; }
+  void Wait(double duration_s) override { now_s += duration_s; }
+  double now_s = 0.0;
+};
+
 /// Six finger angles summing to `sum`.
 inline Eigen::VectorXd Fingers(double sum) { return Eigen::VectorXd::Constant(6, sum / 6.0); }
 
@@ -124,6 +132,7 @@ struct FakeRobot {
     robot.hand = &hand;
     robot.base = &base;
     robot.kinematics = &kin;
+    robot.clock = &clock;
   }
   void PlaceTool(ArmSide side, const Eigen::Vector3d& p) {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
@@ -136,6 +145,7 @@ struct FakeRobot {
   FakeFt ft, left_ft;
   ::testing::NiceMock<MockHand> hand;
   FixedBase base;
+  ManualClock clock;
   Robot robot;
 };
 

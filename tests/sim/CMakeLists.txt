@@ -12,6 +12,6 @@ target_compile_definitions(sim_cli_test PRIVATE PUSHGRASP_CLI="$<TARGET_FILE:pus
 add_dependencies(sim_cli_test pushgrasp)
 
 # The robot (issue 4): model, kinematics, simulated interfaces, skills in the simulated world.
-foreach(name robot_model mujoco_kinematics sim_robot skill_trial grasp_survey)
+foreach(name robot_model mujoco_kinematics sim_robot skill_trial grasp_survey robot_profile)
   pushgrasp_add_test(sim_${name}_test SOURCES ${name}_test.cc DEPS pushgrasp::sim mujoco::mujoco)
 endforeach()

@@ -114,6 +114,17 @@ class MobileBase {
   virtual Pose2d Odometry() const = 0;
 };
 
+/// The robot's time: a real robot's clock, a simulator's simulated time. The loop paces its frames
+/// with it and counts the time it spends (driving, for one).
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  /// Seconds since an arbitrary start; never decreases.
+  virtual double Now() const = 0;
+  /// Lets the robot run for duration_s holding every command.
+  virtual void Wait(double duration_s) = 0;
+};
+
 class Kinematics;
 
 /// Everything a skill may use. Pointers are non-owning and must outlive the skills' calls.
@@ -127,6 +138,7 @@ struct Robot {
   Hand* hand = nullptr;
   MobileBase* base = nullptr;
   const Kinematics* kinematics = nullptr;
+  Clock* clock = nullptr;
 
   Arm& arm(ArmSide s) const { return *(s == ArmSide::kLeft ? left_arm : right_arm); }
   ForceTorqueSensor& ft(ArmSide s) const { return *(s == ArmSide::kLeft ? left_ft : right_ft); }

@@ -114,12 +114,14 @@ class SimRobot {
   class BaseImpl;
   class HeadImpl;
   class CameraImpl;
+  class ClockImpl;
   friend class ArmImpl;
   friend class HandImpl;
   friend class FtImpl;
   friend class BaseImpl;
   friend class HeadImpl;
   friend class CameraImpl;
+  friend class ClockImpl;
   class SlipInjector;
 
   void ReportFault(const std::string& fault, const std::string& detail);
@@ -133,6 +135,7 @@ class SimRobot {
   std::unique_ptr<BaseImpl> base_;
   std::unique_ptr<HeadImpl> head_;
   std::unique_ptr<CameraImpl> camera_;
+  std::unique_ptr<ClockImpl> clock_;
   robot::Robot robot_;
   std::function<void(Simulation&)> callback_;
   std::function<void(const FaultEvent&)> fault_callback_;
