@@ -909,13 +909,15 @@ void AddEvalCommand(CLI::App& app) {
       "             full system (E1 with pushing)\n"
       "  faults     the pile with faults injected into the simulated robot (run --faults), per\n"
       "             fault class and all at once, against the same seeds without faults\n"
+      "  field      12 stones on a 2.4 m x 1.2 m bed, more than one view: stones collected (those\n"
+      "             not beside a boulder apart), relocations, metres driven, views, times\n"
       "  all        e1, e2, e3 and ablations\n"
       "--plan FILE writes one self-contained shell command per trial instead (GNU parallel,\n"
       "Slurm); --collect DIR... aggregates trial folders into results.csv and report.md.\n"
       "Exit codes: 0 every trial ran, 1 a trial failed (crash, timeout, no summary; recorded in\n"
       "results.csv, the eval goes on) or another failure, 2 bad options, 3 unreadable input.");
   cmd->add_option("--experiment", o->experiments,
-                  "e1, e2, e3, ablations, faults or all (repeatable)")
+                  "e1, e2, e3, ablations, faults, field or all (repeatable)")
       ->capture_default_str();
   cmd->add_option("--trials", o->trials, "seeds per variant, >= 1")->capture_default_str();
   cmd->add_option("--jobs,-j", o->jobs, "trials run at the same time, >= 1")->capture_default_str();

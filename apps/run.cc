@@ -26,9 +26,11 @@
 #include "pushgrasp/robot/teach_in.h"
 #include "pushgrasp/sim/faults.h"
 #include "pushgrasp/sim/robot_model.h"
+#include "pushgrasp/sim/robot_profile.h"
 #include "pushgrasp/sim/scenario.h"
 #include "pushgrasp/sim/sim_robot.h"
 #include "pushgrasp/sim/stone_watch.h"
+#include "pushgrasp/viz/draw.h"
 #include "pushgrasp/viz/overview.h"
 
 namespace pushgrasp::apps {
@@ -50,6 +52,7 @@ struct RunOptions {
   bool view = false;     // write the replay page (replay.html) at the end
   std::string teach_in;  // empty: the compiled-in sweep
   std::string faults;    // empty: none; a preset name or a YAML file (sim/faults.h)
+  std::string robot;     // empty: the built-in profile (sim/robot_profile.h)
 };
 
 json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -72,8 +75,10 @@ json Quaternion(const Eigen::Matrix3d& R) {
 // Writes the log and the pictures as the loop goes, and the progress line.
 class RunRecorder final : public robot::CollectionObserver {
  public:
-  RunRecorder(const fs::path& dir, sim::Simulation& sim, const sim::SimRobot& robot, bool quiet)
-      : dir_(dir),
+  RunRecorder(const fs::path& dir, sim::Simulation& sim, const sim::SimRobot& robot, int num_views,
+              bool quiet)
+      : num_views_(num_views),
+        dir_(dir),
         sim_(sim),
         robot_(robot),
         quiet_(quiet),
@@ -152,8 +157,10 @@ class RunRecorder final : public robot::CollectionObserver {
   void OnDecision(int index, const Decision& d, const PipelineState& state,
                   double planning_ms) override {
     action_ = index;
+    view_ = state.current_view;
     json j = {{"type", "decision"},
               {"action", index},
+              {"view", view_},
               {"decision", ToString(d.type)},
               {"reason", d.reason},
               {"theta_prime", d.selection.candidates.size()},
@@ -235,7 +242,13 @@ class RunRecorder final : public robot::CollectionObserver {
       char name[32];
       std::snprintf(name, sizeof name, "%03d", index);
       const fs::path stem = dir_ / "steps" / name;
-      WritePngRgb(stem.string() + ".png", viz::RenderOverview(in));
+      RgbImage overview = viz::RenderOverview(in);
+      // Which view of the scan the frame is from, in the top left corner.
+      const std::string label =
+          "VIEW " + std::to_string(view_ + 1) + "/" + std::to_string(num_views_);
+      viz::DrawText(overview, 5, 5, label, viz::kBlack, 2);
+      viz::DrawText(overview, 4, 4, label, viz::kWhite, 2);
+      WritePngRgb(stem.string() + ".png", overview);
       // The frame the decision saw, for `pushgrasp detect NNN.depth.png --intrinsics
       // NNN.camera.yaml`.
       WriteDepthPng(stem.string() + ".depth.png", frame_->depth);
@@ -347,12 +360,15 @@ class RunRecorder final : public robot::CollectionObserver {
     if (quiet_) return;
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    std::fprintf(stderr, "\raction %d | collected %d | frames %d | sim %.1f s | wall %.1f s   ",
-                 actions, collected_, frames_, sim_.time(), wall);
+    std::fprintf(
+        stderr, "\rview %d/%d | action %d | collected %d | frames %d | sim %.1f s | wall %.1f s   ",
+        view_ + 1, num_views_, actions, collected_, frames_, sim_.time(), wall);
   }
 
   static constexpr long kWatchSteps = 10;  // 20 ms at the 2 ms step
 
+  int num_views_;
+  int view_ = 0;  // the view of the newest decision
   fs::path dir_;
   sim::Simulation& sim_;
   const sim::SimRobot& robot_;
@@ -404,6 +420,13 @@ int RunTrial(const RunOptions& o) {
   if (o.no_push) config.pipeline.allow_push = false;
   const bool push = config.pipeline.allow_push;
   const robot::SweepTrajectory sweep = LoadTeachIn(o.teach_in);
+  sim::RobotProfile profile;
+  try {
+    profile = sim::ResolveRobotProfile(o.robot);
+    sim::RequireSimulatedHardware(profile);
+  } catch (const sim::RobotProfileError& e) {
+    throw ConfigError(std::string("--robot: ") + e.what());
+  }
   sim::FaultParams faults;
   if (!o.faults.empty()) {
     try {
@@ -435,7 +458,25 @@ int RunTrial(const RunOptions& o) {
   sim::SimRobot sim_robot(simulation, robot_params);
   simulation.Settle(scenario);
   int stones_total = 0;
-  for (const sim::StoneTruth& s : simulation.Truth().stones) stones_total += s.in_workspace;
+  // Scoring only: the stones lying beside a boulder at the start (within kBesideBoulderM of its
+  // footprint), which the field's target leaves out.
+  constexpr double kBesideBoulderM = 0.03;
+  std::vector<int> beside_boulder;
+  for (const sim::StoneTruth& s : simulation.Truth().stones) {
+    stones_total += s.in_workspace;
+    if (!s.in_workspace) continue;
+    for (const sim::BodySpec& b : spec.boulders) {
+      const double gap =
+          (s.X_WS.translation() - b.X_WB.translation()).head<2>().norm() -
+          sim::HorizontalRadius(b.vertices, b.X_WB.linear()) -
+          sim::HorizontalRadius(spec.stones[static_cast<std::size_t>(s.index)].vertices,
+                                s.X_WS.linear());
+      if (gap < kBesideBoulderM) {
+        beside_boulder.push_back(s.index);
+        break;
+      }
+    }
+  }
 
   const sim::BedParams& bed = spec.params.bed;
   robot::CollectionParams p;
@@ -449,26 +490,43 @@ int RunTrial(const RunOptions& o) {
   };
   constexpr double kWallMargin = 0.02;     // keeps the inner faces of the walls out of the region
   constexpr double kRodClearance = 0.015;  // the rod's radius (12 mm) and a little
+  const Eigen::AlignedBox2d bed_W = bed_inside(0.0);
   const Eigen::AlignedBox2d crop = bed_inside(kWallMargin);
   WorkspaceRegion region;
   region.min_W = crop.min();
   region.max_W = crop.max();
   region.floor_z_W = bed.surface_z_m;
+  // The robot's workspace: the part of the bed its hand reaches from the strip its base drives on
+  // (a field bed deeper than that is only seen beyond it).
+  region = sim::ReachableWorkspace(profile, bed_W, region);
   p.workspace = region;
+  // Pushes go toward the workspace centre: the bed's, or the reachable band's when the bed is
+  // deeper than the arm reaches.
+  if (region.max_W.x() < crop.max().x()) {
+    p.pipeline.workspace_centre_W.x() = 0.5 * (region.min_W.x() + region.max_W.x());
+  }
   p.pipeline.push_area_W = bed_inside(kRodClearance);
   p.pipeline.seed = DeriveSeed(scenario.seed, 0x91be);
   p.grasp = config.grasp;
   p.sweep.sweep = sweep;
-  p.safe_right = sim_robot.SafeMotion(robot::ArmSide::kRight);
-  p.safe_left = sim_robot.SafeMotion(robot::ArmSide::kLeft);
-  const robot::Pose2d start = sim_robot.robot().base->Odometry();
-  p.views = {{start, p.pipeline.workspace_centre_W}};
-  p.pipeline.num_views = 1;
-  p.carry_path_B.clear();
-  for (const Eigen::Isometry3d& X_WT : sim_robot.ContainerPath()) {
-    p.carry_path_B.push_back(start.ToIsometry().inverse() * X_WT);
+  const robot::Kinematics& kinematics = sim_robot.kinematics();
+  try {
+    p.safe_right = sim::SafeMotion(profile, robot::ArmSide::kRight, kinematics);
+    p.safe_left = sim::SafeMotion(profile, robot::ArmSide::kLeft, kinematics);
+  } catch (const sim::RobotProfileError& e) {
+    throw ConfigError(std::string("--robot: ") + e.what());
   }
-  p.frame_period_s = 1.0 / sim::CameraPreset(o.camera).fps;
+  p.carry_path_B = sim::CarryPath_B(profile);
+  p.placement = sim::BasePlacement(profile, bed_W);
+  p.look.camera_B = profile.camera.pan_tilt_m;
+  // The views: computed from the workspace, the camera and the arm's reach (core/scan).
+  const robot::Pose2d start = sim_robot.robot().base->Odometry();
+  const sim::CameraModelParams camera_model = sim::CameraPreset(o.camera);
+  robot::SetScanViews(
+      PlanScanViews(region, sim::ScanViews(profile, camera_model.Intrinsics(), bed_W, region,
+                                           Eigen::Vector2d(start.x_m, start.y_m))),
+      &p);
+  p.frame_period_s = 1.0 / camera_model.fps;
 
   WriteTextFile(dir / "config.yaml",
                 "run:\n  scenario: " + scenario.name +
@@ -476,17 +534,24 @@ int RunTrial(const RunOptions& o) {
                     "\n  backend: " + o.backend + "\n  push: " + (push ? "true" : "false") +
                     "\n  max_actions: " + std::to_string(config.pipeline.max_actions) +
                     "\n  teach_in: " + (o.teach_in.empty() ? "default" : o.teach_in) +
-                    "\n  faults: " + (o.faults.empty() ? "none" : o.faults) + "\n" +
+                    "\n  faults: " + (o.faults.empty() ? "none" : o.faults) +
+                    "\n  robot: " + (o.robot.empty() ? "built-in" : o.robot) + "\n" +
                     ConfigToYaml(config) + "scenario:\n" + Indent(sim::ScenarioToYaml(scenario)) +
-                    "faults:\n" + Indent(sim::FaultsToYaml(faults)));
+                    "faults:\n" + Indent(sim::FaultsToYaml(faults)) + "robot:\n" +
+                    Indent(sim::RobotProfileToYaml(profile)));
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
-  RunRecorder recorder(dir, simulation, sim_robot, o.quiet);
+  RunRecorder recorder(dir, simulation, sim_robot, static_cast<int>(p.views.size()), o.quiet);
   {
     // The log's first line: what stays fixed over the trial, for the replay (`pushgrasp view`).
     json views = json::array();
     for (const robot::ScanView& v : p.views) {
-      views.push_back({{"base", Pose(v.base)}, {"look_at_W", Vec(v.look_at_W)}});
+      json view = {{"base", Pose(v.base)}, {"look_at_W", Vec(v.look_at_W)}};
+      if (v.coverage_W) {
+        view["coverage_W"] = {{"min_W", Vec2(v.coverage_W->min())},
+                              {"max_W", Vec2(v.coverage_W->max())}};
+      }
+      views.push_back(std::move(view));
     }
     json stones = json::array();  // scoring only: each stone's extent in its body frame
     for (std::size_t i = 0; i < spec.stones.size(); ++i) {
@@ -536,12 +601,16 @@ int RunTrial(const RunOptions& o) {
   const robot::CollectionResult r =
       robot::RunCollection(sim_robot.robot(), *segmenter, p, &recorder);
   recorder.Finish();
-  sim_robot.robot().hand->Wait(0.5);  // let the last stone settle in the container
+  sim_robot.robot().clock->Wait(0.5);  // let the last stone settle in the container
   sim_robot.set_step_callback({});
   sim_robot.set_fault_callback({});
 
   const std::vector<int> in_container = sim_robot.StonesInContainer();
   const int collected = static_cast<int>(in_container.size());
+  int beside_collected = 0;
+  for (const int i : beside_boulder)
+    beside_collected +=
+        std::find(in_container.begin(), in_container.end(), i) != in_container.end();
   json stones_left = json::array();  // scoring only: where the stones not collected ended up
   for (const sim::StoneTruth& s : simulation.Truth().stones) {
     if (std::find(in_container.begin(), in_container.end(), s.index) != in_container.end()) {
@@ -556,6 +625,8 @@ int RunTrial(const RunOptions& o) {
   }
   double planning = 0.0;
   for (double ms : r.planning_ms) planning += ms;
+  json views_status = json::array();
+  for (const ViewStatus v : r.view_status) views_status.push_back(ToString(v));
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const json summary = {
@@ -569,6 +640,8 @@ int RunTrial(const RunOptions& o) {
       {"stones_total", stones_total},
       {"stones_collected", collected},
       {"stones_collected_sensed", r.counts.samples},
+      {"stones_beside_boulder", beside_boulder.size()},
+      {"beside_boulder_collected", beside_collected},
       {"grasps", r.counts.grasps},
       {"grasp_failures", r.counts.grasp_failures},
       {"pushes", r.counts.pushes},
@@ -576,6 +649,12 @@ int RunTrial(const RunOptions& o) {
       {"border_pushes", r.counts.border_pushes},
       {"too_heavy", r.too_heavy},
       {"scans", r.scans},
+      {"views", p.views.size()},
+      {"views_status", views_status},
+      {"relocations", r.relocations},
+      {"looks", r.looks},
+      {"metres_driven", r.driven_m},
+      {"driving_s", r.driving_s},
       {"actions", r.counts.actions},
       {"frames", r.frames},
       {"stop_reason", ToString(r.stop)},
@@ -606,6 +685,10 @@ int RunTrial(const RunOptions& o) {
       "heavy)\n",
       "pushes", r.counts.pushes, r.counts.push_failures, r.too_heavy, r.too_heavy == 1 ? "" : "s");
   std::printf("%-26s %d\n", "actions", r.counts.actions);
+  std::printf("%-26s %d (%d scans, %d closer looks)\n", "views", static_cast<int>(p.views.size()),
+              r.scans, r.looks);
+  std::printf("%-26s %d relocations, %.2f m driven in %.1f s\n", "base", r.relocations, r.driven_m,
+              r.driving_s);
   std::printf("%-26s %s\n", "stop reason", std::string(ToString(r.stop)).c_str());
   std::printf("%-26s %.1f s simulated, %.1f s wall\n", "time", simulation.time(), wall);
   std::printf("%-26s %.1f ms\n", "planning per action",
@@ -655,6 +738,10 @@ void AddRunCommand(CLI::App& app) {
                   "inject faults into the simulated robot: a YAML file (see sim/README.md) or a "
                   "preset (none, depth_dropout, ft, odometry, slip, servo_timeout, base_short, "
                   "all); seeded by the file's seed and the trial's");
+  cmd->add_option("--robot", o->robot,
+                  "robot profile, a YAML file (see config/robots/armar6_sim.yaml): safe poses, "
+                  "carry path, camera mount, arm roles, reach, base strip; default: the built-in "
+                  "profile of the simulated ARMAR-6");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->add_flag("--view", o->view,
                 "write the 3D replay of the trial, RUN_DIR/replay.html, at the end (see "

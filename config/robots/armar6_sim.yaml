@@ -19,9 +19,11 @@ camera:
   pan_rad: [-1.5, 1.5]
   tilt_rad: [-0.5, 1.4]                   # positive: looking down
 reach_m: 1.0                              # the hand reaches the gravel this far ahead of the base
+reach_width_m: 0.8                        # the band the arm works on from one base pose
 base:
-  standoff_m: 0.4                         # base origin to the bed's near inner edge, closest
-  strip_depth_m: 0.45                     # and this much further back
+  standoff_m: 0.45                        # base origin to the bed's near inner edge, scanning
+  advance_m: 0.05                         # it may come this much closer (for a grasp)
+  strip_depth_m: 0.45                     # the strip it may stand on, from its front back
   side_margin_m: 0.05                     # beyond each end of the bed
   step_m: 0.05                            # placement grid
   min_limit_distance: 0.02                # joint-limit margin at a placement, rad

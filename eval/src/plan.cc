@@ -12,7 +12,8 @@ namespace pushgrasp::eval {
 namespace {
 
 // "all" is the paper's experiments, the first four.
-constexpr std::array<std::string_view, 5> kExperiments = {"e1", "e2", "e3", "ablations", "faults"};
+constexpr std::array<std::string_view, 6> kExperiments = {"e1",        "e2",     "e3",
+                                                          "ablations", "faults", "field"};
 constexpr std::size_t kPaperExperiments = 4;
 
 struct VariantSpec {
@@ -45,6 +46,8 @@ constexpr VariantSpec kVariants[] = {
     {"faults", "servo_timeout", "pile", false, "", "servo_timeout"},
     {"faults", "base_short", "pile", false, "", "base_short"},
     {"faults", "all", "pile", false, "", "all"},
+    // A site larger than one view (issue 19): computed scan views, relocation.
+    {"field", "push", "field", false, "", ""},
 };
 
 bool Needs(const char c) {
@@ -81,7 +84,7 @@ std::vector<std::string> ResolveExperiments(const std::vector<std::string>& name
       wanted.insert(n);
     } else {
       throw std::invalid_argument("--experiment: unknown experiment '" + n +
-                                  "' (known: e1, e2, e3, ablations, faults, all)");
+                                  "' (known: e1, e2, e3, ablations, faults, field, all)");
     }
   }
   std::vector<std::string> out;

@@ -207,6 +207,82 @@ void Faults(const std::vector<GroupSummary>& groups, const std::vector<TrialResu
   out << "\n";
 }
 
+// The field experiment (issue 19): a bed larger than one view. The target counts the stones not
+// beside a boulder (the E2 cases are not the point here).
+void Field(const std::vector<TrialResult>& results, std::ostringstream& out) {
+  std::vector<const TrialResult*> trials;
+  for (const TrialResult& r : results)
+    if (r.experiment == "field") trials.push_back(&r);
+  if (trials.empty()) return;
+  out << "## Field: a site larger than one view\n\n"
+      << "Scenario " << Scenarios(results, "field")
+      << ": a 2.4 m x 1.2 m bed, the robot starting at one end; computed scan views, base "
+         "relocation. Free stones: stones not beside a boulder at the start (simulation truth), "
+         "collected of those; beside: the same for the stones beside a boulder. Per trial: mean "
+         "[95 % CI] over the trials that ran.\n\n";
+  std::vector<double> free_rate, relocations, metres, driving, views, scans, actions, sim, wall;
+  int free_total = 0, free_collected = 0, beside_total = 0, beside_collected = 0, failed = 0;
+  for (const TrialResult* r : trials) {
+    if (!r->ok) {
+      ++failed;
+      continue;
+    }
+    const int free = r->stones_total - r->stones_beside_boulder;
+    const int got = r->stones_collected - r->beside_boulder_collected;
+    free_total += free;
+    free_collected += got;
+    beside_total += r->stones_beside_boulder;
+    beside_collected += r->beside_boulder_collected;
+    if (free > 0) free_rate.push_back(static_cast<double>(got) / free);
+    relocations.push_back(r->relocations);
+    metres.push_back(r->metres_driven);
+    driving.push_back(r->driving_s);
+    views.push_back(r->views);
+    scans.push_back(r->scans);
+    actions.push_back(r->actions);
+    sim.push_back(r->sim_time_s);
+    wall.push_back(r->wall_time_s);
+  }
+  const auto ci = [](const std::vector<double>& v, int digits) {
+    return v.empty() ? std::string("–") : MeanCi(Describe(v), digits);
+  };
+  const std::string trial_count =
+      std::to_string(trials.size()) + (failed ? " (" + std::to_string(failed) + " failed)" : "");
+  const double rate = free_total ? static_cast<double>(free_collected) / free_total : kNaN;
+  out << Header({"trials", "free stones collected", "per trial", "beside a boulder collected",
+                 "actions", "relocations", "metres driven", "driving s", "views", "scans", "sim s",
+                 "wall s"});
+  out << Row({trial_count,
+              std::to_string(free_collected) + "/" + std::to_string(free_total) + " (" +
+                  Percent(rate) + ")",
+              ci(free_rate, 3),
+              std::to_string(beside_collected) + "/" + std::to_string(beside_total), ci(actions, 1),
+              ci(relocations, 1), ci(metres, 2), ci(driving, 1), ci(views, 1), ci(scans, 1),
+              ci(sim, 0), ci(wall, 0)});
+  out << "\n";
+  out << Header({"trial", "free stones", "beside", "actions", "relocations", "metres", "views",
+                 "scans", "looks", "stop", "sim s", "wall s"});
+  for (const TrialResult* r : trials) {
+    if (!r->ok) {
+      std::vector<std::string> cells(12, "–");
+      cells[0] = r->id;
+      cells[9] = "failed: " + r->reason;
+      out << Row(cells);
+      continue;
+    }
+    out << Row({r->id,
+                std::to_string(r->stones_collected - r->beside_boulder_collected) + "/" +
+                    std::to_string(r->stones_total - r->stones_beside_boulder),
+                std::to_string(r->beside_boulder_collected) + "/" +
+                    std::to_string(r->stones_beside_boulder),
+                std::to_string(r->actions), std::to_string(r->relocations),
+                Fixed(r->metres_driven, 2), std::to_string(r->views), std::to_string(r->scans),
+                std::to_string(r->looks), r->stop_reason, Fixed(r->sim_time_s, 1),
+                Fixed(r->wall_time_s, 1)});
+  }
+  out << "\n";
+}
+
 void E3(const ReportInput& in, const std::vector<GroupSummary>& groups, std::ostringstream& out) {
   if (in.timing.empty()) return;
   // Paper, Table I (PC: i7-7700; PITX: Atom E3845), ms per grasp hypothesis.
@@ -346,6 +422,7 @@ std::string RenderReport(const ReportInput& in) {
   E2(groups, out);
   Ablations(groups, out);
   Faults(groups, in.results, out);
+  Field(in.results, out);
   E3(in, groups, out);
   if (!in.plots.empty()) {
     out << "## Plots\n\n";

@@ -102,7 +102,11 @@ const std::vector<Column>& Columns() {
   };
   static const std::vector<Column> kAll = [] {
     std::vector<Column> all = kColumns;
-    for (Column c : {PUSHGRASP_INT(stones_lost_container), PUSHGRASP_INT(faults_injected)}) {
+    for (Column c :
+         {PUSHGRASP_INT(stones_lost_container), PUSHGRASP_INT(faults_injected),
+          PUSHGRASP_INT(views), PUSHGRASP_INT(scans), PUSHGRASP_INT(looks),
+          PUSHGRASP_INT(relocations), PUSHGRASP_DOUBLE(metres_driven), PUSHGRASP_DOUBLE(driving_s),
+          PUSHGRASP_INT(stones_beside_boulder), PUSHGRASP_INT(beside_boulder_collected)}) {
       c.optional = true;
       all.push_back(std::move(c));
     }
@@ -267,6 +271,16 @@ TrialResult ResultFromSummary(const std::string& id, const std::string& summary_
   r.action_selection_ms = Get<double>(split, "action_selection", source + ": decision_ms");
   r.grasp_selection_ms = Get<double>(split, "grasp_selection", source + ": decision_ms");
   r.push_generation_ms = Get<double>(split, "push_generation", source + ": decision_ms");
+  if (j.contains("relocations")) {  // since the field scenario: all of these
+    r.views = Get<int>(j, "views", source);
+    r.scans = Get<int>(j, "scans", source);
+    r.looks = Get<int>(j, "looks", source);
+    r.relocations = Get<int>(j, "relocations", source);
+    r.metres_driven = Get<double>(j, "metres_driven", source);
+    r.driving_s = Get<double>(j, "driving_s", source);
+    r.stones_beside_boulder = Get<int>(j, "stones_beside_boulder", source);
+    r.beside_boulder_collected = Get<int>(j, "beside_boulder_collected", source);
+  }
   return r;
 }
 

@@ -103,8 +103,12 @@ void RobotProfile::Validate() const {
   RequireRange(camera.pan_rad, -M_PI, M_PI, "camera.pan_rad");
   RequireRange(camera.tilt_rad, -0.5 * M_PI, 0.5 * M_PI, "camera.tilt_rad");
   Require(std::isfinite(reach_m) && reach_m > 0 && reach_m < 5, "reach_m", "must be in (0, 5) m");
+  Require(std::isfinite(reach_width_m) && reach_width_m > 0 && reach_width_m < 5, "reach_width_m",
+          "must be in (0, 5) m");
   const BaseProfile& b = base;
   Require(std::isfinite(b.standoff_m) && b.standoff_m > 0, "base.standoff_m", "must be > 0");
+  Require(std::isfinite(b.advance_m) && b.advance_m >= 0 && b.advance_m < b.standoff_m,
+          "base.advance_m", "must be in [0, base.standoff_m)");
   Require(std::isfinite(b.strip_depth_m) && b.strip_depth_m >= 0, "base.strip_depth_m",
           "must be >= 0");
   Require(std::isfinite(b.side_margin_m) && b.side_margin_m >= 0, "base.side_margin_m",
@@ -113,7 +117,8 @@ void RobotProfile::Validate() const {
   Require(b.min_limit_distance >= 0 && b.min_limit_distance < 0.5, "base.min_limit_distance",
           "must be in [0, 0.5)");
   Require(std::isfinite(b.speed_mps) && b.speed_mps > 0, "base.speed_mps", "must be > 0");
-  Require(reach_m > b.standoff_m, "reach_m", "must be > base.standoff_m (the bed out of reach)");
+  Require(reach_m > b.standoff_m - b.advance_m, "reach_m",
+          "must be > base.standoff_m - base.advance_m (the bed out of reach)");
 }
 
 RobotProfile DefaultRobotProfile() { return RobotProfile{}; }
@@ -129,7 +134,7 @@ RobotProfile ParseRobotProfile(const std::string& yaml_text, const std::string& 
   RobotProfile p;
   if (!root || root.IsNull()) return p;
   const Reader r(root, "", source_name);
-  r.Keys({"name", "arms", "safe_pose", "carry_path", "camera", "reach_m", "base"});
+  r.Keys({"name", "arms", "safe_pose", "carry_path", "camera", "reach_m", "reach_width_m", "base"});
   r.Get("name", &p.name);
   if (r.Has("arms")) {
     const Reader a = r.Child("arms");
@@ -163,11 +168,13 @@ RobotProfile ParseRobotProfile(const std::string& yaml_text, const std::string& 
     c.Get("tilt_rad", &p.camera.tilt_rad);
   }
   r.Get("reach_m", &p.reach_m);
+  r.Get("reach_width_m", &p.reach_width_m);
   if (r.Has("base")) {
     const Reader b = r.Child("base");
-    b.Keys({"standoff_m", "strip_depth_m", "side_margin_m", "step_m", "min_limit_distance",
-            "speed_mps"});
+    b.Keys({"standoff_m", "advance_m", "strip_depth_m", "side_margin_m", "step_m",
+            "min_limit_distance", "speed_mps"});
     b.Get("standoff_m", &p.base.standoff_m);
+    b.Get("advance_m", &p.base.advance_m);
     b.Get("strip_depth_m", &p.base.strip_depth_m);
     b.Get("side_margin_m", &p.base.side_margin_m);
     b.Get("step_m", &p.base.step_m);
@@ -227,9 +234,11 @@ std::string RobotProfileToYaml(const RobotProfile& p) {
   EmitVector(y, p.camera.tilt_rad);
   y << YAML::EndMap;
   y << YAML::Key << "reach_m" << YAML::Value << p.reach_m;
+  y << YAML::Key << "reach_width_m" << YAML::Value << p.reach_width_m;
   const BaseProfile& b = p.base;
   y << YAML::Key << "base" << YAML::Value << YAML::BeginMap;
   y << YAML::Key << "standoff_m" << YAML::Value << b.standoff_m;
+  y << YAML::Key << "advance_m" << YAML::Value << b.advance_m;
   y << YAML::Key << "strip_depth_m" << YAML::Value << b.strip_depth_m;
   y << YAML::Key << "side_margin_m" << YAML::Value << b.side_margin_m;
   y << YAML::Key << "step_m" << YAML::Value << b.step_m;
@@ -270,7 +279,7 @@ robot::BasePlacementParams BasePlacement(const RobotProfile& profile,
                                          const Eigen::AlignedBox2d& bed_W) {
   const BaseProfile& b = profile.base;
   robot::BasePlacementParams p;
-  p.max_x_m = bed_W.min().x() - b.standoff_m;
+  p.max_x_m = bed_W.min().x() - b.standoff_m + b.advance_m;
   p.min_x_m = p.max_x_m - b.strip_depth_m;
   p.min_y_m = bed_W.min().y() - b.side_margin_m;
   p.max_y_m = bed_W.max().y() + b.side_margin_m;
@@ -281,9 +290,35 @@ robot::BasePlacementParams BasePlacement(const RobotProfile& profile,
 
 WorkspaceRegion ReachableWorkspace(const RobotProfile& profile, const Eigen::AlignedBox2d& bed_W,
                                    WorkspaceRegion region) {
-  const double far_x = bed_W.min().x() - profile.base.standoff_m + profile.reach_m;
+  const BaseProfile& b = profile.base;
+  const double far_x = bed_W.min().x() - b.standoff_m + b.advance_m + profile.reach_m;
   region.max_W.x() = std::min(region.max_W.x(), far_x);
   return region;
+}
+
+ScanViewParams ScanViews(const RobotProfile& profile, const CameraIntrinsics& intrinsics,
+                         const Eigen::AlignedBox2d& bed_W, const WorkspaceRegion& region,
+                         const Eigen::Vector2d& start_W) {
+  ScanViewParams s;
+  s.intrinsics = intrinsics;
+  s.camera_B = profile.camera.pan_tilt_m;
+  s.min_pitch_rad = std::max(0.0, profile.camera.tilt_rad[0]);
+  s.max_pitch_rad = std::min(0.5 * M_PI, profile.camera.tilt_rad[1]);
+  // The base scans from standoff_m before the bed's edge; the region starts inside the walls.
+  s.standoff_m = profile.base.standoff_m + (region.min_W.x() - bed_W.min().x());
+  s.reach_depth_m = region.max_W.x() - region.min_W.x();
+  s.reach_width_m = profile.reach_width_m;
+  s.start_W = start_W;
+  return s;
+}
+
+void RequireSimulatedHardware(const RobotProfile& profile) {
+  const RobotProfile sim = DefaultRobotProfile();
+  Require(profile.hand_arm == sim.hand_arm && profile.rod_arm == sim.rod_arm, "arms",
+          "the simulated robot holds the hand in its right arm and the rod in its left");
+  Require(profile.camera == sim.camera, "camera",
+          "the simulated robot's head is fixed (pan_tilt_m [0.1, 0, 1.6], pan_rad [-1.5, 1.5], "
+          "tilt_rad [-0.5, 1.4])");
 }
 
 }  // namespace pushgrasp::sim

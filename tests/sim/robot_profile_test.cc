@@ -38,7 +38,7 @@ TEST(RobotProfileTest, TheFileIsTheBuiltInProfileAndRoundTrips) {
   odd.name = "odd robot";
   odd.hand_arm = ArmSide::kLeft;
   odd.rod_arm = ArmSide::kRight;
-  odd.reach_m = 1.0 / 3;
+  odd.reach_m = 4.0 / 3;
   odd.carry_path.pop_back();
   EXPECT_EQ(ParseRobotProfile(RobotProfileToYaml(odd), "odd"), odd) << RobotProfileToYaml(odd);
   EXPECT_EQ(ParseRobotProfile("", "empty"), DefaultRobotProfile());
@@ -121,18 +121,20 @@ TEST_F(RobotProfileSimTest, TheDefaultProfileIsTheSimulatedRobots) {
 
 TEST_F(RobotProfileSimTest, TheReachHoldsForTheSimulatedArm) {
   // From the origin, the hand pointing down reaches the gravel top (z 0.75) plus 2 cm up to
-  // reach_m ahead across the bed's width near the arm, and not 0.2 m further.
+  // reach_m ahead across the band the arm works on (reach_width_m, centred), and not 0.25 m
+  // further (it reached 1.02-1.21 m there, the least at the band's left edge).
   const RobotProfile p = DefaultRobotProfile();
   const robot::SafePoseParams ready = SafeMotion(p, ArmSide::kRight, robot_.kinematics());
-  for (const double y : {-0.3, -0.1, 0.1}) {
-    const Eigen::Isometry3d near =
-        robot::RodPose(Eigen::Vector3d(p.reach_m - 0.02, y, 0.77), Eigen::Vector3d::UnitY());
-    EXPECT_TRUE(robot::Reachable(robot_.kinematics(), ArmSide::kRight, near, {}, ready.q_ready))
-        << y;
-    const Eigen::Isometry3d far =
-        robot::RodPose(Eigen::Vector3d(p.reach_m + 0.2, y, 0.77), Eigen::Vector3d::UnitY());
-    EXPECT_FALSE(robot::Reachable(robot_.kinematics(), ArmSide::kRight, far, {}, ready.q_ready))
-        << y;
+  const double half = 0.5 * p.reach_width_m;
+  for (const double y : {-half, -0.5 * half, 0.0, 0.5 * half, half}) {
+    const auto reachable = [&](double x) {
+      return robot::Reachable(robot_.kinematics(), ArmSide::kRight,
+                              robot::RodPose(Eigen::Vector3d(x, y, 0.77), Eigen::Vector3d::UnitY()),
+                              {}, ready.q_ready);
+    };
+    EXPECT_TRUE(reachable(p.reach_m)) << y;
+    EXPECT_TRUE(reachable(0.5)) << y;
+    EXPECT_FALSE(reachable(p.reach_m + 0.25)) << y;
   }
   RobotProfile wrong = p;
   wrong.safe_pose.q_safe.pop_back();

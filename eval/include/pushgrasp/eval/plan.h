@@ -11,6 +11,8 @@
 //   faults     the pile with faults injected into the simulated robot (`run --faults`), one
 //              variant per fault class (sim/faults.h presets) and all at once, against `none`
 //              (the same seeds without faults); not part of "all"
+//   field      the field scenario (a bed larger than one view: scanning, relocation); not part of
+//              "all"
 
 #include <cstdint>
 #include <string>
@@ -19,7 +21,8 @@
 namespace pushgrasp::eval {
 
 struct PlanParams {
-  /// Experiment names (e1, e2, e3, ablations, faults, all), in any order; duplicates are ignored.
+  /// Experiment names (e1, e2, e3, ablations, faults, field, all), in any order; duplicates are
+  /// ignored.
   std::vector<std::string> experiments = {"e1"};
   /// Seeds per variant, >= 1. Trial index i of every variant runs seed first_seed + i, so the
   /// variants of an experiment are compared on the same scenes.
@@ -53,7 +56,7 @@ struct Plan {
 
 /// The experiments' names in their canonical order, "all" expanded (to the paper's: e1, e2, e3,
 /// ablations); throws std::invalid_argument "--experiment: unknown experiment 'x' (known: e1, e2,
-/// e3, ablations, faults, all)".
+/// e3, ablations, faults, field, all)".
 std::vector<std::string> ResolveExperiments(const std::vector<std::string>& names);
 
 Plan MakePlan(const PlanParams& params);

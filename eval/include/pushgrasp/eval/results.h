@@ -41,6 +41,16 @@ struct TrialResult {
   double action_selection_ms = 0.0;  ///< per action: theta' and theta_exec (IK, base placement)
   double grasp_selection_ms = 0.0;   ///< per grasp: the choice among theta_exec
   double push_generation_ms = 0.0;   ///< per push: S5's planning
+  // Scanning and driving (summary.json since the field scenario; 0 in older ones):
+  int views = 0;        ///< scan views of the workspace
+  int scans = 0;        ///< moves to another view
+  int looks = 0;        ///< closer looks
+  int relocations = 0;  ///< base moves to reach a grasp
+  double metres_driven = 0.0;
+  double driving_s = 0.0;  ///< simulated seconds of base motion
+  /// Stones lying beside a boulder at the start (simulation truth), and of those, collected.
+  int stones_beside_boulder = 0;
+  int beside_boulder_collected = 0;
 };
 
 /// A result from a trial's summary.json text: the identity from `id` (ParseTrialId), the counts

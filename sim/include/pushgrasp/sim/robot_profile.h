@@ -15,8 +15,9 @@
 //   carry_path: [{position_m: [0.45, -0.55, 1.0], x_axis: [1, 0, 0]}, ...]
 //   camera: {pan_tilt_m: [0.1, 0, 1.6], pan_rad: [-1.5, 1.5], tilt_rad: [-0.5, 1.4]}
 //   reach_m: 1.0
-//   base: {standoff_m: 0.4, strip_depth_m: 0.45, side_margin_m: 0.05, step_m: 0.05,
-//          min_limit_distance: 0.02, speed_mps: 0.25}
+//   reach_width_m: 0.8
+//   base: {standoff_m: 0.45, advance_m: 0.05, strip_depth_m: 0.45, side_margin_m: 0.05,
+//          step_m: 0.05, min_limit_distance: 0.02, speed_mps: 0.25}
 //
 // Unknown keys, wrong types and out-of-range values are RobotProfileError naming the file and key.
 
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "pushgrasp/core/perception/workspace.h"
+#include "pushgrasp/core/scan/scan_views.h"
 #include "pushgrasp/core/types.h"
 #include "pushgrasp/robot/interfaces.h"
 #include "pushgrasp/robot/kinematics.h"
@@ -67,13 +69,15 @@ struct CameraMountProfile {
   bool operator==(const CameraMountProfile&) const = default;
 };
 
-/// Where the base may stand beside a bed it faces (+x of W): a strip along the bed's near inner
-/// edge, clear of the table, the bed's length plus a margin at each end.
+/// Where the base stands beside a bed it faces (+x of W): it scans from standoff_m before the bed's
+/// near inner edge and may stand anywhere on a strip from advance_m closer than that to
+/// strip_depth_m back, the bed's length plus a margin at each end (clear of the table).
 struct BaseProfile {
-  double standoff_m = 0.4;           ///< base origin to the bed's near inner edge, closest, > 0
-  double strip_depth_m = 0.45;       ///< how far back from there it may stand, >= 0
-  double side_margin_m = 0.05;       ///< beyond each end of the bed, >= 0
-  double step_m = 0.05;              ///< placement grid step, > 0
+  double standoff_m = 0.45;     ///< base origin to the bed's near inner edge when scanning, > 0
+  double advance_m = 0.05;      ///< how much closer it may come, [0, standoff_m)
+  double strip_depth_m = 0.45;  ///< the strip's depth from its front, >= 0
+  double side_margin_m = 0.05;  ///< beyond each end of the bed, >= 0
+  double step_m = 0.05;         ///< placement grid step, > 0
   double min_limit_distance = 0.02;  ///< joint-limit margin at a placement, [0, 0.5)
   double speed_mps = 0.25;           ///< driving speed (the simulated base's), > 0
   bool operator==(const BaseProfile&) const = default;
@@ -93,6 +97,9 @@ struct RobotProfile {
   /// How far ahead of the base origin (x_B) the hand reaches down to the gravel, metres, > 0: the
   /// far limit of the workspace from the strip the base drives on.
   double reach_m = 1.0;
+  /// The width of the band the arm works on from one base pose, centred on it, metres, > 0: the
+  /// width of a scan view at most.
+  double reach_width_m = 0.8;
   BaseProfile base;
 
   /// Throws RobotProfileError naming the field.
@@ -127,5 +134,14 @@ robot::BasePlacementParams BasePlacement(const RobotProfile& profile,
 /// The part of `region` the hand reaches from that strip: x up to the strip's front plus reach_m.
 WorkspaceRegion ReachableWorkspace(const RobotProfile& profile, const Eigen::AlignedBox2d& bed_W,
                                    WorkspaceRegion region);
+/// The scanning strategy's parameters for `region` (inside the bed, from ReachableWorkspace) seen
+/// with `intrinsics`, the robot starting at start_W: views from standoff_m before the bed's near
+/// edge, each over the whole reachable depth and at most reach_width_m wide.
+ScanViewParams ScanViews(const RobotProfile& profile, const CameraIntrinsics& intrinsics,
+                         const Eigen::AlignedBox2d& bed_W, const WorkspaceRegion& region,
+                         const Eigen::Vector2d& start_W);
+/// Throws RobotProfileError naming the field when the profile is not the simulated robot's
+/// hardware (sim/robot_model.h): its arm roles and its head (mount and range) are fixed.
+void RequireSimulatedHardware(const RobotProfile& profile);
 
 }  // namespace pushgrasp::sim
