@@ -80,7 +80,8 @@ set(PUSHGRASP_SLOW_TESTS
   SimulationTest.FiftyCrowdedStonesSettleWithoutFillingTheContactBuffer
   SimCliTest.SameSeedSameBytesOtherSeedOtherBytes
   SimRobotFaultsTest.*
-  RunTest.WithFaultsTheLoopCountsOnlyWhatItHoldsAndLosesNothingFromTheContainer)
+  RunTest.WithFaultsTheLoopCountsOnlyWhatItHoldsAndLosesNothingFromTheContainer
+  RunTest.AFieldLargerThanOneViewIsScannedAndTheBaseRelocatesForAGrasp)
 
 # pushgrasp_add_test(<name> SOURCES ... [DEPS ...] [TIMEOUT s]): one GoogleTest executable
 # registered with CTest; each test case times out after TIMEOUT seconds (default 300). Its cases

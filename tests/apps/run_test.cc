@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "testing/cli.h"
@@ -16,6 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+
+// The seed of the field test's scene: one where a stone lies beyond the arm's reach from its view.
+constexpr int kFieldSeed = 1;
 
 int RunTrial(const std::string& args, std::string* out = nullptr) {
   const pushgrasp::testing::CliRun r =
@@ -35,14 +39,36 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   EXPECT_NE(out.find("run folder: " + dir.string()), std::string::npos) << out;
   std::ifstream summary_file(dir / "summary.json");
   const json summary = json::parse(summary_file);
-  for (const char* key :
-       {"stones_total", "stones_collected", "grasps", "grasp_failures", "pushes", "push_failures",
-        "actions", "stop_reason", "sim_time_s", "wall_time_s", "planning_ms_per_action",
-        "border_pushes", "too_heavy", "border_push", "failure_memory", "decision_ms"}) {
+  for (const char* key : {"stones_total",
+                          "stones_collected",
+                          "grasps",
+                          "grasp_failures",
+                          "pushes",
+                          "push_failures",
+                          "actions",
+                          "stop_reason",
+                          "sim_time_s",
+                          "wall_time_s",
+                          "planning_ms_per_action",
+                          "border_pushes",
+                          "too_heavy",
+                          "border_push",
+                          "failure_memory",
+                          "decision_ms",
+                          "views",
+                          "views_status",
+                          "relocations",
+                          "looks",
+                          "metres_driven",
+                          "driving_s",
+                          "stones_beside_boulder",
+                          "beside_boulder_collected"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["stones_total"], 1);
   EXPECT_LE(summary["actions"].get<int>(), 2);
+  EXPECT_EQ(summary["views"], 1);  // the single stone's bed is one view
+  EXPECT_EQ(summary["stones_beside_boulder"], 0);
   EXPECT_GT(summary["sim_time_s"].get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(dir / "config.yaml"));
   // Every log line is JSON; there are perception lines and at least one decision.
@@ -311,6 +337,68 @@ TEST(RunTest, ABadFaultsFileIsAUsageErrorNamingTheKey) {
   EXPECT_NE(r.out.find("slip.chance: unknown key"), std::string::npos) << r.out;
   EXPECT_EQ(RunTrial("--quiet --faults nosuch --out " + (dir / "out").string()), 2);
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(RunTest, ABadRobotProfileIsAUsageErrorNamingTheKey) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_bad_robot";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto message = [&](const std::string& yaml) {
+    std::ofstream(dir / "robot.yaml") << yaml;
+    // RunCli discards stderr: the group sends the message to stdout first.
+    const pushgrasp::testing::CliRun r = pushgrasp::testing::RunCli(
+        "{ " + std::string(PUSHGRASP_CLI) + " run --quiet --robot " +
+        (dir / "robot.yaml").string() + " --out " + (dir / "out").string() + " 2>&1; }");
+    EXPECT_EQ(r.code, 2) << r.out;
+    return r.out;
+  };
+  EXPECT_NE(message("reach_m: 1\nwings: 2\n").find("wings: unknown key"), std::string::npos);
+  EXPECT_NE(message("base: {step_m: -1}\n").find("base.step_m"), std::string::npos);
+  // A valid profile the simulated robot is not: its hand is on the right arm.
+  EXPECT_NE(message("arms: {hand: left, rod: right}\n").find("--robot: arms:"), std::string::npos);
+  EXPECT_EQ(RunTrial("--quiet --robot " + (dir / "nosuch.yaml").string() + " --out " +
+                     (dir / "out").string()),
+            2);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const std::string help =
+      pushgrasp::testing::RunCli(std::string(PUSHGRASP_CLI) + " run --help").out;
+  EXPECT_NE(help.find("--robot"), std::string::npos) << help;
+  EXPECT_NE(help.find("built-in"), std::string::npos) << help;
+}
+
+TEST(RunTest, AFieldLargerThanOneViewIsScannedAndTheBaseRelocatesForAGrasp) {
+  // Three stones on a 1.2 m long field (two views), the robot scanning from 0.25 m further back
+  // than its default profile: stones far in the band are out of the arm's reach from the view and
+  // need the base to move closer (up to base.advance_m).
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_field";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "field.yaml")
+      << "name: small_field\ntype: field\nsettle_time_s: 1.0\nstones: {count: 3}\n"
+         "field: {length_m: 1.2, piles: 0, boulders: 0, beside_boulder: 0}\n";
+  std::ofstream(dir / "robot.yaml") << "name: far_back\nbase: {standoff_m: 0.7, advance_m: 0.3}\n";
+  ASSERT_EQ(RunTrial("--scenario " + (dir / "field.yaml").string() + " --robot " +
+                     (dir / "robot.yaml").string() + " --seed " + std::to_string(kFieldSeed) +
+                     " --quiet --out " + (dir / "out").string()),
+            0);
+  std::ifstream summary_file(dir / "out" / "summary.json");
+  const json summary = json::parse(summary_file);
+  EXPECT_EQ(summary["views"], 2);
+  EXPECT_GE(summary["scans"].get<int>(), 1);        // it moved to the second view
+  EXPECT_GE(summary["relocations"].get<int>(), 1);  // and relocated for a grasp
+  EXPECT_GT(summary["metres_driven"].get<double>(), 0.2);
+  EXPECT_GT(summary["driving_s"].get<double>(), 0.0);
+  EXPECT_GE(summary["stones_collected"].get<int>(), 2);
+  EXPECT_EQ(summary["stones_lost"].size(), 0u) << summary["stones_lost"].dump();
+  // Every decision line says which view it was made in, and both views had one.
+  std::ifstream log(dir / "out" / "log.jsonl");
+  std::string line;
+  std::set<int> views;
+  while (std::getline(log, line)) {
+    const json j = json::parse(line);
+    if (j["type"] == "decision") views.insert(j["view"].get<int>());
+  }
+  EXPECT_EQ(views, (std::set<int>{0, 1}));
 }
 
 }  // namespace

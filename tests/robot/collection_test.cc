@@ -94,8 +94,8 @@ TEST(CollectionTest, FramesArePacedByTheRobotsClock) {
   Rig rig(0);
   const CollectionParams p = Params();
   const CollectionResult r = RunCollection(rig.fake.robot, rig.segmenter, p, &rig.observer);
-  // The fake's hand never waits on its own; the clock advanced one frame period per frame.
-  EXPECT_NEAR(rig.fake.clock.now_s, r.frames * p.frame_period_s, 1e-9);
+  // The loop waits one frame period per frame on the clock (the fake's hand never waits).
+  EXPECT_NEAR(rig.fake.clock.waited_s, r.frames * p.frame_period_s, 1e-9);
   rig.fake.robot.clock = nullptr;
   EXPECT_THROW(RunCollection(rig.fake.robot, rig.segmenter, p, nullptr), std::invalid_argument);
 }
@@ -370,7 +370,6 @@ struct FieldRig {
     p.carry_path_B = {RodPose(kContainer_B, Eigen::Vector3d::UnitX())};
     p.placement = {-0.4, 0.6, -0.5, 1.5, 0.05, 0.02};
     p.look.camera_B = site.camera_B;
-    p.clock_s = [this] { return fake.world.time_s; };
     return p;
   }
   testing::FakeRobot fake;

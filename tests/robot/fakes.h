@@ -109,12 +109,19 @@ class FixedBase final : public MobileBase {
   int moves = 0;
 };
 
-/// Time that passes only when waited for.
-class ManualClock final : public Clock {
+/// The fake world's time (the arms' servo ticks advance it too); counts what was waited.
+class FakeClock final : public Clock {
  public:
-  double Now() const override { return now_s; }
-  void Wait(double duration_s) override { now_s += duration_s; }
-  double now_s = 0.0;
+  explicit FakeClock(FakeWorld* w) : w_(w) {}
+  double Now() const override { return w_->time_s; }
+  void Wait(double duration_s) override {
+    w_->time_s += duration_s;
+    waited_s += duration_s;
+  }
+  double waited_s = 0.0;
+
+ private:
+  FakeWorld* w_;
 };
 
 /// Six finger angles summing to `sum`.
@@ -122,7 +129,12 @@ inline Eigen::VectorXd Fingers(double sum) { return Eigen::VectorXd::Constant(6,
 
 /// Everything wired together; the hand is a NiceMock whose defaults read "holding something".
 struct FakeRobot {
-  FakeRobot() : arm(&world), left(&world), ft(&world, &arm, &kin), left_ft(&world, &left, &kin) {
+  FakeRobot()
+      : arm(&world),
+        left(&world),
+        ft(&world, &arm, &kin),
+        left_ft(&world, &left, &kin),
+        clock(&world) {
     using ::testing::Return;
     ON_CALL(hand, EmptyClosedAngleSum()).WillByDefault(Return(9.6));
     ON_CALL(hand, FingerAngles()).WillByDefault(Return(Fingers(5.0)));
@@ -146,7 +158,7 @@ struct FakeRobot {
   FakeFt ft, left_ft;
   ::testing::NiceMock<MockHand> hand;
   FixedBase base;
-  ManualClock clock;
+  FakeClock clock;
   Robot robot;
 };
 

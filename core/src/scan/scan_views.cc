@@ -72,7 +72,8 @@ void Tile(double length, double cell, double overlap, int* n, double* step) {
   }
   const double max_step = cell * (1.0 - overlap);
   *n = static_cast<int>(std::ceil((length - cell) / max_step - 1e-9)) + 1;
-  *step = (length - cell) / (*n - 1);
+  // A length longer than the cell by a rounding error is one cell (the step would be 0 / 0).
+  *step = *n > 1 ? (length - cell) / (*n - 1) : 0.0;
 }
 
 }  // namespace

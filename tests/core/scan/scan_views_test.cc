@@ -39,6 +39,26 @@ TEST(ScanViewsTest, ARectangleSmallerThanOneViewGetsOneViewInFrontOfTheRobot) {
   EXPECT_TRUE(views[0].coverage_W.max().isApprox(bed.max_W));
 }
 
+TEST(ScanViewsTest, ARegionDeeperThanTheBandByARoundingErrorIsOneRow) {
+  // `pushgrasp run` with a profile scanning from 0.7 m: the band is the region's depth computed
+  // another way, 2e-16 m shorter; the row step was 0 / 0 and every view NaN.
+  WorkspaceRegion r;
+  r.min_W = {0.45 + 0.02, -0.28};
+  r.max_W = {1.05, 0.88};
+  r.floor_z_W = 0.75;
+  ScanViewParams p;
+  p.standoff_m = 0.7 + 0.02;
+  p.reach_depth_m = r.max_W.x() - r.min_W.x();
+  const std::vector<PlannedView> views = PlanScanViews(r, p);
+  ASSERT_EQ(views.size(), 2u);
+  for (const PlannedView& v : views) {
+    EXPECT_TRUE(v.base_W.allFinite());
+    EXPECT_TRUE(v.look_at_W.allFinite());
+    EXPECT_EQ(v.row, 0);
+    EXPECT_NEAR(v.base_W.x(), r.min_W.x() - p.standoff_m, 1e-9);
+  }
+}
+
 TEST(ScanViewsTest, ViewsCoverTheRectangleWithTheStatedOverlapFromWhereTheArmReaches) {
   for (const double overlap : {0.0, 0.2, 0.5}) {
     SCOPED_TRACE("overlap " + std::to_string(overlap));
