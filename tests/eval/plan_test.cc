@@ -88,6 +88,22 @@ TEST(PlanTest, FaultsRunEveryClassAgainstTheSameSeedsWithoutFaults) {
   for (const Trial& t : MakePlan(p).trials) EXPECT_NE(t.experiment, "faults") << t.id;
 }
 
+TEST(PlanTest, FieldRunsTheFieldScenarioAndIsNotPartOfAll) {
+  PlanParams p;
+  p.experiments = {"field"};
+  p.trials = 3;
+  p.first_seed = 1001;
+  const Plan plan = MakePlan(p);
+  ASSERT_EQ(plan.trials.size(), 3u);
+  EXPECT_EQ(plan.trials[0].id, "field-push-s1001");
+  for (const Trial& t : plan.trials) {
+    EXPECT_EQ(t.scenario, "field");
+    EXPECT_TRUE(t.config_yaml.empty());
+  }
+  p.experiments = {"all"};
+  for (const Trial& t : MakePlan(p).trials) EXPECT_NE(t.experiment, "field") << t.id;
+}
+
 TEST(PlanTest, AblationsBringTheFullSystem) {
   PlanParams p;
   p.experiments = {"ablations"};

@@ -52,6 +52,32 @@ TEST(ReportTest, E1TableBesideThePaper) {
   EXPECT_EQ(RenderReport(in), md);  // deterministic
 }
 
+TEST(ReportTest, FieldTableCountsTheStonesNotBesideABoulder) {
+  ReportInput in;
+  in.results = {Ok("field-push-s1001", 11, 12, 1), Ok("field-push-s1002", 10, 12, 0),
+                FailedResult("field-push-s1003", "timeout after 900 s")};
+  for (int i : {0, 1}) {
+    TrialResult& r = in.results[i];
+    r.scenario = "field";
+    r.stones_total = 12;
+    r.stones_beside_boulder = 1;
+    r.views = 4;
+    r.scans = 3;
+    r.relocations = 2 + i;
+    r.metres_driven = 2.0 + i;
+    r.driving_s = 8.0;
+  }
+  in.results[0].beside_boulder_collected = 1;  // 10 of 11 free stones, and the boulder's
+  const std::string md = RenderReport(in);
+  EXPECT_THAT(md, HasSubstr("## Field: a site larger than one view"));
+  EXPECT_THAT(md, HasSubstr("Scenario field"));
+  // 10 + 10 of 11 + 11 free stones; per trial 0.909 both times; one failed trial.
+  EXPECT_THAT(md, HasSubstr("| 3 (1 failed) | 20/22 (91 %) | 0.909 [0.909, 0.909] | 1/2 |"));
+  EXPECT_THAT(md, HasSubstr("| field-push-s1001 | 10/11 | 1/1 | 13 | 2 | 2.00 | 4 | 3 |"));
+  EXPECT_THAT(md, HasSubstr("| field-push-s1003 |"));
+  EXPECT_THAT(md, Not(HasSubstr("## E1")));
+}
+
 TEST(ReportTest, FaultsTablePerClassAgainstNoFaults) {
   ReportInput in;
   in.results = {Ok("faults-none-s1001", 5, 5, 0), Ok("faults-none-s1002", 5, 6, 0),

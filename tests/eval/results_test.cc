@@ -73,14 +73,46 @@ TEST(ResultsTest, ACsvFromBeforeTheFaultColumnsStillReads) {
   const std::string csv = WriteResultsCsv({ResultFromSummary("e1-push-s003", kSummary, "s")});
   const std::size_t header_end = csv.find('\n');
   std::string header = csv.substr(0, header_end), row = csv.substr(header_end + 1);
-  const std::string tail = ",stones_lost_container,faults_injected";
+  // The optional columns, the faults' and the field's, are the last ones.
+  const std::string tail =
+      ",stones_lost_container,faults_injected,views,scans,looks,relocations,metres_driven,"
+      "driving_s,stones_beside_boulder,beside_boulder_collected";
   ASSERT_EQ(header.substr(header.size() - tail.size()), tail);
   header.resize(header.size() - tail.size());
-  row = row.substr(0, row.rfind(',', row.rfind(',') - 1)) + "\n";
+  for (int i = 0; i < 10; ++i) row = row.substr(0, row.rfind(','));
+  row += "\n";
   const std::vector<TrialResult> back = ReadResultsCsv(header + "\n" + row, "old.csv");
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].stones_lost_container, 0);
   EXPECT_EQ(back[0].grasps, 7);
+}
+
+TEST(ResultsTest, AFieldSummaryGivesScanningAndDriving) {
+  std::string field = kSummary;
+  field.replace(field.find("\"scans\": 0"), 10,
+                "\"scans\": 3, \"views\": 4, \"looks\": 1, \"relocations\": 2, "
+                "\"metres_driven\": 2.5, \"driving_s\": 10.25, \"stones_beside_boulder\": 1, "
+                "\"beside_boulder_collected\": 0");
+  const TrialResult r = ResultFromSummary("field-push-s003", field, "summary.json");
+  EXPECT_EQ(r.views, 4);
+  EXPECT_EQ(r.scans, 3);
+  EXPECT_EQ(r.looks, 1);
+  EXPECT_EQ(r.relocations, 2);
+  EXPECT_EQ(r.metres_driven, 2.5);
+  EXPECT_EQ(r.driving_s, 10.25);
+  EXPECT_EQ(r.stones_beside_boulder, 1);
+  const std::vector<TrialResult> back = ReadResultsCsv(WriteResultsCsv({r}), "r.csv");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].relocations, 2);
+  EXPECT_EQ(back[0].metres_driven, 2.5);
+  EXPECT_EQ(back[0].stones_beside_boulder, 1);
+  // A summary from before the field has none of them.
+  EXPECT_EQ(ResultFromSummary("e1-push-s003", kSummary, "s").relocations, 0);
+  // With relocations, the rest is required.
+  std::string partial = kSummary;
+  partial.replace(partial.find("\"scans\": 0"), 10, "\"scans\": 0, \"relocations\": 1");
+  EXPECT_THAT(ErrorOf([&] { ResultFromSummary("field-push-s003", partial, "x.json"); }),
+              HasSubstr("missing field 'views'"));
 }
 
 TEST(ResultsTest, BadSummariesNameTheField) {
@@ -135,7 +167,7 @@ TEST(ResultsTest, CorruptCsvNamesLineAndColumn) {
   std::string short_row = good.substr(0, good.size() - 1);
   short_row = short_row.substr(0, short_row.rfind(',')) + "\n";
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(short_row, "r.csv"); }),
-              AllOf(HasSubstr("r.csv:2"), HasSubstr("28 fields, the header has 29")));
+              AllOf(HasSubstr("r.csv:2"), HasSubstr("36 fields, the header has 37")));
   std::string no_column = good;
   no_column.replace(no_column.find("too_heavy"), 9, "too_light");
   EXPECT_THAT(ErrorOf([&] { ReadResultsCsv(no_column, "r.csv"); }),
