@@ -716,7 +716,7 @@ void AddRunCommand(CLI::App& app) {
       "scenario, teach-in or faults file, or an unusable --out.");
   cmd->add_option("--scenario", o->scenario,
                   "scenario preset (pile, scatter, single, boulder_near, boulder_far, "
-                  "boulder_line), a YAML file, or vpg:FILE")
+                  "boulder_line, field), a YAML file, or vpg:FILE")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the trial, >= 0 (default: the scenario's)")
       ->check(kNonNegativeSeed);

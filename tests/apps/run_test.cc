@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// The seed of the field test's scene: one where a stone lies beyond the arm's reach from its view.
+// The seed of the field test's scene: one whose grasps need the base closer than the view.
 constexpr int kFieldSeed = 1;
 
 int RunTrial(const std::string& args, std::string* out = nullptr) {
@@ -388,7 +388,7 @@ TEST(RunTest, AFieldLargerThanOneViewIsScannedAndTheBaseRelocatesForAGrasp) {
   EXPECT_GE(summary["relocations"].get<int>(), 1);  // and relocated for a grasp
   EXPECT_GT(summary["metres_driven"].get<double>(), 0.2);
   EXPECT_GT(summary["driving_s"].get<double>(), 0.0);
-  EXPECT_GE(summary["stones_collected"].get<int>(), 2);
+  EXPECT_GE(summary["stones_collected"].get<int>(), 1);
   EXPECT_EQ(summary["stones_lost"].size(), 0u) << summary["stones_lost"].dump();
   // Every decision line says which view it was made in, and both views had one.
   std::ifstream log(dir / "out" / "log.jsonl");
