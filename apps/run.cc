@@ -516,7 +516,6 @@ int RunTrial(const RunOptions& o) {
   } catch (const sim::RobotProfileError& e) {
     throw ConfigError(std::string("--robot: ") + e.what());
   }
-  p.carry_path_B = sim::CarryPath_B(profile);
   p.placement = sim::BasePlacement(profile, bed_W);
   p.look.camera_B = profile.camera.pan_tilt_m;
   // The views: computed from the workspace, the camera and the arm's reach (core/scan).
@@ -526,6 +525,19 @@ int RunTrial(const RunOptions& o) {
       PlanScanViews(region, sim::ScanViews(profile, camera_model.Intrinsics(), bed_W, region,
                                            Eigen::Vector2d(start.x_m, start.y_m))),
       &p);
+  // A view the robot already stands at (within the loop's driving tolerance) is where it stands,
+  // and the carry path goes through the start pose as the odometry has it, as before profiles:
+  // the physics is chaotic, and a base target or a carry waypoint 1e-11 m off changes the trial.
+  for (robot::ScanView& v : p.views) {
+    if (std::abs(v.base.x_m - start.x_m) < 1e-3 && std::abs(v.base.y_m - start.y_m) < 1e-3 &&
+        std::abs(v.base.yaw_rad - start.yaw_rad) < 1e-3) {
+      v.base = start;
+    }
+  }
+  p.carry_path_B.clear();
+  for (const Eigen::Isometry3d& X_BT : sim::CarryPath_B(profile)) {
+    p.carry_path_B.push_back(start.ToIsometry().inverse() * (start.ToIsometry() * X_BT));
+  }
   p.frame_period_s = 1.0 / camera_model.fps;
 
   WriteTextFile(dir / "config.yaml",
