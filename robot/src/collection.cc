@@ -149,12 +149,12 @@ struct Driver {
         std::abs(std::remainder(before.yaw_rad - target.yaw_rad, 2 * std::numbers::pi)) <= 1e-3) {
       return true;
     }
-    const double t0 = params.clock_s ? params.clock_s() : 0.0;
+    const double t0 = robot.clock->Now();
     const bool ok = robot.base->MoveTo(target);
     const Pose2d after = robot.base->Odometry();
     const double driven = std::hypot(after.x_m - before.x_m, after.y_m - before.y_m);
     result.driven_m += driven;
-    if (params.clock_s) result.driving_s += params.clock_s() - t0;
+    result.driving_s += robot.clock->Now() - t0;
     ReportDrive(driven, &state);
     return ok;
   }
@@ -173,6 +173,7 @@ struct Driver {
 CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
                                const CollectionParams& params_in, CollectionObserver* observer) {
   params_in.Validate();
+  if (!robot.clock) throw std::invalid_argument("RunCollection: Robot.clock is not set");
   CollectionParams params = params_in;
   if (params.pipeline.view_coverage_W.empty() &&
       std::all_of(params.views.begin(), params.views.end(),
@@ -202,7 +203,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
   int relocated = 0;      // relocations since the last action
   bool away = false;      // the base is not at the view's pose (relocated, or looking closer)
   for (;;) {
-    robot.hand->Wait(params.frame_period_s);
+    robot.clock->Wait(params.frame_period_s);
     const CameraFrame frame = robot.camera->Capture();
     DepthToCloud(frame.depth, frame.intrinsics, &cloud_C);
     if (params.workspace) CropToWorkspace(frame.X_WC, *params.workspace, &cloud_C);

@@ -67,9 +67,6 @@ struct CollectionParams {
   /// coverage and pipeline.view_coverage_W is empty, the loop gives the pipeline those coverages.
   std::vector<ScanView> views;
   CloserLookMoveParams look;
-  /// The robot's clock in seconds (simulated time on a simulator), used to measure the time spent
-  /// driving; unset: CollectionResult::driving_s stays 0.
-  std::function<double()> clock_s;
   /// The carry path of a lifted stone in the base frame B (the container rides on the base): tool
   /// poses the hand passes through, the last one where it releases the stone; >= 1 pose.
   std::vector<Eigen::Isometry3d> carry_path_B = {Eigen::Isometry3d::Identity()};
@@ -112,7 +109,7 @@ struct CollectionResult {
   int relocations = 0;     ///< base moves to reach a grasp (theta_reloc), done or stopped short
   int looks = 0;           ///< closer looks
   double driven_m = 0.0;   ///< metres the base drove (odometry, straight lines between poses)
-  double driving_s = 0.0;  ///< seconds spent in base moves (CollectionParams::clock_s)
+  double driving_s = 0.0;  ///< seconds spent in base moves (Robot::clock)
   std::vector<ViewStatus> view_status;  ///< per view, at the end
   SiteMemory site;                      ///< the site memory at the end
   std::vector<double> planning_ms;      ///< Decide time of every action
