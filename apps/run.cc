@@ -612,6 +612,8 @@ int RunTrial(const RunOptions& o) {
       if (box.isEmpty()) box.extend(Eigen::Vector3d::Zero());
       stones.push_back({{"stone", i}, {"min_S", Vec(box.min())}, {"max_S", Vec(box.max())}});
     }
+    json boulders = json::array();
+    for (const sim::BodySpec& b : spec.boulders) boulders.push_back(BoulderJson(b));
     const sim::RobotModelParams& model = robot_params.model;
     recorder.Line(
         {{"type", "trial"},
@@ -646,7 +648,7 @@ int RunTrial(const RunOptions& o) {
          {"rod_radius_m", sim::kRodRadiusM},
          {"eps_discard_m", p.pipeline.selection.eps_discard_m},
          {"heavy_match_m", p.pipeline.heavy_match_m},
-         {"boulder", spec.boulder ? BoulderJson(*spec.boulder) : json(nullptr)},
+         {"boulders", std::move(boulders)},
          {"stones", std::move(stones)}});
   }
   sim_robot.set_step_callback([&recorder](sim::Simulation& s) { recorder.OnStep(s); });

@@ -139,7 +139,7 @@ struct TrialLog {
   std::vector<V3> centre_S;  // per stone, the centre of its box in its body frame
   V3 bed_centre{};
   double bed_half_x = 0.0, bed_half_y = 0.0;
-  std::optional<std::pair<V3, V3>> boulder;  // min, max in W
+  std::vector<std::pair<V3, V3>> boulders;  // min, max in W
 };
 
 struct Decision {
@@ -329,11 +329,10 @@ ActionAnalysis ClassifyPush(const Line& l, const json& outcome, const Decision& 
         len > 0 ? V3{start[0] + dir[0] / len * pushed, start[1] + dir[1] / len * pushed, start[2]}
                 : start;
     double boulder = INFINITY;
-    if (trial.boulder) {
-      const auto& [lo, hi] = *trial.boulder;
+    for (const auto& [lo, hi] : trial.boulders) {
       const double dx = std::max({lo[0] - tip[0], 0.0, tip[0] - hi[0]});
       const double dy = std::max({lo[1] - tip[1], 0.0, tip[1] - hi[1]});
-      boulder = std::hypot(dx, dy);
+      boulder = std::min(boulder, std::hypot(dx, dy));
     }
     const double wall = std::min(trial.bed_half_x - std::abs(tip[0] - trial.bed_centre[0]),
                                  trial.bed_half_y - std::abs(tip[1] - trial.bed_centre[1]));
@@ -525,13 +524,20 @@ TrialAnalysis AnalyseLog(const std::string& log_jsonl, const std::string& source
       t.bed_centre = l.Vector<3>(bed, "centre_W");
       t.bed_half_x = 0.5 * l.Number(bed, "length_m");
       t.bed_half_y = 0.5 * l.Number(bed, "width_m");
-      if (!j.contains("boulder")) {
+      // "boulders" (a list of boxes) since the field scenario; "boulder" (one box or null) before.
+      if (j.contains("boulders")) {
+        for (const json& b : l.Array(j, "boulders")) {
+          t.boulders.emplace_back(l.Vector<3>(b, "min_W"), l.Vector<3>(b, "max_W"));
+        }
+      } else if (j.contains("boulder")) {
+        if (!j["boulder"].is_null()) {
+          t.boulders.emplace_back(l.Vector<3>(j["boulder"], "min_W"),
+                                  l.Vector<3>(j["boulder"], "max_W"));
+        }
+      } else {
         throw std::invalid_argument(where +
-                                    ": missing field 'boulder' (a log from before the failure "
+                                    ": missing field 'boulders' (a log from before the failure "
                                     "analysis: run the trial again)");
-      }
-      if (!j["boulder"].is_null()) {
-        t.boulder = {l.Vector<3>(j["boulder"], "min_W"), l.Vector<3>(j["boulder"], "max_W")};
       }
       trial = std::move(t);
     } else if (type == "decision") {

@@ -30,8 +30,9 @@ json TrialLine(int stones, bool boulder = true) {
   json j = {{"type", "trial"},
             {"bed", {{"centre_W", {0.75, 0.0, 0.75}}, {"length_m", 0.6}, {"width_m", 0.8}}},
             {"stones", s}};
-  j["boulder"] =
-      boulder ? json{{"min_W", {0.9, -0.05, 0.72}}, {"max_W", {1.0, 0.05, 0.9}}} : json(nullptr);
+  j["boulders"] = json::array();
+  if (boulder)
+    j["boulders"].push_back({{"min_W", {0.9, -0.05, 0.72}}, {"max_W", {1.0, 0.05, 0.9}}});
   return j;
 }
 
@@ -244,6 +245,26 @@ TEST(FailuresTest, PushesByWhereTheRodStoppedAndWhatMoved) {
   a = push("too_heavy", 0.01, {{0.8, 0.0}, {0.6, 0.3}}, 0.7, 0.25);
   EXPECT_EQ(a.cause, ActionCause::kStoppedOther);
   EXPECT_EQ(push("unreachable", 0.0, {{0.8, 0.0}, {0.6, 0.3}}).cause, ActionCause::kUnreachable);
+  // The nearest of several boulders counts, and a log from before the field scenario (one
+  // "boulder" box, or null) reads as a list of one (or none).
+  json two = TrialLine(2);
+  two["boulders"].push_back({{"min_W", {0.2, 0.9, 0.72}}, {"max_W", {0.3, 1.0, 0.9}}});
+  json single = TrialLine(2);
+  single["boulder"] = single["boulders"][0];
+  single.erase("boulders");
+  json none = TrialLine(2);
+  none["boulder"] = nullptr;
+  none.erase("boulders");
+  const auto stopped_near = [&](const json& trial) {
+    const TrialAnalysis t =
+        AnalyseLog(Log({trial, PushDecision(3, stones, 0.7, 0.0, 0.95, 0.0),
+                        PushOutcome(3, "too_heavy", 0.18, {{0.86, 0.0}, {0.6, 0.3}}, 0)}),
+                   "log.jsonl");
+    return t.actions.empty() ? ActionCause{} : t.actions[0].cause;
+  };
+  EXPECT_EQ(stopped_near(two), ActionCause::kStoppedOnBoulder);
+  EXPECT_EQ(stopped_near(single), ActionCause::kStoppedOnBoulder);
+  EXPECT_NE(stopped_near(none), ActionCause::kStoppedOnBoulder);
   const json lost = {{"type", "stone_lost"}, {"stone", 0}, {"from", "bed"}, {"action", 3}};
   const TrialAnalysis off =
       AnalyseLog(Log({TrialLine(2), PushDecision(3, stones, 0.7, 0.0, 0.95, 0.0), lost,
@@ -281,8 +302,8 @@ TEST(FailuresTest, BadLogsNameTheLineAndTheField) {
   EXPECT_THAT(error(""), HasSubstr("t/log.jsonl: no trial line"));
   EXPECT_THAT(error("{\"type\": \"trial\"\n"), HasSubstr("t/log.jsonl:1: not valid JSON"));
   json old = TrialLine(1);
-  old.erase("boulder");
-  EXPECT_THAT(error(Log({old})), HasSubstr("t/log.jsonl:1: missing field 'boulder'"));
+  old.erase("boulders");
+  EXPECT_THAT(error(Log({old})), HasSubstr("t/log.jsonl:1: missing field 'boulders'"));
   json decision = GraspDecision(0, one, 0.7, 0.0);
   decision["grasp"].erase("box_m");
   EXPECT_THAT(error(Log({TrialLine(1), decision,

@@ -68,7 +68,7 @@ TEST(ScenarioTest, TextThatWouldNotReadBackIsRefused) {
             std::string::npos);
   // Bytes shaped like UTF-8 that are not: a lead byte past U+10FFFF, an overlong form, a
   // surrogate, and a C1 control and a line separator, which YAML writes back otherwise.
-  for (const char* bad : {"name: \"a\xF6\x8C\x8B\x8Cb\"", "name: \"\xC0\xAF\"",
+  for (const char* bad : {"name: \"a\xF6\x8C\x8B\x8C" "b\"", "name: \"\xC0\xAF\"",
                           "name: \"\xED\xA0\x80\"", "name: \"a\u0085b\"", "name: \"a\u2028b\""}) {
     EXPECT_NE(ErrorOf(bad).find("name: must be printable UTF-8"), std::string::npos) << bad;
   }
