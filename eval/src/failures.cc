@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "pushgrasp/eval/plan.h"
+#include "pushgrasp/eval/results.h"
 
 namespace pushgrasp::eval {
 namespace {
@@ -358,16 +359,6 @@ ActionAnalysis ClassifyPush(const Line& l, const json& outcome, const Decision& 
     a.cause = ActionCause::kMoved;
   }
   return a;
-}
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) {
-    out += c;
-    if (c == '"') out += '"';
-  }
-  return out + "\"";
 }
 
 }  // namespace

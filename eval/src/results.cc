@@ -12,6 +12,17 @@
 #include "pushgrasp/eval/plan.h"
 
 namespace pushgrasp::eval {
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) {
+    out += c;
+    if (c == '"') out += '"';
+  }
+  return out + "\"";
+}
+
 namespace {
 
 using nlohmann::json;
@@ -124,16 +135,6 @@ const std::vector<Column>& Columns() {
 #undef PUSHGRASP_STRING
 #undef PUSHGRASP_INT
 #undef PUSHGRASP_DOUBLE
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) {
-    out += c;
-    if (c == '"') out += '"';
-  }
-  return out + "\"";
-}
 
 // RFC 4180 records; `line` of each record (1-based) for messages.
 struct Record {

@@ -372,10 +372,13 @@ TEST(EvalErrorsTest, BadInputGivesAClearErrorAndAnExitCode) {
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("not valid JSON"));
   // A corrupt results.csv names the line and the column.
-  std::ofstream(dir / "bad.csv")
-      << eval::WriteResultsCsv({eval::FailedResult("e1-push-s001", "x")})
-      << "e1-push-s002,e1,push,pile,2,S_M,maybe,,0,0,0,0,0,0,0,0,0,0,0,0,"
-         ",0,0,0,0,0,0,0,0,tuning\n";
+  // (The second row as the writer writes it, with every column, but its status 'maybe'.)
+  const std::string two = eval::WriteResultsCsv(
+      {eval::FailedResult("e1-push-s001", "x"), eval::FailedResult("e1-push-s002", "x")});
+  std::string rows = two.substr(0, two.rfind("e1-push-s002"));
+  std::string bad_row = two.substr(rows.size());
+  bad_row.replace(bad_row.find(",failed,"), 8, ",maybe,");
+  std::ofstream(dir / "bad.csv") << rows << bad_row;
   r = RunAll(" eval --collect " + (dir / "bad.csv").string() + " --out " + dir.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("bad.csv:3: column 'status': malformed value 'maybe'"));

@@ -63,6 +63,10 @@ TrialResult FailedResult(const std::string& id, const std::string& reason);
 
 /// results.csv: a header line and one line per result, in the given order (RFC 4180 quoting).
 std::string WriteResultsCsv(const std::vector<TrialResult>& results);
+
+/// One CSV field: as it is, or in double quotes (quotes doubled) when it holds a comma, a quote
+/// or a line break (RFC 4180).
+std::string CsvField(const std::string& s);
 /// Parses results.csv text; throws std::invalid_argument naming `source`, the line and the column
 /// for a missing header column, a wrong number of fields or a malformed number.
 std::vector<TrialResult> ReadResultsCsv(const std::string& text, const std::string& source);
