@@ -89,6 +89,14 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(pipeline.push.max_turn_rad),
     PUSHGRASP_FIELD(pipeline.push.turn_steps),
     PUSHGRASP_FIELD(pipeline.push.obstacle_clearance_m),
+    PUSHGRASP_FIELD(pipeline.action_reach_m),
+    PUSHGRASP_FIELD(pipeline.site.match_m),
+    PUSHGRASP_FIELD(pipeline.site.drift_per_m),
+    PUSHGRASP_FIELD(pipeline.site.max_match_m),
+    PUSHGRASP_FIELD(pipeline.look.enabled),
+    PUSHGRASP_FIELD(pipeline.look.max_per_view),
+    PUSHGRASP_FIELD(pipeline.look.min_frames),
+    PUSHGRASP_FIELD(pipeline.look.min_width_m),
 };
 
 #undef PUSHGRASP_FIELD
@@ -251,6 +259,9 @@ PipelineParams FromSection(const PipelineConfig& c) {
   p.avoid_large_segments = c.avoid_large_segments;
   p.heavy_match_m = c.heavy_match_m;
   p.min_segment_frames = c.min_segment_frames;
+  p.action_reach_m = c.action_reach_m;
+  p.site = c.site;
+  p.look = c.look;
   return p;
 }
 

@@ -67,7 +67,15 @@ using ::testing::HasSubstr;
   X(pipeline.push.border_depth_m, 0.025)              \
   X(pipeline.push.centre_tolerance_m, 0.035)          \
   X(pipeline.push.max_turn_rad, 1.0)                  \
-  X(pipeline.push.turn_steps, 2)
+  X(pipeline.push.turn_steps, 2)                      \
+  X(pipeline.action_reach_m, 0.2)                     \
+  X(pipeline.site.match_m, 0.05)                      \
+  X(pipeline.site.drift_per_m, 0.02)                  \
+  X(pipeline.site.max_match_m, 0.1)                   \
+  X(pipeline.look.enabled, false)                     \
+  X(pipeline.look.max_per_view, 1)                    \
+  X(pipeline.look.min_frames, 3)                      \
+  X(pipeline.look.min_width_m, 0.02)
 
 constexpr const char* kFullYaml = R"(# every key, none at its default
 segmentation:
@@ -119,6 +127,9 @@ pipeline:
     centre_tolerance_m: 0.035
     max_turn_rad: 1.0
     turn_steps: 2
+  action_reach_m: 0.2
+  site: {match_m: 0.05, drift_per_m: 0.02, max_match_m: 0.1}
+  look: {enabled: false, max_per_view: 1, min_frames: 3, min_width_m: 0.02}
 )";
 
 Config NonDefaultConfig() {
@@ -279,6 +290,11 @@ TEST(ConfigTest, PipelineSectionMapsOntoPipelineParams) {
   EXPECT_EQ(p.push.push_length_m, 0.12);
   EXPECT_EQ(p.push.centre_tolerance_m, 0.035);
   EXPECT_EQ(p.min_segment_frames, 2);
+  EXPECT_EQ(p.action_reach_m, 0.2);
+  EXPECT_EQ(p.site.drift_per_m, 0.02);
+  EXPECT_EQ(p.site.max_match_m, 0.1);
+  EXPECT_FALSE(p.look.enabled);
+  EXPECT_EQ(p.look.min_frames, 3);
   const PipelineParams d = ToPipelineParams(Config{});
   EXPECT_TRUE(d.border_push);
   EXPECT_TRUE(d.failure_memory);

@@ -35,6 +35,9 @@ struct PipelineConfig {
   int min_segment_frames = PipelineParams{}.min_segment_frames;  ///< in [1, fresh_frames]
   SelectionParams selection;                                     ///< S3 (eps_discard)
   PushPlannerParams push;                                        ///< S5
+  double action_reach_m = PipelineParams{}.action_reach_m;  ///< views an action reopens, m, >= 0
+  SiteMemoryParams site;                                    ///< the memory of the site in W
+  CloserLookParams look;                                    ///< a closer look before "empty"
   /// Throws std::invalid_argument naming the field (as PipelineParams::Validate).
   void Validate() const;
 };
