@@ -205,6 +205,11 @@ class RunRecorder final : public robot::CollectionObserver {
     for (const Eigen::Vector3d& p : state.too_heavy_W) heavy.push_back(Mm(p));
     j["failed_W"] = std::move(failed);
     j["too_heavy_W"] = std::move(heavy);
+    json site = json::array();  // the memory of the site the decision was made with
+    for (const SiteMark& m : state.site.marks) {
+      site.push_back({{"kind", ToString(m.kind)}, {"p_W", Mm(m.p_W)}, {"view", m.view}});
+    }
+    j["site"] = std::move(site);
     json truth = json::array();
     const sim::GroundTruth now = sim_.Truth();
     start_z_.assign(now.stones.size(), 0.0);
@@ -361,14 +366,15 @@ class RunRecorder final : public robot::CollectionObserver {
   }
   // Scoring only, never seen by the pipeline: where the stones are after an action.
   json Truth() const {
+    const sim::GroundTruth truth = sim_.Truth(sim::Simulation::TruthDetail::kPlaces);
     int on_bed = 0;
-    for (const sim::StoneTruth& s : sim_.Truth().stones) on_bed += s.in_workspace;
+    for (const sim::StoneTruth& s : truth.stones) on_bed += s.in_workspace;
     const int in_container = static_cast<int>(robot_.StonesInContainer().size());
     const int total = static_cast<int>(sim_.spec().stones.size());
     // Per stone: where it is now and how high it rose above its place at the decision during the
     // action (sampled every kWatchSteps steps), for the failure analysis (eval/failures.h).
     json stones = json::array();
-    for (const sim::StoneTruth& s : sim_.Truth(sim::Simulation::TruthDetail::kPlaces).stones) {
+    for (const sim::StoneTruth& s : truth.stones) {
       const std::size_t i = static_cast<std::size_t>(s.index);
       stones.push_back(
           {{"stone", s.index},

@@ -74,7 +74,7 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   // Every log line is JSON; there are perception lines and at least one decision.
   std::ifstream log(dir / "log.jsonl");
   std::string line;
-  int perception = 0, decisions = 0, boxes = 0, lines = 0;
+  int perception = 0, decisions = 0, boxes = 0, lines = 0, collected_marks = 0;
   while (std::getline(log, line)) {
     const json j = json::parse(line);
     if (lines++ == 0) {  // the trial line first: what the replay needs that stays fixed
@@ -94,6 +94,15 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
         EXPECT_TRUE(j.contains(key)) << key << " in " << line;
       }
       for (const json& b : j["boxes_W"]) EXPECT_EQ(b["corners_W"].size(), 8u);
+      // The site memory: the stone's segment is noted at every decision, its spot once
+      // collected.
+      ASSERT_TRUE(j.contains("site")) << line;
+      int segments = 0;
+      for (const json& m : j["site"]) {
+        segments += m["kind"] == "segment";
+        collected_marks += m["kind"] == "collected";
+      }
+      EXPECT_GE(segments, 1) << line;
     }
     if (j["type"] != "perception") continue;
     // One entry per segment, with its box verdict (and the box size when it has a box).
@@ -105,6 +114,10 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
   EXPECT_GE(perception, 10);  // a decision waits for kappa fresh frames
   EXPECT_GE(boxes, 10);       // the stone, in every frame before its grasp
   EXPECT_GE(decisions, 1);
+  // The decision after the grasp that collected the stone (the stop) holds its spot.
+  if (summary["stones_collected"] == 1) {
+    EXPECT_GE(collected_marks, 1);
+  }
   // Per decision: a picture, the depth frame it saw, that frame's camera file and its segments.
   int pictures = 0, depths = 0, cameras = 0, labels = 0;
   for (const auto& e : fs::directory_iterator(dir / "steps")) {

@@ -199,6 +199,14 @@ double DistanceToStroke(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (ap - t * ab).norm();
 }
 
+// What the frames since the last viewpoint or action told: gone once the scene or the viewpoint
+// changed.
+void ClearForNewViewpoint(PipelineState* state) {
+  ClearFrames(&state->filter);
+  state->fresh_frames = 0;
+  state->recent.clear();
+}
+
 int CountDone(const PipelineState& state) {
   return static_cast<int>(std::count_if(state.view_status.begin(), state.view_status.end(),
                                         [](ViewStatus v) { return v != ViewStatus::kUnseen; }));
@@ -209,14 +217,12 @@ int CountDone(const PipelineState& state) {
 // false): it leaves them as they are.
 void AfterAction(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, bool changed,
                  const PipelineParams& params, PipelineState* state) {
-  ClearFrames(&state->filter);
-  state->fresh_frames = 0;
-  state->recent.clear();
+  ClearForNewViewpoint(state);
   state->looks_in_view = 0;
   state->view_status.resize(static_cast<std::size_t>(params.num_views), ViewStatus::kUnseen);
   Eigen::AlignedBox2d footprint(a_W.head<2>());
   footprint.extend(b_W.head<2>());
-  for (std::size_t v = 0; v < state->view_status.size() && changed; ++v) {
+  for (std::size_t v = 0; changed && v < state->view_status.size(); ++v) {
     if (params.view_coverage_W.empty() ||
         params.view_coverage_W[v].exteriorDistance(footprint) <= params.action_reach_m) {
       state->view_status[v] = ViewStatus::kUnseen;
@@ -224,12 +230,6 @@ void AfterAction(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, bool ch
   }
   state->views_seen_empty = CountDone(*state);
   ++state->counts.actions;
-}
-
-void ClearForNewViewpoint(PipelineState* state) {
-  ClearFrames(&state->filter);
-  state->fresh_frames = 0;
-  state->recent.clear();
 }
 
 // The segments a decision sees: those of the newest recent frame holding a persistent segment
