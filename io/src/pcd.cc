@@ -185,6 +185,22 @@ void Preflight(const fs::path& path) {
     Fail(path, "PCD header: WIDTH * HEIGHT = " + std::to_string(width * height) + " but POINTS " +
                    std::to_string(points));
   }
+  if (!in.eof() && (data == "binary" || data == "binary_compressed")) {
+    // PCL keeps parsing header lines after DATA while they start with a header word.
+    const auto body_start = in.tellg();
+    std::string head(10, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    for (const char* word : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                             "HEIGHT", "VIEWPOINT", "POINTS", "DATA"}) {
+      if (head.starts_with(word)) {
+        Fail(path,
+             std::string("corrupt: the binary data begins with the header word '") + word + "'");
+      }
+    }
+    in.clear();
+    in.seekg(body_start);
+  }
   const std::uint64_t file_size = fs::file_size(path);
   const std::uint64_t data_idx = in.eof() ? file_size : static_cast<std::uint64_t>(in.tellg());
   const std::uint64_t left = file_size - data_idx;
@@ -338,6 +354,8 @@ PointCloud ReadPcd(const fs::path& path) {
   try {
     if (reader.read(path.string(), cloud) < 0) Fail(path, "corrupt PCD data");
   } catch (const pcl::PCLException& e) {
+    Fail(path, std::string("corrupt PCD: ") + e.what());
+  } catch (const std::exception& e) {  // PCL's header parser also throws std::out_of_range
     Fail(path, std::string("corrupt PCD: ") + e.what());
   }
 

@@ -63,6 +63,15 @@ double ReadBinary(std::istream& in, const std::string& type, bool swap,
   return as(double{});
 }
 
+// A list property's length as read: a whole number no larger than the bytes of the data (a
+// mutated count would loop for billions of items).
+std::uint64_t ListLength(double n, std::uint64_t bytes, const std::filesystem::path& path) {
+  if (!(n >= 0) || n != std::floor(n) || n > static_cast<double>(bytes)) {
+    Fail(path, "bad PLY list length " + std::to_string(n));
+  }
+  return static_cast<std::uint64_t>(n);
+}
+
 }  // namespace
 
 Vertices ReadPlyVertices(const std::filesystem::path& path) {
@@ -130,6 +139,7 @@ Vertices ReadPlyVertices(std::istream& in, const std::filesystem::path& path) {
     Fail(path, "truncated: the header announces more data than the file holds");
   }
 
+  const auto left = static_cast<std::uint64_t>(end - body);  // a list holds fewer items
   Vertices out;
   bool found = false;
   for (const Element& e : elements) {
@@ -154,7 +164,7 @@ Vertices ReadPlyVertices(std::istream& in, const std::filesystem::path& path) {
           if (e.props[i].is_list) {
             double n = 0, skip = 0;
             ls >> n;
-            for (int k = 0; k < static_cast<int>(n); ++k) ls >> skip;
+            for (std::uint64_t k = 0, len = ListLength(n, left, path); k < len; ++k) ls >> skip;
           } else {
             ls >> values[i];
           }
@@ -164,8 +174,9 @@ Vertices ReadPlyVertices(std::istream& in, const std::filesystem::path& path) {
         for (std::size_t i = 0; i < e.props.size(); ++i) {
           if (e.props[i].is_list) {
             const double n = ReadBinary(in, e.props[i].count_type, swap, path);
-            for (int k = 0; k < static_cast<int>(n); ++k)
+            for (std::uint64_t k = 0, len = ListLength(n, left, path); k < len; ++k) {
               ReadBinary(in, e.props[i].type, swap, path);
+            }
           } else {
             values[i] = ReadBinary(in, e.props[i].type, swap, path);
           }

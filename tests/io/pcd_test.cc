@@ -261,6 +261,16 @@ TEST_F(PcdTest, InconsistentHeadersAreIoErrors) {
   WriteBytes(dir_ / "empty_line.pcd",
              "# .PCD v0.7\n\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n" + tail);
   EXPECT_EQ(ReadPcd(dir_ / "empty_line.pcd").points.size(), 1u);
+  // PCL reads on after DATA while a line starts with a header word, and threw std::out_of_range
+  // on binary data that began with "DATA" (found by fuzz_pcd in CI).
+  const std::string header =
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA binary\n";
+  WriteBytes(dir_ / "data_word.pcd", header + "DATA" + std::string(8, '\x3f'));
+  ExpectIoError(dir_ / "data_word.pcd", "begins with the header word 'DATA'");
+  WriteBytes(dir_ / "width_word.pcd", header + "WIDTH" + std::string(7, '\x3f'));
+  ExpectIoError(dir_ / "width_word.pcd", "'WIDTH'");
+  WriteBytes(dir_ / "other_bytes.pcd", header + "DAT" + std::string(9, '\x3f'));
+  EXPECT_EQ(ReadPcd(dir_ / "other_bytes.pcd").points.size(), 1u);
 }
 
 TEST_F(PcdTest, MutatedFilesLoadOrThrowIoErrorButNeverCrash) {

@@ -108,5 +108,33 @@ TEST(MeshTest, HeaderCountsAreCheckedAgainstTheFileBeforeAllocating) {
   EXPECT_THROW(ReadObjVertices("/dev/zero"), std::runtime_error);
 }
 
+TEST(MeshTest, ListLengthsAreCheckedBeforeTheirItemsAreRead) {
+  // A face before the vertices whose list announces 3.6e9 items (fuzz_mesh_ply found it: the
+  // count overflowed an int), a negative one and a fractional one in ascii.
+  const std::string header =
+      "element face 1\nproperty list uint int vertex_indices\nelement vertex 1\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n";
+  const auto binary = Temp("list_binary.ply");
+  std::ofstream(binary, std::ios::binary)
+      << "ply\nformat binary_big_endian 1.0\n"
+      << header << std::string("\xd7\x0a\x00\x00", 4) << std::string(16, '\0');
+  for (const std::string ascii_list : {"-1", "2.5", "3600000000"}) {
+    const auto path = Temp("list_ascii.ply");
+    std::ofstream(path) << "ply\nformat ascii 1.0\n" << header << ascii_list << " 0 0\n1 2 3\n";
+    try {
+      ReadPlyVertices(path);
+      FAIL() << ascii_list;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad PLY list length"), std::string::npos) << e.what();
+    }
+  }
+  try {
+    ReadPlyVertices(binary);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad PLY list length"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace pushgrasp::sim
