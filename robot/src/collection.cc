@@ -105,10 +105,19 @@ Reachability KinematicsReachability::Check(const Eigen::Isometry3d& X_WG) const 
     r.limit_distance = *d;
     return r;
   }
-  if (const auto base = FindBasePose(kin, ArmSide::kRight, X_WG, here, seed, placement_)) {
+  // Placed for the pre-grasp and the grasp in turn, either way round the closing axis.
+  for (const double flip : {0.0, std::numbers::pi}) {
+    const Eigen::Isometry3d X = X_WG * Eigen::AngleAxisd(flip, Eigen::Vector3d::UnitZ());
+    Eigen::Isometry3d X_pre = X;
+    X_pre.translation() -= sweep_.approach_height_m * X.linear().col(2);
+    const Eigen::Isometry3d poses[2] = {X_pre, X};
+    const auto base = FindBasePose(kin, ArmSide::kRight, poses, here, seed, placement_);
+    if (!base) continue;
     if (const auto d = limit_distance_from(*base)) {
       r.needs_relocation = true;
       r.limit_distance = *d;
+      r.base_xy_yaw = Eigen::Vector3d(base->x_m, base->y_m, base->yaw_rad);
+      return r;
     }
   }
   return r;
@@ -201,7 +210,8 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
   int unusable = 0;       // frames in a row whose segmentation found no support plane
   int base_failures = 0;  // base moves in a row that stopped short
   int relocated = 0;      // relocations since the last action
-  bool away = false;      // the base is not at the view's pose (relocated, or looking closer)
+  Eigen::Vector3d last_relocation_W = Eigen::Vector3d::Zero();  // the spot the last one was for
+  bool away = false;  // the base is not at the view's pose (relocated, or looking closer)
   for (;;) {
     robot.clock->Wait(params.frame_period_s);
     const CameraFrame frame = robot.camera->Capture();
@@ -274,37 +284,38 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       const Candidate& chosen =
           d.selection.candidates[static_cast<std::size_t>(d.selection.chosen)];
       if (!chosen.reach.reachable) {
-        // theta_reloc: drive to where the arm reaches it, then perceive again from there; the
-        // grasp is decided on the fresh frames (the odometry drifted on the way).
-        ++result.relocations;
-        // Placed for the pre-grasp, the harder of the two poses (higher, farther up the arm's
-        // reach); the next decision checks both from there.
-        const Eigen::VectorXd seed = robot.right_arm->JointPositions();
-        Eigen::Isometry3d X_pre = X_WG;
-        X_pre.translation() -= params.sweep.approach_height_m * X_WG.linear().col(2);
-        const std::optional<Pose2d> target =
-            FindBasePose(*robot.kinematics, ArmSide::kRight, X_pre, robot.base->Odometry(), seed,
-                         params.placement);
-        const bool moved = target && driver.Drive(*target);
-        robot.head->LookAt(X_WG.translation());
-        ReportRelocation(&state);
-        away = true;
-        if (moved) base_failures = 0;
-        if (!moved || ++relocated > params.max_base_failures) {
-          // Stopped short, or no closer to a grasp after relocating: back to the view.
-          if (++base_failures >= params.max_base_failures) {
-            result.stop = StopReason::kRobotFault;
-            result.stop_detail = !moved ? "the base stopped short of its target " +
-                                              std::to_string(base_failures) + " times in a row"
-                                        : "relocated " + std::to_string(relocated - 1) +
-                                              " times in a row without a reachable grasp";
-            break;
-          }
-          if (!driver.ReturnToView(view)) ++base_failures;
-          away = false;
-          relocated = 0;
-          ReportScan(view, &state);
+        // theta_reloc: drive to the base pose the reachability check placed for the pre-grasp
+        // and the grasp (with a margin for drift), then perceive again from there; the grasp is
+        // decided on the fresh frames (the odometry drifted on the way). The same spot still out
+        // of reach from there, a base that stopped short, or relocations from spot to spot
+        // without a grasp: the spot is marked unreachable (chosen no more until a push moves
+        // it) and the base goes back to the view.
+        const Eigen::Vector3d spot_W = X_WG.translation();
+        const bool again = relocated > 0 && (spot_W - last_relocation_W).head<2>().norm() <
+                                                params.pipeline.selection.eps_discard_m;
+        bool moved = true;
+        if (!again && relocated < params.max_base_failures) {
+          ++result.relocations;
+          ++relocated;
+          last_relocation_W = spot_W;
+          const std::optional<Eigen::Vector3d>& base = chosen.reach.base_xy_yaw;
+          moved = base && driver.Drive(Pose2d{base->x(), base->y(), base->z()});
+          robot.head->LookAt(spot_W);
+          ReportRelocation(&state);
+          away = true;
+          if (moved) continue;
         }
+        ReportUnreachable(d.grasp, params.pipeline, &state);
+        if (!moved && ++base_failures >= params.max_base_failures) {
+          result.stop = StopReason::kRobotFault;
+          result.stop_detail = "the base stopped short of its target " +
+                               std::to_string(base_failures) + " times in a row";
+          break;
+        }
+        if (!driver.ReturnToView(view)) ++base_failures;
+        away = false;
+        relocated = 0;
+        ReportScan(view, &state);
         continue;
       }
       base_failures = 0;

@@ -521,6 +521,8 @@ void BasePlacementParams::Validate() const {
   Require(step_m > 0, "BasePlacementParams.step_m", "must be > 0");
   Require(min_limit_distance >= 0 && min_limit_distance < 0.5,
           "BasePlacementParams.min_limit_distance", "must be in [0, 0.5)");
+  Require(std::isfinite(target_margin_m) && target_margin_m >= 0,
+          "BasePlacementParams.target_margin_m", "must be >= 0");
   Require(std::isfinite(max_target_distance_m) && max_target_distance_m >= 0,
           "BasePlacementParams.max_target_distance_m", "must be >= 0");
   for (const Eigen::AlignedBox2d& box : keep_out_W) {
@@ -539,29 +541,48 @@ bool Reachable(const Kinematics& k, ArmSide side, const Eigen::Isometry3d& X_WT,
 std::optional<Pose2d> FindBasePose(const Kinematics& k, ArmSide side, const Eigen::Isometry3d& X_WT,
                                    const Pose2d& current, const Eigen::VectorXd& q_seed,
                                    const BasePlacementParams& p) {
+  return FindBasePose(k, side, std::span<const Eigen::Isometry3d>(&X_WT, 1), current, q_seed, p);
+}
+
+std::optional<Pose2d> FindBasePose(const Kinematics& k, ArmSide side,
+                                   std::span<const Eigen::Isometry3d> X_WT, const Pose2d& current,
+                                   const Eigen::VectorXd& q_seed, const BasePlacementParams& p) {
   p.Validate();
+  if (X_WT.empty()) throw std::invalid_argument("FindBasePose: no tool pose given");
   std::optional<Pose2d> best;
   double best_d = std::numeric_limits<double>::infinity();
   const JointLimits limits = k.Limits(side);
+  const Eigen::Vector2d target = X_WT.front().translation().head<2>();
+  // Every pose reached in turn, each seeded with the previous solution, all with the margin.
+  const auto reaches = [&](const Pose2d& c, const Eigen::Vector2d& shift) {
+    Eigen::VectorXd seed = q_seed, q;
+    for (Eigen::Isometry3d X : X_WT) {
+      X.translation().head<2>() += shift;
+      if (!Reachable(k, side, X, c, seed, &q) || LimitDistance(limits, q) < p.min_limit_distance) {
+        return false;
+      }
+      seed = q;
+    }
+    return true;
+  };
   for (double x = p.min_x_m; x <= p.max_x_m + 1e-9; x += p.step_m) {
     for (double y = p.min_y_m; y <= p.max_y_m + 1e-9; y += p.step_m) {
       const Pose2d c{x, y, current.yaw_rad};
       const double d = std::hypot(x - current.x_m, y - current.y_m);
       if (d >= best_d) continue;
-      if (p.max_target_distance_m > 0 &&
-          std::hypot(x - X_WT.translation().x(), y - X_WT.translation().y()) >
-              p.max_target_distance_m) {
-        continue;
-      }
+      const Eigen::Vector2d to_target = target - Eigen::Vector2d(x, y);
+      if (p.max_target_distance_m > 0 && to_target.norm() > p.max_target_distance_m) continue;
       if (std::any_of(p.keep_out_W.begin(), p.keep_out_W.end(),
                       [&](const Eigen::AlignedBox2d& box) {
                         return box.contains(Eigen::Vector2d(x, y));
                       })) {
         continue;
       }
-      Eigen::VectorXd q;
-      if (!Reachable(k, side, X_WT, c, q_seed, &q)) continue;
-      if (LimitDistance(limits, q) < p.min_limit_distance) continue;
+      if (!reaches(c, Eigen::Vector2d::Zero())) continue;
+      if (p.target_margin_m > 0 && to_target.norm() > 1e-9) {
+        const Eigen::Vector2d shift = p.target_margin_m * to_target.normalized();
+        if (!reaches(c, shift) || !reaches(c, -shift)) continue;
+      }
       best = c;
       best_d = d;
     }

@@ -182,14 +182,20 @@ struct Site {
 class DriftingBase final : public MobileBase {
  public:
   explicit DriftingBase(testing::FakeWorld* w) : w_(w) {}
-  bool MoveTo(const Pose2d& p) override {
+  bool MoveTo(const Pose2d& target) override {
+    // It stops shortfall_m short of a target ahead (and says it arrived), or at max_x_m (and says
+    // it stopped short).
+    Pose2d p = target;
+    if (p.x_m > odom.x_m) p.x_m = std::max(odom.x_m, p.x_m - shortfall_m);
+    const bool blocked = p.x_m > max_x_m;
+    p.x_m = std::min(p.x_m, std::max(max_x_m, odom.x_m));
     const double d = std::hypot(p.x_m - odom.x_m, p.y_m - odom.y_m);
     odom = p;
     error_x_m += drift_per_m * d;
     w_->time_s += d / speed_mps;
     ++moves;
     if (on_move) on_move();
-    return true;
+    return !blocked;
   }
   Pose2d Odometry() const override { return odom; }
   Pose2d True() const { return {odom.x_m + error_x_m, odom.y_m, odom.yaw_rad}; }
@@ -197,6 +203,8 @@ class DriftingBase final : public MobileBase {
   double error_x_m = 0.0;
   double drift_per_m = 0.0;
   double speed_mps = 0.5;
+  double shortfall_m = 0.0;
+  double max_x_m = std::numeric_limits<double>::infinity();
   int moves = 0;
   std::function<void()> on_move;
 
@@ -491,6 +499,34 @@ TEST(CollectionFieldTest, AStoneOutOfReachIsGraspedAfterARelocationAndFreshFrame
   // Grasped where the stone truly is (a grasp on the stale perception misses it by the drift).
   ASSERT_FALSE(rig.site.grasped_at_W.empty());
   EXPECT_LT((rig.site.grasped_at_W[0] - Eigen::Vector2d(1.25, 0.0)).norm(), 0.01);
+}
+
+// A relocation that leaves the same spot out of reach (the base stopped short but said it
+// arrived), or a base that cannot get there: the spot is marked unreachable and the base does not
+// drive there again (it used to go back and forth until the run's fault limit).
+TEST(CollectionFieldTest, ASpotARelocationCannotReachIsMarkedAndNotDrivenToAgain) {
+  for (const bool blocked : {false, true}) {
+    SCOPED_TRACE(blocked ? "the base stops short and says so" : "the base stops short silently");
+    FieldRig rig;
+    rig.site.stones = {{{1.25, 0.0}}};
+    rig.site.view_half_m = 0.6;
+    if (blocked) {
+      rig.base.max_x_m = 0.1;
+    } else {
+      rig.base.shortfall_m = 0.15;
+    }
+    CollectionParams p = rig.Params(Strip(0.4));
+    const CollectionResult r = RunCollection(rig.fake.robot, rig.segmenter, p, nullptr);
+    EXPECT_NE(r.stop, StopReason::kRobotFault) << r.stop_detail;
+    EXPECT_EQ(r.relocations, 1);
+    EXPECT_EQ(r.counts.grasps, 0);
+    const auto unreachable = std::count_if(r.site.marks.begin(), r.site.marks.end(), [](auto& m) {
+      return m.kind == SiteMarkKind::kUnreachable &&
+             (m.p_W.head(2) - Eigen::Vector2d(1.25, 0.0)).norm() < 0.05;
+    });
+    EXPECT_EQ(unreachable, 1);
+    EXPECT_NEAR(rig.base.odom.x_m, p.views[0].base.x_m, 1e-9);  // back at the view
+  }
 }
 
 // The stone is gone when the base gets there (taken, rolled off): the view is not called empty

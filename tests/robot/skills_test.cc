@@ -201,6 +201,40 @@ TEST(BasePlacementTest, FindsTheClosestBasePoseThatReaches) {
   EXPECT_FALSE(FindBasePose(k, ArmSide::kRight, X, {}, Eigen::VectorXd::Zero(7), p));
 }
 
+// The cell found reaches the target moved by the margin toward and away from it, so a base that
+// stops a little off the cell, or a target perceived a little elsewhere, is still in reach; with
+// several poses every one must be reached from the cell.
+TEST(BasePlacementTest, TheFoundPoseReachesEveryTargetWithItsMargin) {
+  testing::FakeKinematics k;
+  k.reach_m = 0.8;
+  const Eigen::Isometry3d X = RodPose({1.2, 0.0, 0.1}, Eigen::Vector3d::UnitX());
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);
+  BasePlacementParams p;
+  p.max_x_m = 1.0;
+  p.target_margin_m = 0.0;
+  const auto bare = FindBasePose(k, ArmSide::kRight, X, {}, q0, p);
+  p.target_margin_m = 0.06;
+  const auto kept = FindBasePose(k, ArmSide::kRight, X, {}, q0, p);
+  ASSERT_TRUE(bare && kept);
+  EXPECT_GT(kept->x_m, bare->x_m + 0.5 * p.step_m);  // a cell deeper into the reach
+  for (const double shift : {-0.06, 0.06}) {
+    Eigen::Isometry3d Y = X;
+    Y.translation().x() += shift;
+    EXPECT_TRUE(Reachable(k, ArmSide::kRight, Y, *kept, q0)) << shift;
+  }
+  Eigen::Isometry3d far = X;
+  far.translation().x() = 1.4;
+  const Eigen::Isometry3d both[2] = {X, far};
+  const auto pose = FindBasePose(k, ArmSide::kRight, both, {}, q0, p);
+  ASSERT_TRUE(pose);
+  EXPECT_TRUE(Reachable(k, ArmSide::kRight, far, *pose, q0));
+  EXPECT_GT(pose->x_m, kept->x_m);
+  EXPECT_THROW(FindBasePose(k, ArmSide::kRight, std::span<const Eigen::Isometry3d>(), {}, q0, p),
+               std::invalid_argument);
+  p.target_margin_m = -0.01;
+  EXPECT_THROW(FindBasePose(k, ArmSide::kRight, X, {}, q0, p), std::invalid_argument);
+}
+
 // A kinematics that counts its IK calls.
 class CountingKinematics final : public Kinematics {
  public:

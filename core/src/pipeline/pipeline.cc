@@ -103,6 +103,8 @@ std::string_view ToString(SiteMarkKind kind) {
       return "collected";
     case SiteMarkKind::kLooked:
       return "looked";
+    case SiteMarkKind::kUnreachable:
+      return "unreachable";
   }
   return "unknown";
 }
@@ -410,9 +412,13 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
   std::vector<FilteredHypothesis> theta_prime;
   FilterHypotheses(params.filter, &state->filter, &theta_prime);
   d.timing.filter_ms = ms_since(t_filter);
-  const std::span<const Eigen::Vector3d> failed =
-      params.failure_memory ? std::span<const Eigen::Vector3d>(state->failed_W)
-                            : std::span<const Eigen::Vector3d>();
+  // theta_failed, and the spots a relocation could not reach (those whatever failure_memory says:
+  // they are not a grasp's failure, and trying them again drives the base to the same place).
+  std::vector<Eigen::Vector3d> failed;
+  if (params.failure_memory) failed = state->failed_W;
+  for (const SiteMark& m : state->site.marks) {
+    if (m.kind == SiteMarkKind::kUnreachable) failed.push_back(m.p_W);
+  }
   d.selection = SelectGrasp(theta_prime, failed, reachability, params.selection);
   d.timing.action_selection_ms = d.selection.exec_ms;
   d.timing.grasp_selection_ms = d.selection.choice_ms;
@@ -588,8 +594,12 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
     state->border_pending.reset();
     // The stroke moved whatever lay along it: failures recorded there describe a scene that is
     // gone (a stone pushed toward the centre would otherwise land among the old failures).
-    std::erase_if(state->failed_W, [&](const Eigen::Vector3d& f) {
-      return DistanceToStroke(f, plan.start_W, plan.end_W) < params.selection.eps_discard_m;
+    const auto on_stroke = [&](const Eigen::Vector3d& p_W) {
+      return DistanceToStroke(p_W, plan.start_W, plan.end_W) < params.selection.eps_discard_m;
+    };
+    std::erase_if(state->failed_W, on_stroke);
+    std::erase_if(state->site.marks, [&](const SiteMark& m) {
+      return m.kind == SiteMarkKind::kUnreachable && on_stroke(m.p_W);
     });
   } else if (plan.kind == PushKind::kBorder && state->border_pending) {
     ++state->counts.push_failures;
@@ -611,6 +621,12 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
 }
 
 void ReportRelocation(PipelineState* state) { state->away_from_view = true; }
+
+void ReportUnreachable(const GraspHypothesis& grasp_W, const PipelineParams& params,
+                       PipelineState* state) {
+  NoteMark(&state->site, SiteMarkKind::kUnreachable, grasp_W.X_FG.translation().cast<double>(),
+           state->current_view, params.site);
+}
 
 void ReportScan(int view, PipelineState* state) {
   state->current_view = view;

@@ -122,6 +122,38 @@ TEST(PipelineTest, AFailedGraspIsNotRepeatedAndTheStoneIsPushedInstead) {
   EXPECT_EQ(Decide(forgetful, reach, &s2).type, ActionType::kGrasp);
 }
 
+// A spot a relocation could not reach: its hypotheses are not chosen again (also without failure
+// memory), no grasp is counted, and a done push through it clears the mark.
+TEST(PipelineTest, AnUnreachableSpotIsNotChosenAgainUntilAPushMovesIt) {
+  for (const bool memory : {true, false}) {
+    PipelineParams p = Params();
+    p.failure_memory = memory;
+    PipelineState s = MakePipelineState(p);
+    MockReachability reach;
+    EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+    const Frame stone = MakeFrame({{0.2, 0.1, 0.05, 0.04, 0.03}});
+    ObserveN(stone, p.fresh_frames, p, &s);
+    const Decision first = Decide(p, reach, &s);
+    ASSERT_EQ(first.type, ActionType::kGrasp);
+    ReportUnreachable(first.grasp, p, &s);
+    EXPECT_EQ(s.counts.grasps, 0);
+    ASSERT_EQ(s.site.marks.size(), 2u);  // the segment, and the spot
+    EXPECT_EQ(ToString(s.site.marks.back().kind), "unreachable");
+    ObserveN(stone, p.fresh_frames, p, &s);
+    const Decision second = Decide(p, reach, &s);
+    ASSERT_EQ(second.type, ActionType::kPush) << second.reason;
+    for (const Candidate& c : second.selection.candidates) {
+      EXPECT_EQ(c.status, CandidateStatus::kNearFailed);
+    }
+    ReportPush(second.push, PushReport::kDone, p, &s);
+    EXPECT_TRUE(std::none_of(s.site.marks.begin(), s.site.marks.end(), [](const SiteMark& m) {
+      return m.kind == SiteMarkKind::kUnreachable;
+    }));
+    ObserveN(stone, p.fresh_frames, p, &s);
+    EXPECT_EQ(Decide(p, reach, &s).type, ActionType::kGrasp);
+  }
+}
+
 TEST(PipelineTest, ADonePushForgetsTheFailuresAlongItsStrokeOnly) {
   const PipelineParams p = Params();
   PipelineState s = MakePipelineState(p);

@@ -77,8 +77,9 @@ struct CollectionParams {
   /// StopReason::kRobotFault, >= 1.
   int max_frames_per_decision = 100;
   /// A grasp whose base relocation stops short is not tried: the loop goes back to the view and
-  /// perceives again. This many such base moves in a row stop the run with
-  /// StopReason::kRobotFault, >= 1.
+  /// perceives again. This many base moves that stopped short without an action between them stop
+  /// the run with StopReason::kRobotFault; also the most relocations, spot to spot, before the
+  /// loop goes back to the view, >= 1.
   int max_base_failures = 3;
   void Validate() const;
 };
@@ -117,7 +118,8 @@ struct CollectionResult {
 
 /// The reachability the pipeline asks for, answered with the robot's kinematics: IK for the
 /// pre-grasp and the grasp pose (and their half-turned twins, which the sweeping grasp accepts),
-/// from the current base pose, else from a base pose FindBasePose finds.
+/// from the current base pose, else from a base pose FindBasePose finds for both (with its
+/// target margin), which the answer carries (Reachability::base_xy_yaw).
 class KinematicsReachability final : public ReachabilityModel {
  public:
   KinematicsReachability(const Robot& robot, const SweepGraspParams& sweep,
@@ -142,6 +144,8 @@ void SetScanViews(const std::vector<PlannedView>& planned, CollectionParams* par
 /// hand's sensors. A grasp chosen from theta_reloc (SelectGrasp takes it only when theta_noreloc is
 /// empty) is not executed on the pose it was seen from: the base relocates, the head looks at the
 /// spot, and the next decision is made on fresh frames from there (odometry drifted on the way).
+/// When the fresh frames still put the same spot out of reach, or the base stopped short, the spot
+/// is reported unreachable (ReportUnreachable) and the base goes back to the view.
 /// Every base move (scan, relocation, closer look, return to the view) is reported to the
 /// pipeline (ReportDrive) and counted. Throws std::invalid_argument for bad params and
 /// std::runtime_error when a decision waits for usable frames forever.

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -203,6 +204,11 @@ struct BasePlacementParams {
   double step_m = 0.05;  ///< grid step, > 0
   /// Required margin of LimitDistance at the found IK solution, in [0, 0.5).
   double min_limit_distance = 0.02;
+  /// A cell counts only when the arm also reaches each target moved this far toward and away
+  /// from the cell in the plane, metres, >= 0: the base stops within the odometry's drift of the
+  /// cell, and the frames taken there place the target anew. 0.03 is about the drift of a 0.5 m
+  /// drive at three standard deviations plus a centimetre of re-perception.
+  double target_margin_m = 0.03;
   /// Grid cells farther than this from the target (in the plane) are not tried, metres, >= 0;
   /// 0 = all are. The arm's reach: on a large region it saves the IK of cells that cannot reach.
   double max_target_distance_m = 0.0;
@@ -215,6 +221,12 @@ struct BasePlacementParams {
 /// current pose; nullopt if there is none. Uses only the kinematics.
 std::optional<Pose2d> FindBasePose(const Kinematics& kinematics, ArmSide side,
                                    const Eigen::Isometry3d& X_WT, const Pose2d& current,
+                                   const Eigen::VectorXd& q_seed,
+                                   const BasePlacementParams& params = {});
+/// The same for several tool poses reached in turn from one base pose (a pre-grasp, then the
+/// grasp): each one's IK is seeded with the previous one's solution. At least one pose.
+std::optional<Pose2d> FindBasePose(const Kinematics& kinematics, ArmSide side,
+                                   std::span<const Eigen::Isometry3d> X_WT, const Pose2d& current,
                                    const Eigen::VectorXd& q_seed,
                                    const BasePlacementParams& params = {});
 /// Whether the tool pose X_WT is reachable from base pose X_WB (IK verdict; q out if given).

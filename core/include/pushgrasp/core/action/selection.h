@@ -9,6 +9,7 @@
 // to the joint limits along its whole trajectory wins.
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -24,6 +25,9 @@ struct Reachability {
   /// Minimum over the grasp trajectory of the normalised distance to the joint limits (0 at a
   /// limit, 0.5 at mid-range); larger is smoother.
   double limit_distance = 0.0;
+  /// When needs_relocation: the base pose the robot side found for it (x, y in W, metres; yaw,
+  /// radians); the loop drives there.
+  std::optional<Eigen::Vector3d> base_xy_yaw;
 };
 
 /// The robot's answer to "can the hand reach this grasp pose X_WG?".

@@ -189,7 +189,10 @@ struct RecentSegments {
   std::vector<Eigen::Vector3d> unconfirmed_W;
 };
 
-enum class SiteMarkKind { kSegment, kTooHeavy, kFailedGrasp, kCollected, kLooked };
+/// kUnreachable: a grasp spot the base relocated for without getting the arm to reach it; its
+/// hypotheses are not chosen again (as if near a failed grasp, but no grasp was tried) until a
+/// push moves what lies there.
+enum class SiteMarkKind { kSegment, kTooHeavy, kFailedGrasp, kCollected, kLooked, kUnreachable };
 std::string_view ToString(SiteMarkKind kind);
 
 /// One thing the robot noted about the site, at a position in W (odometry frame).
@@ -277,6 +280,10 @@ void ReportScan(int view, PipelineState* state);
 void ReportDrive(double driven_m, PipelineState* state);
 /// The base relocated (theta_reloc) away from the current view's pose; ReportScan ends that.
 void ReportRelocation(PipelineState* state);
+/// Relocating for `grasp_W` (pose in W) did not bring it within the arm's reach (the base stopped
+/// short, or no pose reached it from there): its spot is marked kUnreachable.
+void ReportUnreachable(const GraspHypothesis& grasp_W, const PipelineParams& params,
+                       PipelineState* state);
 /// The robot looked closer at `spot_W` (after a kLook): the spot is marked, the frames so far are
 /// stale.
 void ReportLook(const Eigen::Vector3d& spot_W, const PipelineParams& params, PipelineState* state);
