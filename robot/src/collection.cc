@@ -347,6 +347,21 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
       }
     } else {
       relocated = 0;
+      // A stroke out of the rod's reach from here (the edge of the band a view works on): the
+      // base moves to where it is in reach and pushes from there, on the plan made from the view
+      // (a stroke tolerates the drift of a short drive), then goes back to the view.
+      const Eigen::VectorXd q_rod = robot.left_arm->JointPositions();
+      if (!PushPoses(*robot.kinematics, d.push.start_W, d.push.end_W, robot.base->Odometry(),
+                     q_rod)) {
+        if (const std::optional<Pose2d> target =
+                FindPushBasePose(*robot.kinematics, d.push.start_W, d.push.end_W,
+                                 robot.base->Odometry(), q_rod, params.placement)) {
+          ++result.relocations;
+          driver.Drive(*target);
+          robot.head->LookAt(d.push.through_W);
+          away = true;
+        }
+      }
       if (params.safe_left.q_ready.size() > 0) {
         MoveJoints(robot, ArmSide::kLeft, params.safe_left.q_ready, params.safe_left.duration_s);
       }

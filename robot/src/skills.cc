@@ -447,30 +447,60 @@ Eigen::Isometry3d RodPose(const Eigen::Vector3d& p_W, const Eigen::Vector3d& dir
   return X;
 }
 
+namespace {
+// The rod is symmetric about its axis: every turn about it pushes alike.
+constexpr double kRodTurns[] = {0.0, 0.5, -0.5, 1.0, 0.25, -0.25, 0.75, -0.75};
+
+std::array<Eigen::Isometry3d, 2> TurnedRodPoses(const Eigen::Vector3d& start_W,
+                                                const Eigen::Vector3d& end_W, double turn) {
+  const Eigen::Vector3d line = end_W - start_W;
+  const Eigen::AngleAxisd about_axis(turn * M_PI, Eigen::Vector3d::UnitZ());
+  return {RodPose(start_W, line) * about_axis, RodPose(end_W, line) * about_axis};
+}
+}  // namespace
+
+std::optional<std::array<Eigen::Isometry3d, 2>> PushPoses(const Kinematics& k,
+                                                          const Eigen::Vector3d& start_W,
+                                                          const Eigen::Vector3d& end_W,
+                                                          const Pose2d& X_WB,
+                                                          const Eigen::VectorXd& q_seed) {
+  for (const double turn : kRodTurns) {
+    const auto X = TurnedRodPoses(start_W, end_W, turn);
+    Eigen::VectorXd q_s;
+    if (Reachable(k, ArmSide::kLeft, X[0], X_WB, q_seed, &q_s) &&
+        Reachable(k, ArmSide::kLeft, X[1], X_WB, q_s)) {
+      return X;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<Pose2d> FindPushBasePose(const Kinematics& k, const Eigen::Vector3d& start_W,
+                                       const Eigen::Vector3d& end_W, const Pose2d& current,
+                                       const Eigen::VectorXd& q_seed,
+                                       const BasePlacementParams& p) {
+  std::optional<Pose2d> best;
+  for (const double turn : kRodTurns) {
+    const auto X = TurnedRodPoses(start_W, end_W, turn);
+    const auto pose = FindBasePose(k, ArmSide::kLeft, X, current, q_seed, p);
+    if (pose && (!best || std::hypot(pose->x_m - current.x_m, pose->y_m - current.y_m) <
+                              std::hypot(best->x_m - current.x_m, best->y_m - current.y_m))) {
+      best = pose;
+    }
+  }
+  return best;
+}
+
 PushResult Push(const Robot& r, const Eigen::Vector3d& start_W, const Eigen::Vector3d& end_W,
                 const PushParams& p) {
   p.Validate();
   constexpr ArmSide kSide = ArmSide::kLeft;
   PushResult res;
   const Eigen::Vector3d line = end_W - start_W;
-  const Pose2d base = r.base->Odometry();
-  const Eigen::VectorXd q_now = r.arm(kSide).JointPositions();
-  // The rod is symmetric about its axis: every turn about it pushes alike. The first turn whose
-  // start and end are both reachable is used for the whole stroke.
-  std::optional<Eigen::Isometry3d> start;
-  for (const double turn : {0.0, 0.5, -0.5, 1.0, 0.25, -0.25, 0.75, -0.75}) {
-    const Eigen::AngleAxisd about_axis(turn * M_PI, Eigen::Vector3d::UnitZ());
-    const Eigen::Isometry3d X_s = RodPose(start_W, line) * about_axis;
-    const Eigen::Isometry3d X_e = RodPose(end_W, line) * about_axis;
-    Eigen::VectorXd q_s;
-    if (Reachable(*r.kinematics, kSide, X_s, base, q_now, &q_s) &&
-        Reachable(*r.kinematics, kSide, X_e, base, q_s)) {
-      start = X_s;
-      break;
-    }
-  }
-  if (!start) return res;
-  const Eigen::Isometry3d X_start = *start;
+  const auto poses =
+      PushPoses(*r.kinematics, start_W, end_W, r.base->Odometry(), r.arm(kSide).JointPositions());
+  if (!poses) return res;
+  const Eigen::Isometry3d X_start = (*poses)[0];
   Eigen::Isometry3d X_above = X_start;
   X_above.translation().z() += p.approach_height_m;
   const MoveOutcome above = MoveToolJoint(r, kSide, X_above, 1.2, p.tick_s);

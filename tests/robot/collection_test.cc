@@ -516,8 +516,9 @@ TEST(CollectionFieldTest, ASpotARelocationCannotReachIsMarkedAndNotDrivenToAgain
       rig.base.shortfall_m = 0.15;
     }
     CollectionParams p = rig.Params(Strip(0.4));
+    p.pipeline.allow_push = false;  // then nothing is left to do: the run ends
     const CollectionResult r = RunCollection(rig.fake.robot, rig.segmenter, p, nullptr);
-    EXPECT_NE(r.stop, StopReason::kRobotFault) << r.stop_detail;
+    EXPECT_EQ(r.stop, StopReason::kNothingToDo) << r.stop_detail;
     EXPECT_EQ(r.relocations, 1);
     EXPECT_EQ(r.counts.grasps, 0);
     const auto unreachable = std::count_if(r.site.marks.begin(), r.site.marks.end(), [](auto& m) {
@@ -527,6 +528,23 @@ TEST(CollectionFieldTest, ASpotARelocationCannotReachIsMarkedAndNotDrivenToAgain
     EXPECT_EQ(unreachable, 1);
     EXPECT_NEAR(rig.base.odom.x_m, p.views[0].base.x_m, 1e-9);  // back at the view
   }
+}
+
+// A push whose stroke the rod cannot reach from the view (a stone too large to grasp at the far
+// edge of the band): the base moves to where it can, pushes, and goes back to the view.
+TEST(CollectionFieldTest, APushOutOfTheRodsReachIsDoneAfterABaseMove) {
+  FieldRig rig;
+  rig.site.stones = {{{1.25, 0.0}, 0.12, 0.03}};  // too wide to grasp
+  rig.site.view_half_m = 0.6;
+  CollectionParams p = rig.Params(Strip(0.4));
+  p.pipeline.max_actions = 1;
+  const CollectionResult r = RunCollection(rig.fake.robot, rig.segmenter, p, nullptr);
+  EXPECT_EQ(r.stop, StopReason::kActionBudget) << r.stop_detail;
+  ASSERT_EQ(r.counts.pushes, 1);
+  EXPECT_EQ(r.counts.push_failures, 0);  // done, not out of reach
+  EXPECT_EQ(r.relocations, 1);
+  EXPECT_GT(r.driven_m, 0.2);
+  EXPECT_NEAR(rig.base.odom.x_m, p.views[0].base.x_m, 1e-9);  // back at the view
 }
 
 // The stone is gone when the base gets there (taken, rolled off): the view is not called empty

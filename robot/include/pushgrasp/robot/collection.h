@@ -107,7 +107,7 @@ struct CollectionResult {
   int too_heavy = 0;    ///< segments marked too heavy (to be avoided)
   int scans = 0;
   int frames = 0;
-  int relocations = 0;     ///< base moves to reach a grasp (theta_reloc), done or stopped short
+  int relocations = 0;     ///< base moves to reach a grasp (theta_reloc) or a push, done or not
   int looks = 0;           ///< closer looks
   double driven_m = 0.0;   ///< metres the base drove (odometry, straight lines between poses)
   double driving_s = 0.0;  ///< seconds spent in base moves (Robot::clock)

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <functional>
 #include <optional>
 #include <span>
@@ -189,6 +190,14 @@ struct PushResult {
   double pushed_m = 0.0;     ///< distance covered along the line
   double max_force_N = 0.0;  ///< largest horizontal force change seen
 };
+/// The rod's poses at the start and the end of a stroke (rod vertical, turned about its axis by
+/// the first of a few turns for which both are reachable from base pose X_WB); nullopt when no
+/// turn is.
+std::optional<std::array<Eigen::Isometry3d, 2>> PushPoses(const Kinematics& kinematics,
+                                                          const Eigen::Vector3d& start_W,
+                                                          const Eigen::Vector3d& end_W,
+                                                          const Pose2d& X_WB,
+                                                          const Eigen::VectorXd& q_seed);
 /// Pushes with the left rod from start_W to end_W (rod-tip positions, the caller puts them just
 /// above the gravel), rod vertical, then retracts up.
 PushResult Push(const Robot& robot, const Eigen::Vector3d& start_W, const Eigen::Vector3d& end_W,
@@ -229,6 +238,12 @@ std::optional<Pose2d> FindBasePose(const Kinematics& kinematics, ArmSide side,
                                    std::span<const Eigen::Isometry3d> X_WT, const Pose2d& current,
                                    const Eigen::VectorXd& q_seed,
                                    const BasePlacementParams& params = {});
+/// A base pose from which the rod reaches the stroke start_W -> end_W (FindBasePose for both ends,
+/// with its margin, over the rod's turns), closest to `current`; nullopt if there is none.
+std::optional<Pose2d> FindPushBasePose(const Kinematics& kinematics, const Eigen::Vector3d& start_W,
+                                       const Eigen::Vector3d& end_W, const Pose2d& current,
+                                       const Eigen::VectorXd& q_seed,
+                                       const BasePlacementParams& params = {});
 /// Whether the tool pose X_WT is reachable from base pose X_WB (IK verdict; q out if given).
 bool Reachable(const Kinematics& kinematics, ArmSide side, const Eigen::Isometry3d& X_WT,
                const Pose2d& X_WB, const Eigen::VectorXd& q_seed, Eigen::VectorXd* q = nullptr);
