@@ -61,6 +61,9 @@ using ::testing::HasSubstr;
   X(pipeline.heavy_match_m, 0.06)                     \
   X(pipeline.min_segment_frames, 2)                   \
   X(pipeline.selection.eps_discard_m, 0.07)           \
+  X(pipeline.selection.prefer_short_side, true)       \
+  X(pipeline.selection.short_side_max_angle_rad, 0.3) \
+  X(pipeline.selection.short_side_min_aspect, 1.3)    \
   X(pipeline.push.push_length_m, 0.12)                \
   X(pipeline.push.approach_m, 0.05)                   \
   X(pipeline.push.tip_height_m, 0.015)                \
@@ -118,7 +121,11 @@ pipeline:
   failure_memory: false
   heavy_match_m: 0.06
   min_segment_frames: 2
-  selection: {eps_discard_m: 0.07}
+  selection:
+    eps_discard_m: 0.07
+    prefer_short_side: true
+    short_side_max_angle_rad: 0.3
+    short_side_min_aspect: 1.3
   push:
     push_length_m: 0.12
     approach_m: 0.05

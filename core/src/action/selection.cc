@@ -1,6 +1,7 @@
 #include "pushgrasp/core/action/selection.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "../check.h"
 
@@ -9,7 +10,19 @@ namespace pushgrasp {
 void SelectionParams::Validate() const {
   detail::Check(detail::Finite(eps_discard_m) && eps_discard_m >= 0, "eps_discard_m",
                 "must be finite and >= 0", eps_discard_m);
+  detail::Check(short_side_max_angle_rad >= 0 && short_side_max_angle_rad <= 0.5 * M_PI,
+                "short_side_max_angle_rad", "must be in [0, pi/2]", short_side_max_angle_rad);
+  detail::Check(detail::Finite(short_side_min_aspect) && short_side_min_aspect >= 1,
+                "short_side_min_aspect", "must be finite and >= 1", short_side_min_aspect);
 }
+
+namespace {
+bool ClosesAcrossShortSide(const GraspHypothesis& g, const SelectionParams& p) {
+  const Rectangle2& r = g.box.footprint;
+  return g.closing_to_width_rad <= p.short_side_max_angle_rad &&
+         r.length >= p.short_side_min_aspect * r.width;
+}
+}  // namespace
 
 std::string_view ToString(CandidateStatus status) {
   switch (status) {
@@ -52,18 +65,26 @@ GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
     out.candidates.push_back(c);
   }
   const Clock::time_point t1 = Clock::now();
+  // Ranked by (theta_noreloc first, short side first when preferred, limit distance).
   int best = -1;
-  bool best_reloc = true;
+  bool best_reloc = true, best_short = false;
   for (std::size_t i = 0; i < out.candidates.size(); ++i) {
     const Candidate& c = out.candidates[i];
     if (c.status != CandidateStatus::kExecutable) continue;
     const bool reloc = !c.reach.reachable;
-    if (best < 0 || (best_reloc && !reloc) ||
+    const bool short_side =
+        params.prefer_short_side && ClosesAcrossShortSide(c.hypothesis.hypothesis, params);
+    const bool better =
+        best < 0 || (best_reloc && !reloc) ||
         (reloc == best_reloc &&
-         c.reach.limit_distance >
-             out.candidates[static_cast<std::size_t>(best)].reach.limit_distance)) {
+         (short_side > best_short ||
+          (short_side == best_short &&
+           c.reach.limit_distance >
+               out.candidates[static_cast<std::size_t>(best)].reach.limit_distance)));
+    if (better) {
       best = static_cast<int>(i);
       best_reloc = reloc;
+      best_short = short_side;
     }
   }
   out.chosen = best;

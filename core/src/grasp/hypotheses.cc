@@ -112,6 +112,9 @@ GraspHypothesis MakeHypothesis(int segment_id, const OrientedBox& box, float clo
   g.box = box;
   g.X_FG = X_FP * X_PG;
   g.opening_m = opening;
+  const float to_width =
+      WrapAxisAngle(closing_yaw - box.footprint.yaw - 0.5f * std::numbers::pi_v<float>);
+  g.closing_to_width_rad = std::abs(to_width);
   return g;
 }
 

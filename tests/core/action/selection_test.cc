@@ -64,6 +64,37 @@ TEST(SelectGraspTest, AFailedGraspIsNeverRetriedWithinEpsDiscard) {
   EXPECT_EQ(s2.chosen, 1);
 }
 
+// Two hypotheses of one 4 x 3 cm footprint, closing across its width and along its length: with
+// prefer_short_side the one across the width wins over a larger limit distance; a square
+// footprint, or reachability, still come first.
+TEST(SelectGraspTest, TheShortSideComesFirstWhenPreferred) {
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Invoke(ByPosition));
+  auto with = [](FilteredHypothesis h, float to_width, float length, float width) {
+    h.hypothesis.closing_to_width_rad = to_width;
+    h.hypothesis.box.footprint.length = length;
+    h.hypothesis.box.footprint.width = width;
+    return h;
+  };
+  const std::vector<FilteredHypothesis> theta = {with(At(0.2, 0.1), 0.1f, 0.04f, 0.03f),
+                                                 with(At(0.2, 0.3), 1.4f, 0.04f, 0.03f)};
+  SelectionParams p;
+  EXPECT_EQ(SelectGrasp(theta, {}, reach, p).chosen, 1);  // the paper's rule: limit distance
+  p.prefer_short_side = true;
+  EXPECT_EQ(SelectGrasp(theta, {}, reach, p).chosen, 0);
+  const std::vector<FilteredHypothesis> square = {with(At(0.2, 0.1), 0.1f, 0.03f, 0.03f),
+                                                  with(At(0.2, 0.3), 1.4f, 0.03f, 0.03f)};
+  EXPECT_EQ(SelectGrasp(square, {}, reach, p).chosen, 1);
+  const std::vector<FilteredHypothesis> reloc = {with(At(0.7, 0.1), 0.1f, 0.04f, 0.03f),
+                                                 with(At(0.2, 0.0), 1.4f, 0.04f, 0.03f)};
+  EXPECT_EQ(SelectGrasp(reloc, {}, reach, p).chosen, 1);
+  p.short_side_min_aspect = 0.5;
+  EXPECT_THROW(SelectGrasp({}, {}, reach, p), std::invalid_argument);
+  p = SelectionParams{};
+  p.short_side_max_angle_rad = 2.0;
+  EXPECT_THROW(SelectGrasp({}, {}, reach, p), std::invalid_argument);
+}
+
 TEST(SelectGraspTest, EmptyThetaPrimeChoosesNothing) {
   MockReachability reach;
   EXPECT_CALL(reach, Check(_)).Times(0);

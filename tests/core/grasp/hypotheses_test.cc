@@ -152,6 +152,28 @@ TEST(GenerateHypothesesTest, SmallBoxesGetTheCanonicalYawWhateverTheirOwn) {
   EXPECT_NEAR(a.hypotheses[0].opening_m, 0.035f * c + 0.028f * s, 0.004f);
 }
 
+// A 3.5 x 2.8 cm stone at yaw 0.3 rad gets the canonical hypotheses along P's x and y: the one
+// along y closes 0.3 rad off its width axis, the one along x 1.27 rad off it.
+TEST(GenerateHypothesesTest, EachHypothesisKnowsHowFarItClosesFromTheFootprintsWidth) {
+  GraspWorkspace ws;
+  GraspResult r;
+  GenerateHypotheses(OneSegment(BoxSurface({0, 0}, 0.3f, 0.035f, 0.028f, 0.03f, 2000, 7),
+                                Eigen::Isometry3f::Identity()),
+                     GraspParams{}, &ws, &r);
+  ASSERT_EQ(r.hypotheses.size(), 2u);
+  EXPECT_NEAR(r.hypotheses[0].closing_to_width_rad, 0.5f * M_PI - 0.3f, 0.05f);
+  EXPECT_NEAR(r.hypotheses[1].closing_to_width_rad, 0.3f, 0.05f);
+  // The box's own axes: across the width exactly, then along the length.
+  GraspParams own;
+  own.canonical_yaw_when_free = false;
+  GenerateHypotheses(OneSegment(BoxSurface({0, 0}, -1.0f, 0.045f, 0.03f, 0.03f, 2000, 9),
+                                Eigen::Isometry3f::Identity()),
+                     own, &ws, &r);
+  ASSERT_EQ(r.hypotheses.size(), 2u);
+  EXPECT_NEAR(r.hypotheses[0].closing_to_width_rad, 0.0f, 1e-3f);
+  EXPECT_NEAR(r.hypotheses[1].closing_to_width_rad, 0.5f * M_PI, 1e-3f);
+}
+
 TEST(GenerateHypothesesTest, LongStoneGetsOneOrientationOnly) {
   const auto pts = BoxSurface({0, 0}, 0.0f, 0.12f, 0.04f, 0.03f, 3000, 6);
   const SegmentationResult seg = OneSegment(pts, Eigen::Isometry3f::Identity());

@@ -6,7 +6,8 @@
 // kinematically unreachable ones. theta_exec splits into theta_noreloc (reachable from the current
 // base pose) and theta_reloc (reachable after a base move); theta_reloc is considered only when
 // theta_noreloc is empty, and within the considered set the hypothesis with the largest distance
-// to the joint limits along its whole trajectory wins.
+// to the joint limits along its whole trajectory wins (with prefer_short_side, among those that
+// close across their footprint's short side when there are any).
 
 #include <Eigen/Geometry>
 #include <optional>
@@ -41,6 +42,14 @@ struct SelectionParams {
   /// The paper's eps_discard: hypotheses closer than this to a failed grasp are not executed
   /// again, metres, >= 0.
   double eps_discard_m = 0.05;
+  /// Beyond the paper: within the considered set, hypotheses that close across the footprint's
+  /// short side come first (then the joint-limit distance decides). Such a hypothesis closes
+  /// within short_side_max_angle_rad of the width axis (in [0, pi/2]) of a footprint at least
+  /// short_side_min_aspect times as long as wide (>= 1). The grasp survey lifts the stones
+  /// standing low in the gravel closing that way, and not across their long side.
+  bool prefer_short_side = false;
+  double short_side_max_angle_rad = 0.5;
+  double short_side_min_aspect = 1.15;
   void Validate() const;
 };
 

@@ -83,6 +83,9 @@ struct GraspHypothesis {
   OrientedBox box;  ///< trimmed box in the plane frame P
   Eigen::Isometry3f X_FG = Eigen::Isometry3f::Identity();
   float opening_m = 0.0f;  ///< box extent along G's x axis
+  /// Angle between the closing direction (G's x axis) and the footprint's width axis, in
+  /// [0, pi/2] rad: 0 closes across the footprint's short side.
+  float closing_to_width_rad = 0.0f;
 };
 
 struct GraspTiming {
