@@ -47,6 +47,8 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(segmentation.cluster.min_points),
     PUSHGRASP_FIELD(segmentation.cluster.max_points),
     PUSHGRASP_FIELD(segmentation.cluster.min_area_m2),
+    PUSHGRASP_FIELD(segmentation.cluster.min_core_share),
+    PUSHGRASP_FIELD(segmentation.cluster.core_radius_m),
     PUSHGRASP_FIELD(segmentation.cluster.neighbour_radius_px),
     PUSHGRASP_FIELD(segmentation.convexity.enabled),
     PUSHGRASP_FIELD(segmentation.convexity.normal_radius_px),

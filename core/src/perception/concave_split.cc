@@ -292,8 +292,13 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
   }
   const std::vector<Eigen::Vector3f>& normal = ws->gh;
 
-  // Crease pixels: of the pixel pairs straddling a pixel at +-s along 4 directions, the pair whose
-  // normals differ most is the connection across the edge; a crease when LCCP calls it concave.
+  // Crease pixels: of the pixel pairs straddling a pixel at +-s along 4 directions, those whose
+  // normals differ by more than the tolerance cross an edge; the one whose connection runs most
+  // nearly across the edge (perpendicular to the tangent planes' intersection line) is tested, a
+  // crease when LCCP calls it concave. A pair crossing the edge obliquely runs partly along that
+  // line and fails LCCP's sanity criterion at a convex edge too (at 90 degrees between the faces
+  // the criterion rejects connections within 60 degrees of the line); of the 4 directions one
+  // is within 22.5 degrees of perpendicular.
   const float cos_tolerance =
       std::cos(static_cast<float>(params.concavity_tolerance_deg * std::numbers::pi / 180.0));
   constexpr int kDirs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
@@ -302,7 +307,7 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       const std::uint16_t l = labels[i];
       if (!l) continue;
-      float best = -1.0f;
+      float best = 2.0f;  // |cos| of the angle between connection and intersection line
       std::size_t best_a = 0, best_b = 0;
       for (const auto& d : kDirs) {
         const int ua = u - s * d[0], va = v - s * d[1], ub = u + s * d[0], vb = v + s * d[1];
@@ -312,13 +317,15 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
         const std::size_t a = static_cast<std::size_t>(va) * w + ua;
         const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
         if (labels[a] != l || labels[b] != l || normal[a].isZero() || normal[b].isZero()) continue;
-        const float c = normal[a].dot(normal[b]);
-        const float angle = 1.0f - c;  // monotone in the angle
-        if (angle > best) best = angle, best_a = a, best_b = b;
+        // Normals within the tolerance are convex whatever the geometry.
+        if (normal[a].dot(normal[b]) >= cos_tolerance) continue;
+        const Eigen::Vector3f line = normal[a].cross(normal[b]);
+        const Eigen::Vector3f t = P[a] - P[b];
+        const float norms = line.norm() * t.norm();
+        const float along = norms > 0.0f ? std::abs(line.dot(t)) / norms : 1.0f;
+        if (along < best) best = along, best_a = a, best_b = b;
       }
-      // Normals within the tolerance are convex whatever the geometry (the sanity criterion
-      // rejects no pair at such small angles but for noise in the tangent planes' intersection).
-      if (best < 0.0f || 1.0f - best > cos_tolerance) continue;
+      if (best > 1.5f) continue;
       const float normal_angle = AngleDeg(normal[best_a], normal[best_b]);
       if (!IsConvex(P[best_a], normal[best_a], P[best_b], normal[best_b], normal_angle, params)) {
         ws->crease[i] = 1;

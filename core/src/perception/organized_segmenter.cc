@@ -40,6 +40,7 @@ struct OrganizedSegmenter::Workspace {
   std::vector<std::int32_t> offset;      // counting-sort offsets per cluster
   std::vector<std::int32_t> grouped;     // pixel indices grouped by cluster
   std::vector<std::int32_t> segment_of;  // after the concave split: segment index per label
+  std::vector<std::int32_t> core;        // core pixels per segment (min_core_share)
   detail::ConcaveSplitWorkspace split;
   std::mt19937_64 rng;
 };
@@ -429,12 +430,39 @@ void OrganizedSegmenter::Segment(const PointCloud& cloud_C,
   const float f = params_.cluster.min_area_m2 > 0.0 && num_clusters > 0
                       ? detail::EstimateFocalPx(cloud_C)
                       : 0.0f;
+  // Core pixels per segment, while label c + 1 still means segment c.
+  const bool thin_test = params_.cluster.min_core_share > 0.0 && num_clusters > 0;
+  const float f_core = thin_test ? (f > 0.0f ? f : detail::EstimateFocalPx(cloud_C)) : 0.0f;
+  if (thin_test) {
+    ws.core.assign(static_cast<std::size_t>(num_clusters), 0);
+    const auto radius = static_cast<float>(params_.cluster.core_radius_m) * f_core;
+    const std::uint16_t* L = result->labels.data();
+    for (int c = 0; c < num_clusters; ++c) {
+      const int begin = ws.offset[c];
+      const int end = c + 1 < num_clusters ? ws.offset[c + 1] : total;
+      const auto l = static_cast<std::uint16_t>(std::min(c + 1, 65535));
+      int core = 0;
+      for (int k = begin; k < end; ++k) {
+        const std::int32_t i = ws.grouped[k];
+        const float z = cloud_C.points[static_cast<std::size_t>(i)].z();
+        const int rp = std::max(1, static_cast<int>(radius / z + 0.5f));
+        const int u = i % w, v = i / w;
+        core += u >= rp && u + rp < w && v >= rp && v + rp < h && L[i - rp] == l &&
+                L[i + rp] == l && L[i - rp * w] == l && L[i + rp * w] == l;
+      }
+      ws.core[c] = core;
+    }
+  }
   int kept_segments = 0;
   for (int c = 0; c < num_clusters; ++c) {
     const int begin = ws.offset[c];
     const int end = c + 1 < num_clusters ? ws.offset[c + 1] : total;
     const std::span<const std::int32_t> pixels(ws.grouped.data() + begin,
                                                static_cast<std::size_t>(end - begin));
+    if (thin_test && ws.core[c] < params_.cluster.min_core_share * (end - begin)) {
+      for (const std::int32_t i : pixels) result->labels[i] = 0;
+      continue;
+    }
     if (f > 0.0f) {
       double z2 = 0.0;
       for (const std::int32_t i : pixels) {

@@ -36,6 +36,10 @@ void ClusterParams::Validate() const {
   Check(max_points >= min_points, "max_points", "must be >= min_points", max_points);
   Check(Finite(min_area_m2) && min_area_m2 >= 0, "min_area_m2", "must be finite and >= 0",
         min_area_m2);
+  Check(min_core_share >= 0 && min_core_share < 1, "min_core_share", "must be in [0, 1)",
+        min_core_share);
+  Check(Finite(core_radius_m) && core_radius_m > 0, "core_radius_m", "must be finite and > 0",
+        core_radius_m);
   Check(neighbour_radius_px >= 1 && neighbour_radius_px <= 4, "neighbour_radius_px",
         "must be in [1, 4]", neighbour_radius_px);
 }

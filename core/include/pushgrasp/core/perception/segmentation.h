@@ -90,6 +90,14 @@ struct ClusterParams {
   /// resolution, where a point count does not: 1.5 cm^2 is 12 pixels at 1.15 m at S_M
   /// (320x240), 30 at 1.2 m on a 640x480 Kinect, 130 at 0.6 m at A. min_points stays the floor.
   double min_area_m2 = 1.5e-4;
+  /// Organized backend only: segments that are thin strips are dropped (the rims of objects seen
+  /// edge-on, mixed pixels along depth edges). A pixel is a core pixel when the pixels
+  /// core_radius_m away along its row and its column (in pixels at its depth, at least 1) carry
+  /// its label; a segment with a share of core pixels below min_core_share is dropped. 0 = off,
+  /// in [0, 1).
+  double min_core_share = 0.0;
+  /// The probe distance of min_core_share, metres, > 0.
+  double core_radius_m = 0.004;
   /// Organized backend only: pixels up to this many rows/columns apart are neighbour candidates,
   /// bridging small holes in the depth image, >= 1.
   int neighbour_radius_px = 1;
