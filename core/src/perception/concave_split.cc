@@ -15,6 +15,14 @@ float AngleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   return std::acos(c) * static_cast<float>(180.0 / std::numbers::pi);
 }
 
+// LCCP's sanity criterion: the cosine of the largest angle between the connection of two patches
+// and their tangent planes' intersection line (folded into [0, 90] degrees) at which the pair is
+// not convex, for normals normal_angle degrees apart.
+float SanityCos(float normal_angle) {
+  const float threshold = 60.0f / (1.0f + std::exp(-0.25f * (normal_angle - 25.0f)));
+  return std::cos(threshold * static_cast<float>(std::numbers::pi / 180.0));
+}
+
 // LCCP's convexity criterion with its sanity criterion (Stein et al. 2014; PCL's
 // LCCPSegmentation::connIsConvex without the smoothness check) for patches at x_s, x_t with unit
 // normals n_s, n_t.
@@ -26,12 +34,8 @@ bool IsConvex(const Eigen::Vector3f& x_s, const Eigen::Vector3f& n_s, const Eige
     // below the threshold: compared as cosines.
     const Eigen::Vector3f line = n_s.cross(n_t);
     const float norms = line.norm() * t_to_s.norm();
-    const float threshold = 60.0f / (1.0f + std::exp(-0.25f * (normal_angle - 25.0f)));
     if (!(norms > 0.0f)) return false;  // an angle of 0 (the threshold is always above 0)
-    if (std::abs(line.dot(t_to_s)) / norms >
-        std::cos(threshold * static_cast<float>(std::numbers::pi / 180.0))) {
-      return false;
-    }
+    if (std::abs(line.dot(t_to_s)) / norms > SanityCos(normal_angle)) return false;
   }
   // angle(t_to_s, n_s) <= angle(t_to_s, n_t), for unit normals.
   if (t_to_s.dot(n_s) >= t_to_s.dot(n_t)) return true;
@@ -39,34 +43,55 @@ bool IsConvex(const Eigen::Vector3f& x_s, const Eigen::Vector3f& n_s, const Eige
 }
 
 // Sliding box sums of radius r along rows [v0, v1), columns [u0, u1): out = sum of in over
-// [u - r, u + r] (clipped to the columns).
+// [u - r, u + r] (clipped to the columns). Float running sums: over a row the rounding error
+// stays below 1e-5 of the gradients' size, far below the noise.
 void BoxRows(const std::vector<Eigen::Vector3f>& in, int w, int u0, int u1, int v0, int v1, int r,
              std::vector<Eigen::Vector3f>& out) {
   for (int v = v0; v < v1; ++v) {
     const Eigen::Vector3f* row = in.data() + static_cast<std::size_t>(v) * w;
     Eigen::Vector3f* o = out.data() + static_cast<std::size_t>(v) * w;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int u = u0; u < std::min(u0 + r, u1); ++u) sum += row[u].cast<double>();
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (int u = u0; u < std::min(u0 + r, u1); ++u) sum += row[u];
     for (int u = u0; u < u1; ++u) {
-      if (u + r < u1) sum += row[u + r].cast<double>();
-      if (u - r - 1 >= u0) sum -= row[u - r - 1].cast<double>();
-      o[u] = sum.cast<float>();
+      if (u + r < u1) sum += row[u + r];
+      if (u - r - 1 >= u0) sum -= row[u - r - 1];
+      o[u] = sum;
     }
   }
 }
 
+// The same along columns, row by row (sequential memory), with one running sum per column in
+// `acc`.
 void BoxCols(const std::vector<Eigen::Vector3f>& in, int w, int u0, int u1, int v0, int v1, int r,
-             std::vector<Eigen::Vector3f>& out) {
-  for (int u = u0; u < u1; ++u) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    const auto at = [&](int v) { return in[static_cast<std::size_t>(v) * w + u].cast<double>(); };
-    for (int v = v0; v < std::min(v0 + r, v1); ++v) sum += at(v);
-    for (int v = v0; v < v1; ++v) {
-      if (v + r < v1) sum += at(v + r);
-      if (v - r - 1 >= v0) sum -= at(v - r - 1);
-      out[static_cast<std::size_t>(v) * w + u] = sum.cast<float>();
-    }
+             std::vector<Eigen::Vector3f>& acc, std::vector<Eigen::Vector3f>& out) {
+  acc.resize(static_cast<std::size_t>(w));
+  std::fill(acc.begin() + u0, acc.begin() + u1, Eigen::Vector3f::Zero());
+  const auto row = [&](int v) { return in.data() + static_cast<std::size_t>(v) * w; };
+  for (int v = v0; v < std::min(v0 + r, v1); ++v) {
+    const Eigen::Vector3f* x = row(v);
+    for (int u = u0; u < u1; ++u) acc[u] += x[u];
   }
+  for (int v = v0; v < v1; ++v) {
+    if (v + r < v1) {
+      const Eigen::Vector3f* x = row(v + r);
+      for (int u = u0; u < u1; ++u) acc[u] += x[u];
+    }
+    if (v - r - 1 >= v0) {
+      const Eigen::Vector3f* x = row(v - r - 1);
+      for (int u = u0; u < u1; ++u) acc[u] -= x[u];
+    }
+    Eigen::Vector3f* o = out.data() + static_cast<std::size_t>(v) * w;
+    std::copy(acc.begin() + u0, acc.begin() + u1, o + u0);
+  }
+}
+
+// The unit normal at pixel i from the box-summed gradients (zero where undefined), facing the
+// camera.
+Eigen::Vector3f NormalAt(const ConcaveSplitWorkspace& ws, const Eigen::Vector3f& p, std::size_t i) {
+  const Eigen::Vector3f nrm = ws.gh[i].cross(ws.gv[i]);
+  const float len = nrm.norm();
+  if (!(len > 0.0f)) return Eigen::Vector3f::Zero();
+  return nrm.dot(p) > 0.0f ? Eigen::Vector3f(-nrm / len) : Eigen::Vector3f(nrm / len);
 }
 
 std::int32_t FindRegion(std::vector<std::int32_t>& parent, std::int32_t i) {
@@ -98,8 +123,7 @@ bool StretchIsConvex(const Eigen::Vector3f& x_a, const Eigen::Vector3f& n_a,
 // on the points and normals pair_offset_px to either side of it, averaged over the stretch, and
 // the two regions are joined again when most of the boundary's samples lie on convex stretches.
 void MergeConvexBoundaries(const PointCloud& cloud_C, const ConvexityParams& params,
-                           const std::vector<Eigen::Vector3f>& normal, int first_label,
-                           int last_label, int s, int u0, int u1, int v0, int v1,
+                           int first_label, int last_label, int s, int u0, int u1, int v0, int v1,
                            std::span<std::uint16_t> labels, ConcaveSplitWorkspace* ws) {
   const int w = cloud_C.width;
   const auto& P = cloud_C.points;
@@ -125,7 +149,7 @@ void MergeConvexBoundaries(const PointCloud& cloud_C, const ConvexityParams& par
         const std::size_t a = static_cast<std::size_t>(va) * w + ua;
         const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
         if (labels[a] != labels[i] || labels[b] != labels[q]) continue;
-        if (normal[a].isZero() || normal[b].isZero()) continue;
+        if (NormalAt(*ws, P[a], a).isZero() || NormalAt(*ws, P[b], b).isZero()) continue;
         std::int32_t ra = region(a), rb = region(b);
         std::size_t sa = a, sb = b;
         if (ra > rb) std::swap(ra, rb), std::swap(sa, sb);
@@ -151,7 +175,7 @@ void MergeConvexBoundaries(const PointCloud& cloud_C, const ConvexityParams& par
       for (; k < m && ws->samples[k].key == key; ++k, ++count) {
         const auto a = static_cast<std::size_t>(ws->samples[k].a);
         const auto b = static_cast<std::size_t>(ws->samples[k].b);
-        x_a += P[a], n_a += normal[a], x_b += P[b], n_b += normal[b];
+        x_a += P[a], n_a += NormalAt(*ws, P[a], a), x_b += P[b], n_b += NormalAt(*ws, P[b], b);
       }
       const float inv = 1.0f / static_cast<float>(count);
       const bool ok =
@@ -253,44 +277,47 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
   ws->gv.resize(n);
   ws->tmp.resize(n);
   ws->crease.resize(n);
+  ws->normal_label.resize(n);
   ws->piece.resize(n);
   ws->queue.resize(n);
   const std::size_t row0 = static_cast<std::size_t>(v0) * w,
                     row1 = static_cast<std::size_t>(v1) * w;
-  std::fill(ws->gh.begin() + row0, ws->gh.begin() + row1, Eigen::Vector3f::Zero());
-  std::fill(ws->gv.begin() + row0, ws->gv.begin() + row1, Eigen::Vector3f::Zero());
   std::fill(ws->crease.begin() + row0, ws->crease.begin() + row1, 0);
   std::fill(ws->piece.begin() + row0, ws->piece.begin() + row1, -1);
+  // Every pixel of the box is written (zero off the cluster), so gh and gv need no clearing.
   for (int v = v0; v < v1; ++v) {
+    Eigen::Vector3f* gh = ws->gh.data() + static_cast<std::size_t>(v) * w;
+    Eigen::Vector3f* gv = ws->gv.data() + static_cast<std::size_t>(v) * w;
     for (int u = u0; u < u1; ++u) {
       const std::uint16_t l = L(u, v);
-      if (!l) continue;
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (u > 0 && u + 1 < w && L(u - 1, v) == l && L(u + 1, v) == l)
-        ws->gh[i] = P[i + 1] - P[i - 1];
-      if (v > 0 && v + 1 < h && L(u, v - 1) == l && L(u, v + 1) == l)
-        ws->gv[i] = P[i + w] - P[i - w];
+      gh[u] = l && u > 0 && u + 1 < w && L(u - 1, v) == l && L(u + 1, v) == l
+                  ? Eigen::Vector3f(P[i + 1] - P[i - 1])
+                  : Eigen::Vector3f::Zero();
+      gv[u] = l && v > 0 && v + 1 < h && L(u, v - 1) == l && L(u, v + 1) == l
+                  ? Eigen::Vector3f(P[i + w] - P[i - w])
+                  : Eigen::Vector3f::Zero();
     }
   }
   BoxRows(ws->gh, w, u0, u1, v0, v1, r, ws->tmp);
-  BoxCols(ws->tmp, w, u0, u1, v0, v1, r, ws->gh);
+  BoxCols(ws->tmp, w, u0, u1, v0, v1, r, ws->acc, ws->gh);
   BoxRows(ws->gv, w, u0, u1, v0, v1, r, ws->tmp);
-  BoxCols(ws->tmp, w, u0, u1, v0, v1, r, ws->gv);
-  // ws->gh now holds the unit normals (zero where undefined), facing the camera.
-  for (int v = v0; v < v1; ++v) {
-    for (int u = u0; u < u1; ++u) {
+  BoxCols(ws->tmp, w, u0, u1, v0, v1, r, ws->acc, ws->gv);
+  // Unit normals into ws->tmp (the box sums stay in gh, gv for the joins below). When the pair
+  // offset is even, the crease test runs on every second pixel of every second row (a crease
+  // marks the 2x2 block; the pairs it tests lie on that grid too), a quarter of the work.
+  const int g = s % 2 == 0 ? 2 : 1;
+  const int gu0 = (u0 + g - 1) / g * g, gv0 = (v0 + g - 1) / g * g;
+  for (int v = gv0; v < v1; v += g) {
+    for (int u = gu0; u < u1; u += g) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      Eigen::Vector3f nrm = Eigen::Vector3f::Zero();
-      if (labels[i]) {
-        nrm = ws->gh[i].cross(ws->gv[i]);
-        const float len = nrm.norm();
-        nrm = len > 0.0f ? Eigen::Vector3f(nrm / len) : Eigen::Vector3f::Zero();
-        if (nrm.dot(P[i]) > 0.0f) nrm = -nrm;
-      }
-      ws->gh[i] = nrm;
+      const Eigen::Vector3f nrm =
+          labels[i] ? NormalAt(*ws, P[i], i) : Eigen::Vector3f(Eigen::Vector3f::Zero());
+      ws->tmp[i] = nrm;
+      ws->normal_label[i] = nrm.isZero() ? 0 : labels[i];
     }
   }
-  const std::vector<Eigen::Vector3f>& normal = ws->gh;
+  const std::vector<Eigen::Vector3f>& normal = ws->tmp;
 
   // Crease pixels: of the pixel pairs straddling a pixel at +-s along 4 directions, those whose
   // normals differ by more than the tolerance cross an edge; the one whose connection runs most
@@ -302,70 +329,108 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
   const float cos_tolerance =
       std::cos(static_cast<float>(params.concavity_tolerance_deg * std::numbers::pi / 180.0));
   constexpr int kDirs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
-  for (int v = v0; v < v1; ++v) {
-    for (int u = u0; u < u1; ++u) {
+  std::ptrdiff_t step[4];
+  for (int k = 0; k < 4; ++k)
+    step[k] = static_cast<std::ptrdiff_t>(s) * (kDirs[k][0] + kDirs[k][1] * w);
+  const std::uint16_t* nl = ws->normal_label.data();
+  for (int v = gv0; v < v1; v += g) {
+    for (int u = gu0; u < u1; u += g) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       const std::uint16_t l = labels[i];
       if (!l) continue;
-      float best = 2.0f;  // |cos| of the angle between connection and intersection line
+      const bool inside = u >= s && u + s < w && v >= s && v + s < h;
+      float best = 2.0f;  // squared cosine of the angle between connection and intersection line
       std::size_t best_a = 0, best_b = 0;
-      for (const auto& d : kDirs) {
-        const int ua = u - s * d[0], va = v - s * d[1], ub = u + s * d[0], vb = v + s * d[1];
-        if (ua < 0 || ub < 0 || ua >= w || ub >= w || va < 0 || vb < 0 || va >= h || vb >= h) {
-          continue;
+      for (int k = 0; k < 4; ++k) {
+        if (!inside) {
+          const int ua = u - s * kDirs[k][0], va = v - s * kDirs[k][1];
+          const int ub = u + s * kDirs[k][0], vb = v + s * kDirs[k][1];
+          if (ua < 0 || ub < 0 || ua >= w || ub >= w || va < 0 || vb < 0 || va >= h || vb >= h) {
+            continue;
+          }
         }
-        const std::size_t a = static_cast<std::size_t>(va) * w + ua;
-        const std::size_t b = static_cast<std::size_t>(vb) * w + ub;
-        if (labels[a] != l || labels[b] != l || normal[a].isZero() || normal[b].isZero()) continue;
+        const std::size_t a = i - step[k], b = i + step[k];
+        // labels first: a pixel outside the bounding box has no current normal label.
+        if (labels[a] != l || labels[b] != l || nl[a] != l || nl[b] != l) continue;
         // Normals within the tolerance are convex whatever the geometry.
         if (normal[a].dot(normal[b]) >= cos_tolerance) continue;
         const Eigen::Vector3f line = normal[a].cross(normal[b]);
         const Eigen::Vector3f t = P[a] - P[b];
-        const float norms = line.norm() * t.norm();
-        const float along = norms > 0.0f ? std::abs(line.dot(t)) / norms : 1.0f;
-        if (along < best) best = along, best_a = a, best_b = b;
+        const float norms2 = line.squaredNorm() * t.squaredNorm();
+        const float dot = line.dot(t);
+        const float along2 = norms2 > 0.0f ? dot * dot / norms2 : 1.0f;
+        if (along2 < best) best = along2, best_a = a, best_b = b;
       }
       if (best > 1.5f) continue;
-      const float normal_angle = AngleDeg(normal[best_a], normal[best_b]);
-      if (!IsConvex(P[best_a], normal[best_a], P[best_b], normal[best_b], normal_angle, params)) {
-        ws->crease[i] = 1;
+      // IsConvex for a pair beyond the tolerance, cheapest test first: concave by the main
+      // criterion, or convex but failing the sanity criterion (best is the squared cosine it
+      // compares).
+      const Eigen::Vector3f t = P[best_a] - P[best_b];
+      bool crease = t.dot(normal[best_a]) < t.dot(normal[best_b]);
+      if (!crease && params.sanity_check) {
+        const float c = SanityCos(AngleDeg(normal[best_a], normal[best_b]));
+        crease = best > c * c;
+      }
+      if (!crease) continue;
+      for (int dv = 0; dv < g && v + dv < v1; ++dv) {
+        for (int du = 0; du < g && u + du < u1; ++du) {
+          const std::size_t k = i + static_cast<std::size_t>(dv) * w + du;
+          if (labels[k] == l) ws->crease[k] = 1;
+        }
       }
     }
   }
 
-  // Pieces: 4-connected non-crease pixels of one cluster.
+  // Pieces: 4-connected non-crease pixels of one cluster, by union-find over the pixels in one
+  // raster pass (each set under its first pixel, ws->queue holding the parents), then one pass
+  // numbering the sets and adding up their areas.
   ws->piece_size.clear();
   ws->piece_cluster.clear();
+  ws->piece_area.clear();
   const float f = EstimateFocalPx(cloud_C);
-  const double area = params.min_piece_area_m2;
+  std::vector<std::int32_t>& parent = ws->queue;
+  const auto open = [&](std::size_t k) { return labels[k] && !ws->crease[k]; };
   for (int v = v0; v < v1; ++v) {
     for (int u = u0; u < u1; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (!labels[i] || ws->crease[i] || ws->piece[i] >= 0) continue;
-      const auto id = static_cast<std::int32_t>(ws->piece_size.size());
-      const std::uint16_t l = labels[i];
-      std::size_t head = 0, tail = 0;
-      ws->queue[tail++] = static_cast<std::int32_t>(i);
-      ws->piece[i] = id;
-      double piece_area = 0.0;
-      while (head < tail) {
-        const auto q = static_cast<std::size_t>(ws->queue[head++]);
-        // Area of the pixel's footprint on a plane facing the camera at its depth.
-        const double z = P[q].z();
-        piece_area += f > 0.0f ? (z / f) * (z / f) : 0.0;
-        const int qu = static_cast<int>(q % w), qv = static_cast<int>(q / w);
-        const int nb[4][2] = {{qu - 1, qv}, {qu + 1, qv}, {qu, qv - 1}, {qu, qv + 1}};
-        for (const auto& c : nb) {
-          if (c[0] < u0 || c[0] >= u1 || c[1] < v0 || c[1] >= v1) continue;
-          const std::size_t k = static_cast<std::size_t>(c[1]) * w + c[0];
-          if (labels[k] != l || ws->crease[k] || ws->piece[k] >= 0) continue;
-          ws->piece[k] = id;
-          ws->queue[tail++] = static_cast<std::int32_t>(k);
+      if (!open(i)) continue;
+      std::int32_t root = static_cast<std::int32_t>(i);
+      if (u > u0 && labels[i - 1] == labels[i] && open(i - 1)) {
+        root = FindRegion(parent, static_cast<std::int32_t>(i - 1));
+      }
+      if (v > v0 && labels[i - w] == labels[i] && open(i - w)) {
+        const std::int32_t up = FindRegion(parent, static_cast<std::int32_t>(i - w));
+        if (root == static_cast<std::int32_t>(i)) {
+          root = up;
+        } else if (up != root) {
+          parent[std::max(up, root)] = std::min(up, root);
+          root = std::min(up, root);
         }
       }
-      ws->piece_size.push_back(piece_area >= area ? 1 : 0);  // 1 = big enough to be a seed
-      ws->piece_cluster.push_back(l);
+      parent[i] = root;
     }
+  }
+  for (int v = v0; v < v1; ++v) {
+    for (int u = u0; u < u1; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (!open(i)) continue;
+      const std::int32_t root = FindRegion(parent, static_cast<std::int32_t>(i));
+      std::int32_t id;
+      if (root == static_cast<std::int32_t>(i)) {
+        id = static_cast<std::int32_t>(ws->piece_area.size());
+        ws->piece_area.push_back(0.0);
+        ws->piece_cluster.push_back(labels[i]);
+      } else {
+        id = ws->piece[static_cast<std::size_t>(root)];
+      }
+      ws->piece[i] = id;
+      const double z = P[i].z();
+      ws->piece_area[id] += z * z;  // the pixel's footprint facing the camera, times f^2
+    }
+  }
+  const double area_f2 = params.min_piece_area_m2 * static_cast<double>(f) * f;
+  for (const double a : ws->piece_area) {
+    ws->piece_size.push_back(f > 0.0f && a >= area_f2 ? 1 : 0);  // 1 = big enough to be a seed
   }
   const auto num_pieces = static_cast<std::int32_t>(ws->piece_size.size());
   ws->seeds.assign(static_cast<std::size_t>(num_labels) + 1, 0);
@@ -426,7 +491,7 @@ int SplitConcaveClusters(const PointCloud& cloud_C, const ConvexityParams& param
     }
   }
   if (params.merge_convex_boundaries) {
-    MergeConvexBoundaries(cloud_C, params, normal, num_labels, next, s, u0, u1, v0, v1, labels, ws);
+    MergeConvexBoundaries(cloud_C, params, num_labels, next, s, u0, u1, v0, v1, labels, ws);
   }
   return next;
 }

@@ -14,9 +14,12 @@ namespace pushgrasp::detail {
 struct ConcaveSplitWorkspace {
   std::vector<Eigen::Vector3f> gh, gv;      // 3D gradients along rows / columns, then box sums
   std::vector<Eigen::Vector3f> tmp;         // the separable box filter's first pass
+  std::vector<Eigen::Vector3f> acc;         // its second pass: one running sum per column
   std::vector<std::uint8_t> crease;         // 1 = crease pixel
+  std::vector<std::uint16_t> normal_label;  // the pixel's label where its normal is defined, or 0
   std::vector<std::int32_t> piece;          // piece id per pixel, -1 = none
-  std::vector<std::int32_t> piece_size;     // pixels per piece
+  std::vector<std::int32_t> piece_size;     // per piece: 1 = big enough to be a seed
+  std::vector<double> piece_area;           // per piece: sum of z^2 over its pixels
   std::vector<std::int32_t> piece_cluster;  // the cluster label of each piece
   std::vector<std::int32_t> seeds;          // seed pieces per cluster
   std::vector<std::int32_t> new_label;      // per piece: its new label, 0 = not a seed
