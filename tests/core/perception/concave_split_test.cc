@@ -102,6 +102,45 @@ TEST(ConcaveSplitTest, OneConvexStoneWithNoiseStaysWhole) {
   }
 }
 
+// A stone lying on gravel relief: pebbles 1.5-3 cm across and 4-14 mm high (most below the 1 cm
+// ground margin; the crests above it, some touching the stone, come out as segments of their
+// own) packed around and under the stone, 3 mm depth noise. The stone's base meets the bumps in
+// concave creases; the split must not cut the stone itself into pieces. Only the stone is scored
+// (pebble pixels count as background).
+testing::SyntheticScene StoneOnGravel(std::uint64_t seed) {
+  std::vector<Obj> objects;
+  objects.push_back(Obj{Obj::Kind::kEllipsoid, {0.0f, 0.0f}, 0.4f, {0.08f, 0.06f, 0.045f}, 0.004f});
+  std::uint64_t state = seed * 0x9E3779B97F4A7C15ull;
+  const auto uniform = [&](float lo, float hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<float>(state >> 40) / static_cast<float>(1 << 24);
+  };
+  for (float y = -0.12f; y <= 0.12f; y += 0.02f) {
+    for (float x = -0.14f; x <= 0.14f; x += 0.02f) {
+      const float d = uniform(0.015f, 0.03f);
+      objects.push_back(Obj{Obj::Kind::kEllipsoid,
+                            {x + uniform(-0.006f, 0.006f), y + uniform(-0.006f, 0.006f)},
+                            uniform(-1.5f, 1.5f),
+                            {d, d * uniform(0.7f, 1.0f), uniform(0.004f, 0.014f)}});
+    }
+  }
+  auto scene = Scene(std::move(objects), 0.003, seed);
+  for (std::uint16_t& l : scene.labels) l = l == 1 ? 1 : 0;
+  return scene;
+}
+
+TEST(ConcaveSplitTest, OneStoneOnGravelReliefStaysWhole) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto scene = StoneOnGravel(seed);
+    const auto joined = SegmentScene(scene, false);
+    const auto split = SegmentScene(scene, true);
+    EXPECT_EQ(joined.found, 1) << "seed " << seed << ": " << Describe(joined);
+    EXPECT_EQ(split.found, 1) << "seed " << seed << ": " << Describe(split);
+    EXPECT_EQ(split.fragmented, 0) << "seed " << seed << ": " << Describe(split);
+    EXPECT_EQ(split.false_pieces, 0) << "seed " << seed << ": " << Describe(split);
+  }
+}
+
 TEST(ConcaveSplitTest, OneBoxWithStrongNoiseStaysWhole) {
   // Depth noise of 6 mm, as the far stereo camera S_L gives at 1.2 m.
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {

@@ -275,6 +275,40 @@ TEST(OrganizedSegmenterTest, MinimumAreaTreatsAStoneAlikeAtAnyDepthAndResolution
   }
 }
 
+TEST(OrganizedSegmenterTest, MinCoreShareDropsThinStripsAndKeepsStones) {
+  // A strip 12 cm long, 5 mm wide, 1.5 cm high (a rim seen edge-on) beside a 5 cm stone, at 0.8 m:
+  // probes 6 mm away along rows and columns (4 pixels here) leave the strip no core pixel, the
+  // stone about a third of its pixels (a 4 cm stone a quarter: the test is harsh on small
+  // stones, hence off by default).
+  using Obj = testing::SyntheticObject;
+  testing::SyntheticSceneParams sp;
+  sp.flying_fraction = 0.0;
+  sp.objects = {Obj{Obj::Kind::kEllipsoid, {-0.06f, 0.0f}, 0.0f, {0.05f, 0.05f, 0.03f}},
+                Obj{Obj::Kind::kBox, {0.06f, 0.0f}, 0.3f, {0.12f, 0.005f, 0.015f}}};
+  const testing::SyntheticScene scene = testing::MakeSyntheticScene(sp);
+  for (const double share : {0.0, 0.15}) {
+    SegmentationParams params;
+    params.cluster.min_core_share = share;
+    params.cluster.core_radius_m = 0.006;
+    OrganizedSegmenter segmenter(params);
+    SegmentationResult r;
+    segmenter.Segment(scene.cloud_C, std::nullopt, &r);
+    ASSERT_EQ(r.status, SegmentationStatus::kOk);
+    bool stone = false, strip = false;
+    for (const Segment& s : r.segments) {
+      int votes[3] = {0, 0, 0};
+      for (const std::int32_t i : r.SegmentIndices(s)) {
+        ++votes[std::min<int>(scene.labels[i], 2)];
+        EXPECT_EQ(r.labels[i], s.id);
+      }
+      stone |= votes[1] > votes[0] + votes[2];
+      strip |= votes[2] > votes[0] + votes[1];
+    }
+    EXPECT_TRUE(stone) << "min_core_share " << share;
+    EXPECT_EQ(strip, share == 0.0) << "min_core_share " << share;
+  }
+}
+
 TEST(OrganizedSegmenterTest, KnownPlaneSkipsEstimation) {
   const auto scene = Scene(320, 240, 8);
   OrganizedSegmenter segmenter;

@@ -33,6 +33,12 @@ TEST(SegmentationParamsTest, ErrorsNameTheField) {
   p = {};
   p.outlier.stddev_mul = std::nan("");
   EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("outlier.stddev_mul"), std::string::npos);
+  p = {};
+  p.cluster.min_core_share = 1.0;
+  EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("cluster.min_core_share"), std::string::npos);
+  p = {};
+  p.cluster.core_radius_m = 0.0;
+  EXPECT_NE(ErrorOf([&] { p.Validate(); }).find("cluster.core_radius_m"), std::string::npos);
 }
 
 TEST(FitPlaneLeastSquaresTest, RecoversPlaneOrientedTowardOrigin) {
