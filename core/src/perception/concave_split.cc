@@ -120,8 +120,9 @@ bool StretchIsConvex(const Eigen::Vector3f& x_a, const Eigen::Vector3f& n_a,
 // The pixel test sees a crease wherever noise tilts two normals apart by more than the tolerance;
 // along a real crease between two objects the tilt holds along the boundary. So the boundary of
 // two regrown regions is cut into stretches (the image blocks it crosses), each stretch is tested
-// on the points and normals pair_offset_px to either side of it, averaged over the stretch, and
-// the two regions are joined again when most of the boundary's samples lie on convex stretches.
+// on the points and normals 3 * pair_offset_px to either side of it, averaged over the stretch,
+// and the two regions are joined again when most of the boundary's samples lie on convex
+// stretches.
 void MergeConvexBoundaries(const PointCloud& cloud_C, const ConvexityParams& params,
                            int first_label, int last_label, int s, int u0, int u1, int v0, int v1,
                            std::span<std::uint16_t> labels, ConcaveSplitWorkspace* ws) {
@@ -142,9 +143,9 @@ void MergeConvexBoundaries(const PointCloud& cloud_C, const ConvexityParams& par
         if (uq >= u1 || vq >= v1) continue;
         const std::size_t q = static_cast<std::size_t>(vq) * w + uq;
         if (labels[q] <= first_label || labels[q] == labels[i]) continue;
-        // Samples s pixels apart across the boundary, perpendicular to it.
-        const int ua = u - (s - 1) * d[0], va = v - (s - 1) * d[1];
-        const int ub = uq + (s - 1) * d[0], vb = vq + (s - 1) * d[1];
+        // Samples 3 * s pixels from the boundary on either side, perpendicular to it.
+        const int ua = u - (3 * s - 1) * d[0], va = v - (3 * s - 1) * d[1];
+        const int ub = uq + (3 * s - 1) * d[0], vb = vq + (3 * s - 1) * d[1];
         if (ua < u0 || va < v0 || ub >= u1 || vb >= v1) continue;
         const std::size_t a = static_cast<std::size_t>(va) * w + ua;
         const std::size_t b = static_cast<std::size_t>(vb) * w + ub;

@@ -135,8 +135,9 @@ struct ConvexityParams {
   double min_piece_area_m2 = 1e-3;
   /// After regrowing, two adjacent pieces of one cluster are joined again when their boundary is
   /// convex: it is cut into stretches (image blocks of 4 * pair_offset_px), each tested on the
-  /// points and normals pair_offset_px to either side averaged over the stretch (two parallel
-  /// faces are one surface only without a step between them), and the boundary is convex when
+  /// points and normals 3 * pair_offset_px to either side averaged over the stretch (two parallel
+  /// faces are one surface only without a step between them; nearer samples let the depth noise
+  /// of a far wall pass for a step), and the boundary is convex when
   /// stretches holding at least merge_min_convex_share of its samples are. Noise makes crease
   /// pixels on flat and smoothly curved faces; a crease between two objects holds along its
   /// length. Joins never unite two groups of pieces that a concave boundary separates. false: the
