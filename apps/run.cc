@@ -320,6 +320,7 @@ class RunRecorder final : public robot::CollectionObserver {
            {"push", robot::ToString(p.outcome)},
            {"pushed_m", p.pushed_m},
            {"max_force_N", p.max_force_N},
+           {"base", {{"x_m", p.base.x_m}, {"y_m", p.base.y_m}, {"yaw_rad", p.base.yaw_rad}}},
            {"too_heavy", report == PushReport::kTooHeavy},
            {"sim_time_s", sim_.time()},
            {"truth", Truth()}});

@@ -497,8 +497,9 @@ PushResult Push(const Robot& r, const Eigen::Vector3d& start_W, const Eigen::Vec
   constexpr ArmSide kSide = ArmSide::kLeft;
   PushResult res;
   const Eigen::Vector3d line = end_W - start_W;
+  res.base = r.base->Odometry();
   const auto poses =
-      PushPoses(*r.kinematics, start_W, end_W, r.base->Odometry(), r.arm(kSide).JointPositions());
+      PushPoses(*r.kinematics, start_W, end_W, res.base, r.arm(kSide).JointPositions());
   if (!poses) return res;
   const Eigen::Isometry3d X_start = (*poses)[0];
   Eigen::Isometry3d X_above = X_start;

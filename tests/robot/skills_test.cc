@@ -185,6 +185,29 @@ TEST(PushTest, TooHeavyWhenTheForceExceedsTheLimit) {
   EXPECT_LT(MeasuredToolPose(f.robot, ArmSide::kLeft).translation().x(), 0.6);  // backed off
 }
 
+// The rod's poses for a stroke, from where the base stands, and a base pose for a stroke beyond
+// them: the Push skill and the loop's base move answer alike, and the push says where it began.
+TEST(PushTest, PushPosesAndThePushBasePoseAgree) {
+  FakeRobot f;
+  f.kin.reach_m = 0.8;
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);
+  EXPECT_TRUE(PushPoses(f.kin, {0.5, 0.2, 0.1}, {0.7, 0.2, 0.1}, {}, q0));
+  const Eigen::Vector3d start(1.1, 0.2, 0.1), end(1.3, 0.2, 0.1);
+  EXPECT_FALSE(PushPoses(f.kin, start, end, {}, q0));
+  BasePlacementParams p;
+  p.max_x_m = 1.0;
+  const auto base = FindPushBasePose(f.kin, start, end, {}, q0, p);
+  ASSERT_TRUE(base);
+  EXPECT_TRUE(PushPoses(f.kin, start, end, *base, q0));
+  f.base.MoveTo(*base);
+  f.PlaceTool(ArmSide::kLeft, {base->x_m + 0.4, 0.2, 0.5});
+  const PushResult r = Push(f.robot, start, end);
+  EXPECT_EQ(r.outcome, PushOutcome::kDone);
+  EXPECT_NEAR(r.base.x_m, base->x_m, 1e-9);
+  p.max_x_m = 0.0;
+  EXPECT_FALSE(FindPushBasePose(f.kin, start, end, {}, q0, p));
+}
+
 TEST(BasePlacementTest, FindsTheClosestBasePoseThatReaches) {
   testing::FakeKinematics k;
   k.reach_m = 0.8;

@@ -189,6 +189,7 @@ struct PushResult {
   PushOutcome outcome = PushOutcome::kUnreachable;
   double pushed_m = 0.0;     ///< distance covered along the line
   double max_force_N = 0.0;  ///< largest horizontal force change seen
+  Pose2d base;               ///< the base's odometry when the push began
 };
 /// The rod's poses at the start and the end of a stroke (rod vertical, turned about its axis by
 /// the first of a few turns for which both are reachable from base pose X_WB); nullopt when no
