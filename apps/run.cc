@@ -72,6 +72,19 @@ json Quaternion(const Eigen::Matrix3d& R) {
   return {q.w(), q.x(), q.y(), q.z()};
 }
 
+// Adds the process CPU time of its scope to *sum (the profile in summary.json).
+class CpuScope {
+ public:
+  explicit CpuScope(double* sum) : sum_(sum), t0_(sim::ProcessCpuSeconds()) {}
+  ~CpuScope() { *sum_ += sim::ProcessCpuSeconds() - t0_; }
+  CpuScope(const CpuScope&) = delete;
+  CpuScope& operator=(const CpuScope&) = delete;
+
+ private:
+  double* sum_;
+  double t0_;
+};
+
 // Writes the log and the pictures as the loop goes, and the progress line.
 class RunRecorder final : public robot::CollectionObserver {
  public:
@@ -91,6 +104,7 @@ class RunRecorder final : public robot::CollectionObserver {
 
   void OnFrame(const robot::CameraFrame& frame, const PointCloud& cloud,
                const SegmentationResult& seg, const GraspResult& grasps) override {
+    const CpuScope cpu(&cpu_s_);
     frame_ = &frame;
     cloud_ = &cloud;
     seg_ = &seg;
@@ -127,6 +141,7 @@ class RunRecorder final : public robot::CollectionObserver {
   // Scoring only: every kWatchSteps physics steps, the stones lost since the last look.
   void OnStep(const sim::Simulation& sim) {
     if (++steps_ % kWatchSteps) return;
+    const CpuScope cpu(&cpu_s_);
     const sim::GroundTruth truth = sim.Truth(sim::Simulation::TruthDetail::kPlaces);
     for (const sim::StoneTruth& s : truth.stones) {  // how high each stone rose in this action
       const std::size_t i = static_cast<std::size_t>(s.index);
@@ -161,6 +176,7 @@ class RunRecorder final : public robot::CollectionObserver {
 
   void OnDecision(int index, const Decision& d, const PipelineState& state,
                   double planning_ms) override {
+    const CpuScope cpu(&cpu_s_);
     action_ = index;
     view_ = state.current_view;
     json j = {{"type", "decision"},
@@ -294,6 +310,7 @@ class RunRecorder final : public robot::CollectionObserver {
 
   void OnGrasp(int index, const robot::GraspSkillResult& g, const robot::TransportResult* t,
                GraspReport report) override {
+    const CpuScope cpu(&cpu_s_);
     json line = {{"type", "outcome"},
                  {"action", index},
                  {"skill", "grasp"},
@@ -314,6 +331,7 @@ class RunRecorder final : public robot::CollectionObserver {
   }
 
   void OnPush(int index, const robot::PushResult& p, PushReport report) override {
+    const CpuScope cpu(&cpu_s_);
     Write({{"type", "outcome"},
            {"action", index},
            {"skill", "push"},
@@ -331,6 +349,8 @@ class RunRecorder final : public robot::CollectionObserver {
   }
   /// Mean milliseconds per action of S3 (theta' and theta_exec), per grasp of S4's choice and
   /// per push of S5's planning.
+  /// Process CPU seconds spent recording: the log, the pictures, the truth watch.
+  double cpu_s() const { return cpu_s_; }
   json DecisionMs() const {
     return {{"action_selection", action_selection_.Value()},
             {"grasp_selection", grasp_selection_.Value()},
@@ -431,7 +451,32 @@ class RunRecorder final : public robot::CollectionObserver {
   Average action_selection_, grasp_selection_, push_generation_;
   int frames_ = 0;
   int collected_ = 0;
+  double cpu_s_ = 0.0;
 };
+
+// Where the trial's CPU time went (process CPU, all threads; seconds): the physics steps (with
+// their counters), the depth renders, the recorder (log, pictures, truth watch), and the rest
+// (the pipeline's perception and decisions, the skills' control loops, the scenario build).
+json Profile(const sim::Simulation& simulation, const sim::SimRobot& robot,
+             const RunRecorder& recorder, double cpu0) {
+  const sim::StepStats& st = simulation.step_stats();
+  const double steps = static_cast<double>(std::max(1L, st.steps));
+  const double total = sim::ProcessCpuSeconds() - cpu0;
+  const double render = robot.capture_stats().cpu_s;
+  return {{"cpu_s", total},
+          {"physics_cpu_s", st.cpu_s},
+          {"render_cpu_s", render},
+          {"record_cpu_s", recorder.cpu_s()},
+          {"other_cpu_s", total - st.cpu_s - render - recorder.cpu_s()},
+          {"frames_rendered", robot.capture_stats().frames},
+          {"steps", st.steps},
+          {"contacts_per_step", static_cast<double>(st.contacts) / steps},
+          {"max_contacts", st.max_contacts},
+          {"constraint_rows_per_step", static_cast<double>(st.constraint_rows) / steps},
+          {"solver_iterations_per_step", static_cast<double>(st.solver_iterations) / steps},
+          {"stones_asleep_per_step", static_cast<double>(st.sleeping_stone_steps) / steps},
+          {"wakes", st.wakes}};
+}
 
 // Scoring only: the boulder's axis-aligned box in W (its vertices at its pose).
 json BoulderJson(const sim::BodySpec& b) {
@@ -450,6 +495,7 @@ std::string Indent(const std::string& text) {
 
 int RunTrial(const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = sim::ProcessCpuSeconds();
   sim::ScenarioParams scenario;
   try {
     scenario = sim::ResolveScenario(o.scenario);
@@ -727,7 +773,8 @@ int RunTrial(const RunOptions& o) {
       {"stones_left", stones_left},
       {"stones_lost", recorder.Lost()},
       {"faults", o.faults.empty() ? "none" : o.faults},
-      {"faults_injected", recorder.Faults()}};
+      {"faults_injected", recorder.Faults()},
+      {"cpu_profile", Profile(simulation, sim_robot, recorder, cpu0)}};
   WriteTextFile(dir / "summary.json", summary.dump(2) + "\n");
 
   std::printf(

@@ -409,6 +409,7 @@ class SimRobot::CameraImpl final : public robot::DepthCamera {
     site_ = Id(r.sim_.model(), mjOBJ_SITE, RobotNames::kCameraSite);
   }
   robot::CameraFrame Capture() override {
+    const double cpu0 = ProcessCpuSeconds();
     Simulation& sim = r_.sim_;
     mj_kinematics(sim.model(), sim.data());
     const Eigen::Isometry3d X_WC_true = SitePose(sim.data(), site_);
@@ -437,6 +438,8 @@ class SimRobot::CameraImpl final : public robot::DepthCamera {
         --burst_left_;
       }
     }
+    ++r_.capture_stats_.frames;
+    r_.capture_stats_.cpu_s += ProcessCpuSeconds() - cpu0;
     return out;
   }
 

@@ -2,11 +2,48 @@
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 
 namespace pushgrasp::sim {
+namespace {
+
+double ClockSeconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Distance from p to the surface of geom g (0 inside): exact for spheres, capsules and boxes, the
+// bounding sphere for every other type.
+double GeomDistance(const mjModel* m, const mjData* d, int g, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d c(d->geom_xpos + 3 * g);
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->geom_xmat + 9 * g);
+  const Eigen::Vector3d q = R.transpose() * (p - c);  // p in the geom's frame
+  const double* size = m->geom_size + 3 * g;
+  switch (m->geom_type[g]) {
+    case mjGEOM_SPHERE:
+      return std::max(0.0, q.norm() - size[0]);
+    case mjGEOM_CAPSULE: {
+      const Eigen::Vector3d on_axis(0, 0, std::clamp(q.z(), -size[1], size[1]));
+      return std::max(0.0, (q - on_axis).norm() - size[0]);
+    }
+    case mjGEOM_BOX: {
+      const Eigen::Vector3d half(size[0], size[1], size[2]);
+      return (q.cwiseAbs() - half).cwiseMax(0.0).norm();
+    }
+    default:
+      return std::max(0.0, q.norm() - m->geom_rbound[g]);
+  }
+}
+
+}  // namespace
+
+double ThreadCpuSeconds() { return ClockSeconds(CLOCK_THREAD_CPUTIME_ID); }
+double ProcessCpuSeconds() { return ClockSeconds(CLOCK_PROCESS_CPUTIME_ID); }
 
 Simulation::Simulation(WorldSpec spec) : spec_(std::move(spec)), model_(LoadWorld(spec_)) {
   data_.reset(mj_makeData(model_.get()));
@@ -32,6 +69,18 @@ Simulation::Simulation(WorldSpec spec) : spec_(std::move(spec)), model_(LoadWorl
     const int b = mj_name2id(m, mjOBJ_BODY, "pour_box");
     pour_mocap_ = b >= 0 ? m->body_mocapid[b] : -1;
   }
+  sleep_.resize(stone_body_.size());
+  std::vector<char> in_pair(static_cast<std::size_t>(m->ngeom), 0);
+  for (int i = 0; i < m->npair; ++i) in_pair[m->pair_geom1[i]] = in_pair[m->pair_geom2[i]] = 1;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int b = m->geom_bodyid[g];
+    const bool moves = m->body_weldid[b] != 0 || m->body_mocapid[b] >= 0;
+    const bool collides = m->geom_contype[g] || m->geom_conaffinity[g] || in_pair[g];
+    const bool stone = std::find(stone_geom_.begin(), stone_geom_.end(), g) != stone_geom_.end();
+    if (moves && collides && !stone) mover_geoms_.push_back(g);
+  }
+  rest_steps_needed_ =
+      std::max(1L, static_cast<long>(std::lround(spec_.params.sleep.rest_s / m->opt.timestep)));
   mj_forward(m, data_.get());
 }
 
@@ -69,14 +118,93 @@ void Simulation::DrivePourBox() {
 }
 
 void Simulation::Step(int n) {
+  const double cpu0 = ThreadCpuSeconds();
   for (int i = 0; i < n; ++i) {
     DrivePourBox();
     const double t = data_->time;
     mj_step(model_.get(), data_.get());
+    ++stats_.steps;
+    stats_.contacts += data_->ncon;
+    stats_.constraint_rows += data_->nefc;
+    stats_.solver_iterations += data_->solver_iter;
+    stats_.max_contacts = std::max(stats_.max_contacts, data_->ncon);
+    if (spec_.params.sleep.enabled) UpdateSleep();
     const mjWarningStat* w = data_->warning;
     if (w[mjWARN_BADQACC].number + w[mjWARN_BADQVEL].number + w[mjWARN_BADQPOS].number > 0) {
       throw SimulationDiverged("simulation: the physics diverged at t = " + std::to_string(t) +
                                " s (MuJoCo reset the state)");
+    }
+  }
+  stats_.cpu_s += ThreadCpuSeconds() - cpu0;
+}
+
+void Simulation::Wake(std::size_t i) {
+  StoneSleep& s = sleep_[i];
+  const int g = stone_geom_[i];
+  model_->geom_contype[g] = s.contype;
+  model_->geom_conaffinity[g] = s.conaffinity;
+  s.asleep = false;
+  s.rest_steps = 0;
+  ++stats_.wakes;
+}
+
+// After a step: sleeping stones go back to their frozen pose (they fell freely for one step with
+// their contacts off); the others count how long they rest. Then a stone wakes, or may not fall
+// asleep, when a moving geom or a moving stone is near: bounding spheres (geom_rbound around
+// geom_xpos) closer than wake_margin_m. A stone resting on a sleeping one is not moving, so it
+// does not wake it; if it starts to sink into it, it moves, and wakes it the next step.
+void Simulation::UpdateSleep() {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  const SleepParams& p = spec_.params.sleep;
+  const std::size_t n = stone_body_.size();
+  std::vector<char> moving(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    StoneSleep& s = sleep_[i];
+    const int dof = m->jnt_dofadr[m->body_jntadr[stone_body_[i]]];
+    const int adr = m->jnt_qposadr[m->body_jntadr[stone_body_[i]]];
+    if (s.asleep) {
+      std::copy(s.qpos, s.qpos + 7, d->qpos + adr);
+      std::fill(d->qvel + dof, d->qvel + dof + 6, 0.0);
+      ++stats_.sleeping_stone_steps;
+      continue;
+    }
+    const bool resting = Eigen::Vector3d(d->qvel + dof).norm() < p.speed_mps &&
+                         Eigen::Vector3d(d->qvel + dof + 3).norm() < p.angular_speed_rps;
+    s.rest_steps = resting ? s.rest_steps + 1 : 0;
+    moving[i] = !resting;
+  }
+  // Bounding spheres of two stones closer than the margin.
+  const auto near_stone = [&](int g1, int g2) {
+    const double r = m->geom_rbound[g1] + m->geom_rbound[g2] + p.wake_margin_m;
+    return (Eigen::Vector3d(d->geom_xpos + 3 * g1) - Eigen::Vector3d(d->geom_xpos + 3 * g2))
+               .squaredNorm() < r * r;
+  };
+  // A stone's bounding sphere closer than the margin to a moving geom's surface.
+  const auto near_mover = [&](int stone, int g) {
+    const Eigen::Vector3d c(d->geom_xpos + 3 * stone);
+    return GeomDistance(m, d, g, c) < m->geom_rbound[stone] + p.wake_margin_m;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    StoneSleep& s = sleep_[i];
+    if (!s.asleep && s.rest_steps < rest_steps_needed_) continue;
+    const int g = stone_geom_[i];
+    bool disturbed = false;
+    for (const int o : mover_geoms_) disturbed = disturbed || near_mover(g, o);
+    for (std::size_t j = 0; j < n && !disturbed; ++j)
+      disturbed = j != i && moving[j] && near_stone(g, stone_geom_[j]);
+    if (s.asleep) {
+      if (disturbed) Wake(i);
+    } else if (!disturbed) {
+      const int adr = m->jnt_qposadr[m->body_jntadr[stone_body_[i]]];
+      const int dof = m->jnt_dofadr[m->body_jntadr[stone_body_[i]]];
+      std::copy(d->qpos + adr, d->qpos + adr + 7, s.qpos);
+      std::fill(d->qvel + dof, d->qvel + dof + 6, 0.0);
+      s.contype = m->geom_contype[g];
+      s.conaffinity = m->geom_conaffinity[g];
+      model_->geom_contype[g] = 0;
+      model_->geom_conaffinity[g] = 0;
+      s.asleep = true;
     }
   }
 }

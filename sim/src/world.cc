@@ -89,10 +89,18 @@ void PhysicsParams::Validate() const {
           "must be >= 2 * physics.timestep_s");
 }
 
+void SleepParams::Validate() const {
+  Require(speed_mps > 0, "sleep.speed_mps", "must be > 0");
+  Require(angular_speed_rps > 0, "sleep.angular_speed_rps", "must be > 0");
+  Require(rest_s > 0, "sleep.rest_s", "must be > 0");
+  Require(wake_margin_m > 0, "sleep.wake_margin_m", "must be > 0");
+}
+
 void WorldParams::Validate() const {
   bed.Validate();
   container.Validate();
   physics.Validate();
+  sleep.Validate();
 }
 
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {

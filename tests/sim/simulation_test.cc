@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 
 namespace pushgrasp::sim {
 namespace {
@@ -138,6 +140,100 @@ TEST(SimulationTest, BoulderIsStaticAndLabelled) {
   ASSERT_GE(g, 0);
   EXPECT_EQ(sim.GeomLabels()[g], kLabelBoulder);
   EXPECT_EQ(sim.model()->body_jntnum[sim.model()->geom_bodyid[g]], 0);  // no joint: immovable
+}
+
+// One 5 cm stone dropped on the bed and a mocap sphere (a moving, colliding geom) parked above it.
+WorldSpec OneStoneAndAProbe(bool sleep) {
+  WorldSpec spec;
+  spec.params.sleep.enabled = sleep;
+  spec.bed = MakeGravelBed(spec.params.bed, 1);
+  Rng rng(1);
+  BodySpec b;
+  b.name = "stone_0";
+  b.vertices = RandomStone(rng, 0.05);
+  b.X_WB.translation() = Eigen::Vector3d(0.75, 0.0, 0.8);
+  spec.stones.push_back(b);
+  spec.extra_worldbody =
+      "<body name=\"probe\" mocap=\"true\" pos=\"0.75 0 1.5\"><geom name=\"probe\" type=\"sphere\" "
+      "size=\"0.02\"/></body>\n";
+  return spec;
+}
+
+int StoneContacts(const Simulation& sim) {
+  const int g = mj_name2id(sim.model(), mjOBJ_GEOM, "stone_0");
+  int n = 0;
+  for (int k = 0; k < sim.data()->ncon; ++k)
+    n += sim.data()->contact[k].geom1 == g || sim.data()->contact[k].geom2 == g;
+  return n;
+}
+
+Eigen::Vector3d StonePosition(const Simulation& sim) {
+  return sim.Truth(Simulation::TruthDetail::kPlaces).stones[0].X_WS.translation();
+}
+
+TEST(SimulationTest, ARestingStoneSleepsWithoutContactsAndStaysPut) {
+  Simulation sim(OneStoneAndAProbe(true));
+  sim.Settle(1.0, 3.0, 0.001);
+  sim.Step(static_cast<int>(1.0 / sim.model()->opt.timestep));  // > rest_s at rest
+  ASSERT_TRUE(sim.asleep(0));
+  EXPECT_EQ(StoneContacts(sim), 0);
+  const Eigen::Vector3d p0 = StonePosition(sim);
+  sim.Step(500);
+  EXPECT_TRUE(sim.asleep(0));
+  EXPECT_LT((StonePosition(sim) - p0).norm(), 1e-9);  // frozen, not falling through the bed
+  EXPECT_GT(sim.step_stats().sleeping_stone_steps, 500);
+  EXPECT_EQ(sim.step_stats().wakes, 0);
+}
+
+TEST(SimulationTest, AMovingGeomNearASleepingStoneWakesItAndItsContactsReturn) {
+  Simulation sim(OneStoneAndAProbe(true));
+  sim.Settle(1.0, 3.0, 0.001);
+  sim.Step(static_cast<int>(1.0 / sim.model()->opt.timestep));
+  ASSERT_TRUE(sim.asleep(0));
+  const Eigen::Vector3d p = StonePosition(sim);
+  const int probe = sim.model()->body_mocapid[mj_name2id(sim.model(), mjOBJ_BODY, "probe")];
+  double* pos = sim.data()->mocap_pos + 3 * probe;
+  pos[0] = p.x(), pos[1] = p.y(), pos[2] = p.z() + 0.2;  // 20 cm above: far enough
+  sim.Step(5);
+  EXPECT_TRUE(sim.asleep(0));
+  pos[2] = p.z() + 0.06;  // the sphere's surface 4 cm above the centre: within the margin
+  sim.Step(5);
+  EXPECT_FALSE(sim.asleep(0));
+  EXPECT_EQ(sim.step_stats().wakes, 1);
+  EXPECT_GT(StoneContacts(sim), 0);  // resting on the gravel again
+  EXPECT_LT((StonePosition(sim) - p).norm(), 0.002);
+}
+
+TEST(SimulationTest, WithoutSleepTheStoneKeepsItsContacts) {
+  Simulation sim(OneStoneAndAProbe(false));
+  sim.Settle(1.0, 3.0, 0.001);
+  sim.Step(static_cast<int>(1.0 / sim.model()->opt.timestep));
+  EXPECT_FALSE(sim.asleep(0));
+  EXPECT_GT(StoneContacts(sim), 0);
+  EXPECT_EQ(sim.step_stats().sleeping_stone_steps, 0);
+  const StepStats& st = sim.step_stats();
+  EXPECT_GT(st.steps, 500);
+  EXPECT_GE(st.contacts, st.steps);  // at least one contact a step once it landed
+  EXPECT_GT(st.constraint_rows, st.contacts);
+  EXPECT_GT(st.solver_iterations, 0);
+}
+
+TEST(SimulationTest, SleepParamsValidateNamingTheField) {
+  WorldParams w;
+  w.sleep.wake_margin_m = 0;
+  EXPECT_THROW(
+      {
+        try {
+          w.Validate();
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("sleep.wake_margin_m"), std::string::npos);
+          throw;
+        }
+      },
+      std::invalid_argument);
+  w = {};
+  w.sleep.rest_s = -1;
+  EXPECT_THROW(w.Validate(), std::invalid_argument);
 }
 
 }  // namespace

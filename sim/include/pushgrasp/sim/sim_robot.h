@@ -102,6 +102,13 @@ class SimRobot {
   double max_world_penetration_m() const { return max_penetration_m_; }
   const std::string& max_penetration_geom() const { return max_penetration_geom_; }
   void ResetPenetration() { max_penetration_m_ = 0, max_penetration_geom_.clear(); }
+  /// Frames the head camera rendered (one per Capture; nothing renders between captures) and the
+  /// process CPU time they took (the renderer's threads included): profiling.
+  struct CaptureStats {
+    long frames = 0;
+    double cpu_s = 0.0;
+  };
+  const CaptureStats& capture_stats() const { return capture_stats_; }
   /// The last frame the head camera captured (with labels).
   const std::optional<SimFrame>& last_frame() const { return last_frame_; }
   /// Joint positions and contact-free teleport (tests set up poses with it).
@@ -146,6 +153,7 @@ class SimRobot {
   double max_penetration_m_ = 0.0;
   std::string max_penetration_geom_;
   std::optional<SimFrame> last_frame_;
+  CaptureStats capture_stats_;
   int container_body_ = -1;
 };
 

@@ -64,6 +64,23 @@ class SimulationDiverged : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// What the physics cost so far: counters summed over every mj_step of Step (profiling; the
+/// counts are deterministic, the CPU time is this thread's).
+struct StepStats {
+  long steps = 0;
+  long contacts = 0;           ///< sum of ncon after each step
+  long constraint_rows = 0;    ///< sum of nefc
+  long solver_iterations = 0;  ///< sum of the main solver's iterations
+  int max_contacts = 0;
+  long sleeping_stone_steps = 0;  ///< sum over steps of the stones asleep (SleepParams)
+  long wakes = 0;                 ///< stones woken
+  double cpu_s = 0.0;             ///< thread CPU time inside Step
+};
+
+/// CPU seconds used so far by the calling thread, and by the whole process (all threads).
+double ThreadCpuSeconds();
+double ProcessCpuSeconds();
+
 class Simulation {
  public:
   /// Compiles the world. Throws std::runtime_error if MuJoCo rejects it.
@@ -101,12 +118,23 @@ class Simulation {
   };
   GroundTruth Truth(TruthDetail detail = TruthDetail::kFull) const;
   double MaxStoneSpeed() const;
+  const StepStats& step_stats() const { return stats_; }
+  /// Whether stone i sleeps now (SleepParams).
+  bool asleep(int i) const { return sleep_.at(static_cast<std::size_t>(i)).asleep; }
   /// Label of every geom id (index = geom id), see Label.
   const std::vector<std::uint16_t>& GeomLabels() const { return geom_labels_; }
   int num_stones() const { return static_cast<int>(spec_.stones.size()); }
 
  private:
   void DrivePourBox();
+  void UpdateSleep();
+  void Wake(std::size_t i);
+  struct StoneSleep {
+    bool asleep = false;
+    long rest_steps = 0;
+    double qpos[7] = {};  // frozen pose while asleep
+    int contype = 0, conaffinity = 0;
+  };
   WorldSpec spec_;
   ModelPtr model_;
   DataPtr data_;
@@ -114,6 +142,10 @@ class Simulation {
   std::vector<int> stone_geom_;
   std::vector<std::uint16_t> geom_labels_;
   int pour_mocap_ = -1;
+  StepStats stats_;
+  std::vector<StoneSleep> sleep_;
+  std::vector<int> mover_geoms_;  // geoms that move and collide: wake sleeping stones
+  long rest_steps_needed_ = 0;
 };
 
 }  // namespace pushgrasp::sim

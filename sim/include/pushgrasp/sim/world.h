@@ -73,10 +73,24 @@ struct PhysicsParams {
   void Validate() const;
 };
 
+/// Resting stones sleep: a stone slower than the speeds below for rest_s, with no moving geom
+/// near, is frozen in place and leaves the collision (its contacts are the bulk of the solver's
+/// work); it wakes as soon as a moving geom's bounding sphere (the robot's, the pour box's, a
+/// moving stone's) comes within wake_margin_m of its own. MuJoCo 2.2.2 has no sleeping.
+struct SleepParams {
+  bool enabled = true;
+  double speed_mps = 0.001;         ///< resting below this linear speed, > 0
+  double angular_speed_rps = 0.02;  ///< and below this angular speed, > 0
+  double rest_s = 0.5;              ///< resting this long (simulated) before sleeping, > 0
+  double wake_margin_m = 0.03;      ///< gap between bounding spheres that wakes a stone, > 0
+  void Validate() const;
+};
+
 struct WorldParams {
   BedParams bed;
   ContainerParams container;
   PhysicsParams physics;
+  SleepParams sleep;
   void Validate() const;
 };
 
