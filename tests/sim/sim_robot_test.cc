@@ -113,6 +113,25 @@ TEST_F(SimRobotTest, HeadPointsTheCameraAtATarget) {
   EXPECT_GT(ray.dot(f.X_WC.linear().col(2)), std::cos(0.01));
 }
 
+// The camera renders when asked and only then: stepping the physics renders nothing.
+TEST_F(SimRobotTest, FramesAreRenderedOnlyWhenCaptured) {
+  const robot::Robot& R = robot_.robot();
+  R.hand->Wait(0.5);
+  EXPECT_EQ(robot_.capture_stats().frames, 0);
+  R.camera->Capture();
+  R.clock->Wait(0.2);
+  R.camera->Capture();
+  EXPECT_EQ(robot_.capture_stats().frames, 2);
+  EXPECT_GT(robot_.capture_stats().cpu_s, 0.0);
+}
+
+// The arms in their safe poses are not near the bed: the resting stone falls asleep.
+TEST_F(SimRobotTest, TheStoneSleepsWhileTheArmsAreAway) {
+  robot_.robot().clock->Wait(1.5);
+  EXPECT_TRUE(sim_.asleep(0));
+  EXPECT_GT(sim_.step_stats().sleeping_stone_steps, 0);
+}
+
 TEST_F(SimRobotTest, BaseRelocationMakesAFarPoseReachableAndOdometryDrifts) {
   const robot::Robot& R = robot_.robot();
   // The far left corner of the bed with the right hand: out of reach from the origin.
