@@ -46,6 +46,7 @@ struct RunOptions {
   std::string config;
   std::string backend = "organized";
   bool no_push = false;
+  bool no_sleep = false;           // resting stones keep simulating (sim::SleepParams off)
   std::optional<int> max_actions;  // unset: the config's pipeline.max_actions
   std::string out;
   bool quiet = false;
@@ -540,6 +541,7 @@ int RunTrial(const RunOptions& o) {
   } catch (const sim::ScenarioError& e) {  // the scenario's VPG case or meshes
     throw ConfigError(e.what());
   }
+  spec.params.sleep.enabled = !o.no_sleep;
   fs::create_directories(dir);
   sim::AddRobot(&spec);
   sim::Simulation simulation(spec);
@@ -774,6 +776,7 @@ int RunTrial(const RunOptions& o) {
       {"stones_lost", recorder.Lost()},
       {"faults", o.faults.empty() ? "none" : o.faults},
       {"faults_injected", recorder.Faults()},
+      {"sleep", !o.no_sleep},
       {"cpu_profile", Profile(simulation, sim_robot, recorder, cpu0)}};
   WriteTextFile(dir / "summary.json", summary.dump(2) + "\n");
 
@@ -850,6 +853,9 @@ void AddRunCommand(CLI::App& app) {
                   "robot profile, a YAML file (see config/robots/armar6_sim.yaml): safe poses, "
                   "carry path, camera mount, arm roles, reach, base strip; default: the built-in "
                   "profile of the simulated ARMAR-6");
+  cmd->add_flag("--no-sleep", o->no_sleep,
+                "simulate resting stones every step instead of freezing them until something comes "
+                "near (slower; for checking that sleeping does not change the results)");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->add_flag("--view", o->view,
                 "write the 3D replay of the trial, RUN_DIR/replay.html, at the end (see "
