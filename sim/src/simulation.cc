@@ -40,6 +40,8 @@ double GeomDistance(const mjModel* m, const mjData* d, int g, const Eigen::Vecto
   }
 }
 
+constexpr double kTouchingGap = 0.001;  // stones closer than this touch (GroundTruth::touching)
+
 }  // namespace
 
 double ThreadCpuSeconds() { return ClockSeconds(CLOCK_THREAD_CPUTIME_ID); }
@@ -200,6 +202,13 @@ void Simulation::UpdateSleep() {
       const int dof = m->jnt_dofadr[m->body_jntadr[stone_body_[i]]];
       std::copy(d->qpos + adr, d->qpos + adr + 7, s.qpos);
       std::fill(d->qvel + dof, d->qvel + dof + 6, 0.0);
+      s.touching.clear();
+      for (int k = 0; k < d->ncon; ++k) {
+        const mjContact& con = d->contact[k];
+        if (con.dist > kTouchingGap || (con.geom1 != g && con.geom2 != g)) continue;
+        const int label = geom_labels_[con.geom1 == g ? con.geom2 : con.geom1];
+        if (label >= kLabelStoneBase) s.touching.push_back(label - kLabelStoneBase);
+      }
       s.contype = m->geom_contype[g];
       s.conaffinity = m->geom_conaffinity[g];
       model_->geom_contype[g] = 0;
@@ -281,9 +290,19 @@ GroundTruth Simulation::Truth(TruthDetail detail) const {
     gt.stones.push_back(s);
   }
   if (detail == TruthDetail::kPlaces) return gt;
+  // A sleeping stone has no contacts: its pairs are the ones it had when it fell asleep (it has not
+  // moved since, and anything moving near it wakes it).
+  for (std::size_t i = 0; i < sleep_.size(); ++i) {
+    if (!sleep_[i].asleep) continue;
+    for (const int j : sleep_[i].touching) {
+      const std::pair<int, int> p(std::min<int>(i, j), std::max<int>(i, j));
+      if (std::find(gt.touching.begin(), gt.touching.end(), p) == gt.touching.end())
+        gt.touching.push_back(p);
+    }
+  }
   for (int k = 0; k < d->ncon; ++k) {
     const mjContact& con = d->contact[k];
-    if (con.dist > 0.001) continue;
+    if (con.dist > kTouchingGap) continue;
     const int a = geom_labels_[con.geom1], b = geom_labels_[con.geom2];
     if (a >= kLabelStoneBase && b >= kLabelStoneBase && a != b) {
       std::pair<int, int> p(std::min(a, b) - kLabelStoneBase, std::max(a, b) - kLabelStoneBase);

@@ -134,6 +134,7 @@ class Simulation {
     long rest_steps = 0;
     double qpos[7] = {};  // frozen pose while asleep
     int contype = 0, conaffinity = 0;
+    std::vector<int> touching;  // stones it touched when it fell asleep (Truth's `touching`)
   };
   WorldSpec spec_;
   ModelPtr model_;
