@@ -123,6 +123,7 @@ void Simulation::Step(int n) {
   const double cpu0 = ThreadCpuSeconds();
   for (int i = 0; i < n; ++i) {
     DrivePourBox();
+    if (spec_.params.sleep.enabled) WakeMovedStones();
     const double t = data_->time;
     mj_step(model_.get(), data_.get());
     ++stats_.steps;
@@ -138,6 +139,22 @@ void Simulation::Step(int n) {
     }
   }
   stats_.cpu_s += ThreadCpuSeconds() - cpu0;
+}
+
+// A sleeping stone whose pose or velocity was set from outside (a test's teleport, a disturbance)
+// wakes before the step, so the step does not put it back.
+void Simulation::WakeMovedStones() {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  for (std::size_t i = 0; i < sleep_.size(); ++i) {
+    if (!sleep_[i].asleep) continue;
+    const int j = m->body_jntadr[stone_body_[i]];
+    const double* q = d->qpos + m->jnt_qposadr[j];
+    const double* v = d->qvel + m->jnt_dofadr[j];
+    const bool moved = !std::equal(q, q + 7, sleep_[i].qpos) ||
+                       std::any_of(v, v + 6, [](double x) { return x != 0.0; });
+    if (moved) Wake(i);
+  }
 }
 
 void Simulation::Wake(std::size_t i) {

@@ -126,10 +126,18 @@ TEST_F(SimRobotTest, FramesAreRenderedOnlyWhenCaptured) {
 }
 
 // The arms in their safe poses are not near the bed: the resting stone falls asleep.
-TEST_F(SimRobotTest, TheStoneSleepsWhileTheArmsAreAway) {
-  robot_.robot().clock->Wait(1.5);
-  EXPECT_TRUE(sim_.asleep(0));
-  EXPECT_GT(sim_.step_stats().sleeping_stone_steps, 0);
+TEST(SimRobotSleepTest, TheStoneSleepsWhileTheArmsAreAway) {
+  ScenarioParams p = ScenarioPreset("single");
+  p.seed = 2;
+  WorldSpec spec = BuildScenarioWorld(p);
+  spec.params.sleep.enabled = true;
+  AddRobot(&spec);
+  Simulation sim(spec);
+  SimRobot robot(sim);
+  sim.Settle(0.3, 0.5, 0.01);
+  robot.robot().clock->Wait(1.5);
+  EXPECT_TRUE(sim.asleep(0));
+  EXPECT_GT(sim.step_stats().sleeping_stone_steps, 0);
 }
 
 TEST_F(SimRobotTest, BaseRelocationMakesAFarPoseReachableAndOdometryDrifts) {

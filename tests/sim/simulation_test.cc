@@ -218,6 +218,21 @@ TEST(SimulationTest, WithoutSleepTheStoneKeepsItsContacts) {
   EXPECT_GT(st.solver_iterations, 0);
 }
 
+TEST(SimulationTest, ASleepingStoneMovedFromOutsideWakesAndStaysWhereItWasPut) {
+  Simulation sim(OneStoneAndAProbe(true));
+  sim.Settle(1.0, 3.0, 0.001);
+  sim.Step(static_cast<int>(1.0 / sim.model()->opt.timestep));
+  ASSERT_TRUE(sim.asleep(0));
+  const mjModel* m = sim.model();
+  const int b = mj_name2id(m, mjOBJ_BODY, "stone_0");
+  double* q = sim.data()->qpos + m->jnt_qposadr[m->body_jntadr[b]];
+  const double z0 = StonePosition(sim).z();
+  q[2] += 0.1;  // lifted 10 cm
+  sim.Step(1);
+  EXPECT_FALSE(sim.asleep(0));
+  EXPECT_GT(StonePosition(sim).z(), z0 + 0.09);  // falling from there, not put back
+}
+
 TEST(SimulationTest, SleepParamsValidateNamingTheField) {
   WorldParams w;
   w.sleep.wake_margin_m = 0;

@@ -129,6 +129,7 @@ class Simulation {
   void DrivePourBox();
   void UpdateSleep();
   void Wake(std::size_t i);
+  void WakeMovedStones();
   struct StoneSleep {
     bool asleep = false;
     long rest_steps = 0;

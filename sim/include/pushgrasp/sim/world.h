@@ -78,8 +78,8 @@ struct PhysicsParams {
 /// work); it wakes as soon as a moving geom's bounding sphere (the robot's, the pour box's, a
 /// moving stone's) comes within wake_margin_m of its own. MuJoCo 2.2.2 has no sleeping.
 struct SleepParams {
-  bool enabled = true;
-  double speed_mps = 0.001;         ///< resting below this linear speed, > 0
+  bool enabled = false;      ///< off by default; `pushgrasp run` turns it on (its --no-sleep: off)
+  double speed_mps = 0.001;  ///< resting below this linear speed, > 0
   double angular_speed_rps = 0.02;  ///< and below this angular speed, > 0
   double rest_s = 0.5;              ///< resting this long (simulated) before sleeping, > 0
   double wake_margin_m = 0.03;      ///< gap between bounding spheres that wakes a stone, > 0
