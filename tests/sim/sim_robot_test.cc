@@ -113,6 +113,33 @@ TEST_F(SimRobotTest, HeadPointsTheCameraAtATarget) {
   EXPECT_GT(ray.dot(f.X_WC.linear().col(2)), std::cos(0.01));
 }
 
+// The camera renders when asked and only then: stepping the physics renders nothing.
+TEST_F(SimRobotTest, FramesAreRenderedOnlyWhenCaptured) {
+  const robot::Robot& R = robot_.robot();
+  R.hand->Wait(0.5);
+  EXPECT_EQ(robot_.capture_stats().frames, 0);
+  R.camera->Capture();
+  R.clock->Wait(0.2);
+  R.camera->Capture();
+  EXPECT_EQ(robot_.capture_stats().frames, 2);
+  EXPECT_GT(robot_.capture_stats().cpu_s, 0.0);
+}
+
+// The arms in their safe poses are not near the bed: the resting stone falls asleep.
+TEST(SimRobotSleepTest, TheStoneSleepsWhileTheArmsAreAway) {
+  ScenarioParams p = ScenarioPreset("single");
+  p.seed = 2;
+  WorldSpec spec = BuildScenarioWorld(p);
+  spec.params.sleep.enabled = true;
+  AddRobot(&spec);
+  Simulation sim(spec);
+  SimRobot robot(sim);
+  sim.Settle(0.3, 0.5, 0.01);
+  robot.robot().clock->Wait(1.5);
+  EXPECT_TRUE(sim.asleep(0));
+  EXPECT_GT(sim.step_stats().sleeping_stone_steps, 0);
+}
+
 TEST_F(SimRobotTest, BaseRelocationMakesAFarPoseReachableAndOdometryDrifts) {
   const robot::Robot& R = robot_.robot();
   // The far left corner of the bed with the right hand: out of reach from the origin.
