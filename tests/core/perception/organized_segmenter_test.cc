@@ -268,10 +268,14 @@ TEST(OrganizedSegmenterTest, MinimumAreaTreatsAStoneAlikeAtAnyDepthAndResolution
       }
       EXPECT_TRUE(stone) << width << " px at " << distance << " m, " << r.segments.size()
                          << " segments, " << r.num_valid_points << " valid";
-      if (area) EXPECT_FALSE(pebble) << width << " px at " << distance << " m";
+      if (area) {
+        EXPECT_FALSE(pebble) << width << " px at " << distance << " m";
+      }
       pebbles_kept += pebble;
     }
-    if (!area) EXPECT_EQ(pebbles_kept, 1);  // kept at 0.6 m only
+    if (!area) {
+      EXPECT_EQ(pebbles_kept, 1);  // kept at 0.6 m only
+    }
   }
 }
 
