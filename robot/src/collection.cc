@@ -208,7 +208,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
   GraspResult grasps;
   int waited = 0;
   int unusable = 0;       // frames in a row whose segmentation found no support plane
-  int base_failures = 0;  // base moves in a row that stopped short
+  int base_failures = 0;  // base moves that stopped short since the last action
   int relocated = 0;      // relocations since the last action
   Eigen::Vector3d last_relocation_W = Eigen::Vector3d::Zero();  // the spot the last one was for
   bool away = false;  // the base is not at the view's pose (relocated, or looking closer)
@@ -346,6 +346,7 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
         break;
       }
     } else {
+      base_failures = 0;
       relocated = 0;
       // A stroke out of the rod's reach from here (the edge of the band a view works on): the
       // base moves to where it is in reach and pushes from there, on the plan made from the view
