@@ -45,8 +45,8 @@ struct SelectionParams {
   /// Beyond the paper: within the considered set, hypotheses that close across the footprint's
   /// short side come first (then the joint-limit distance decides). Such a hypothesis closes
   /// within short_side_max_angle_rad of the width axis (in [0, pi/2]) of a footprint at least
-  /// short_side_min_aspect times as long as wide (>= 1). The grasp survey lifts the stones
-  /// standing low in the gravel closing that way, and not across their long side.
+  /// short_side_min_aspect times as long as wide (>= 1). Off: what it does on E1 is in
+  /// docs/RESULTS.md.
   bool prefer_short_side = false;
   double short_side_max_angle_rad = 0.5;
   double short_side_min_aspect = 1.15;
