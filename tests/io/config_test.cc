@@ -64,6 +64,7 @@ using ::testing::HasSubstr;
   X(pipeline.selection.prefer_short_side, true)       \
   X(pipeline.selection.short_side_max_angle_rad, 0.3) \
   X(pipeline.selection.short_side_min_aspect, 1.3)    \
+  X(pipeline.selection.short_side_max_height_m, 0.03) \
   X(pipeline.push.push_length_m, 0.12)                \
   X(pipeline.push.approach_m, 0.05)                   \
   X(pipeline.push.tip_height_m, 0.015)                \
@@ -126,6 +127,7 @@ pipeline:
     prefer_short_side: true
     short_side_max_angle_rad: 0.3
     short_side_min_aspect: 1.3
+    short_side_max_height_m: 0.03
   push:
     push_length_m: 0.12
     approach_m: 0.05

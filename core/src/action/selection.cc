@@ -14,13 +14,15 @@ void SelectionParams::Validate() const {
                 "short_side_max_angle_rad", "must be in [0, pi/2]", short_side_max_angle_rad);
   detail::Check(detail::Finite(short_side_min_aspect) && short_side_min_aspect >= 1,
                 "short_side_min_aspect", "must be finite and >= 1", short_side_min_aspect);
+  detail::Check(detail::Finite(short_side_max_height_m) && short_side_max_height_m > 0,
+                "short_side_max_height_m", "must be finite and > 0", short_side_max_height_m);
 }
 
 namespace {
 bool ClosesAcrossShortSide(const GraspHypothesis& g, const SelectionParams& p) {
   const Rectangle2& r = g.box.footprint;
   return g.closing_to_width_rad <= p.short_side_max_angle_rad &&
-         r.length >= p.short_side_min_aspect * r.width;
+         r.length >= p.short_side_min_aspect * r.width && g.box.height <= p.short_side_max_height_m;
 }
 }  // namespace
 

@@ -64,16 +64,18 @@ TEST(SelectGraspTest, AFailedGraspIsNeverRetriedWithinEpsDiscard) {
   EXPECT_EQ(s2.chosen, 1);
 }
 
-// Two hypotheses of one 4 x 3 cm footprint, closing across its width and along its length: with
-// prefer_short_side the one across the width wins over a larger limit distance; a square
-// footprint, or reachability, still come first.
+// Two hypotheses of one 4 x 3 cm footprint 2 cm tall, closing across its width and along its
+// length: with prefer_short_side the one across the width wins over a larger limit distance; a
+// square footprint, a box taller than short_side_max_height_m, or reachability, still come first.
 TEST(SelectGraspTest, TheShortSideComesFirstWhenPreferred) {
   MockReachability reach;
   EXPECT_CALL(reach, Check(_)).WillRepeatedly(Invoke(ByPosition));
-  auto with = [](FilteredHypothesis h, float to_width, float length, float width) {
+  auto with = [](FilteredHypothesis h, float to_width, float length, float width,
+                 float height = 0.02f) {
     h.hypothesis.closing_to_width_rad = to_width;
     h.hypothesis.box.footprint.length = length;
     h.hypothesis.box.footprint.width = width;
+    h.hypothesis.box.height = height;
     return h;
   };
   const std::vector<FilteredHypothesis> theta = {with(At(0.2, 0.1), 0.1f, 0.04f, 0.03f),
@@ -85,6 +87,11 @@ TEST(SelectGraspTest, TheShortSideComesFirstWhenPreferred) {
   const std::vector<FilteredHypothesis> square = {with(At(0.2, 0.1), 0.1f, 0.03f, 0.03f),
                                                   with(At(0.2, 0.3), 1.4f, 0.03f, 0.03f)};
   EXPECT_EQ(SelectGrasp(square, {}, reach, p).chosen, 1);
+  const std::vector<FilteredHypothesis> tall = {with(At(0.2, 0.1), 0.1f, 0.04f, 0.03f, 0.035f),
+                                                with(At(0.2, 0.3), 1.4f, 0.04f, 0.03f, 0.035f)};
+  EXPECT_EQ(SelectGrasp(tall, {}, reach, p).chosen, 1);
+  p.short_side_max_height_m = 0.04;
+  EXPECT_EQ(SelectGrasp(tall, {}, reach, p).chosen, 0);
   const std::vector<FilteredHypothesis> reloc = {with(At(0.7, 0.1), 0.1f, 0.04f, 0.03f),
                                                  with(At(0.2, 0.0), 1.4f, 0.04f, 0.03f)};
   EXPECT_EQ(SelectGrasp(reloc, {}, reach, p).chosen, 1);
@@ -92,6 +99,9 @@ TEST(SelectGraspTest, TheShortSideComesFirstWhenPreferred) {
   EXPECT_THROW(SelectGrasp({}, {}, reach, p), std::invalid_argument);
   p = SelectionParams{};
   p.short_side_max_angle_rad = 2.0;
+  EXPECT_THROW(SelectGrasp({}, {}, reach, p), std::invalid_argument);
+  p = SelectionParams{};
+  p.short_side_max_height_m = 0.0;
   EXPECT_THROW(SelectGrasp({}, {}, reach, p), std::invalid_argument);
 }
 
