@@ -52,7 +52,7 @@ struct SelectionParams {
   bool prefer_short_side = false;
   double short_side_max_angle_rad = 0.5;
   double short_side_min_aspect = 1.15;
-  double short_side_max_height_m = 0.027;
+  double short_side_max_height_m = 0.03;
   void Validate() const;
 };
 
