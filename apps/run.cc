@@ -224,7 +224,15 @@ class RunRecorder final : public robot::CollectionObserver {
     j["too_heavy_W"] = std::move(heavy);
     json site = json::array();  // the memory of the site the decision was made with
     for (const SiteMark& m : state.site.marks) {
-      site.push_back({{"kind", ToString(m.kind)}, {"p_W", Mm(m.p_W)}, {"view", m.view}});
+      json mark = {{"kind", ToString(m.kind)}, {"p_W", Mm(m.p_W)}, {"view", m.view}};
+      if (m.footprint_W) {
+        const FloorRect& f = *m.footprint_W;
+        const auto r = [](double x) { return std::round(x * 1e4) / 1e4; };
+        mark["footprint_W"] = {{"centre_W", {r(f.centre_W.x()), r(f.centre_W.y())}},
+                               {"yaw_rad", r(f.yaw_rad)},
+                               {"half_extent_m", {r(f.half_extent_m.x()), r(f.half_extent_m.y())}}};
+      }
+      site.push_back(std::move(mark));
     }
     j["site"] = std::move(site);
     json truth = json::array();

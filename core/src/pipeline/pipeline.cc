@@ -138,16 +138,24 @@ const SiteMark* FindMark(const SiteMemory& memory, SiteMarkKind kind, const Eige
   return best;
 }
 
+bool FloorRect::Contains(const Eigen::Vector2d& p_W, double grow_m) const {
+  const Eigen::Vector2d d = p_W - centre_W;
+  const Eigen::Vector2d u(std::cos(yaw_rad), std::sin(yaw_rad));
+  return std::abs(d.dot(u)) <= half_extent_m.x() + grow_m &&
+         std::abs(d.x() * u.y() - d.y() * u.x()) <= half_extent_m.y() + grow_m;
+}
+
 void NoteMark(SiteMemory* memory, SiteMarkKind kind, const Eigen::Vector3d& p_W, int view,
-              const SiteMemoryParams& params) {
+              const SiteMemoryParams& params, const std::optional<FloorRect>& footprint_W) {
   if (const SiteMark* m = FindMark(*memory, kind, p_W, params)) {
     SiteMark& mark = memory->marks[static_cast<std::size_t>(m - memory->marks.data())];
     mark.p_W = p_W;
+    if (footprint_W) mark.footprint_W = footprint_W;
     mark.odometer_m = memory->odometer_m;
     mark.view = view;
     return;
   }
-  memory->marks.push_back({kind, p_W, memory->odometer_m, view});
+  memory->marks.push_back({kind, p_W, footprint_W, memory->odometer_m, view});
 }
 
 PipelineState MakePipelineState(const PipelineParams& params) {
@@ -164,19 +172,44 @@ constexpr int kFootprintSample = 64;
 
 Eigen::Vector3d BoxCentreW(const PushTarget& t) { return t.X_WP * t.box.center_P().cast<double>(); }
 
+FloorRect FootprintW(const PushTarget& t) {
+  const Rectangle2& r = t.box.footprint;
+  const Eigen::Vector3d c = t.X_WP * Eigen::Vector3d(r.center.x(), r.center.y(), 0.0);
+  const Eigen::Vector3d axis =
+      t.X_WP.linear() * Eigen::Vector3d(std::cos(r.yaw), std::sin(r.yaw), 0.0);
+  return {c.head<2>(), std::atan2(axis.y(), axis.x()), {0.5 * r.length, 0.5 * r.width}};
+}
+
+bool TooLarge(BoxVerdict v) { return v == BoxVerdict::kTooWide || v == BoxVerdict::kTooTall; }
+
 // Marked too heavy: in too_heavy_W (within heavy_match_m), or in the site memory (within its
-// drift-aware tolerance: the mark may come from another view, before a drive).
-bool IsTooHeavy(const PushTarget& t, const PipelineParams& params, const PipelineState& state) {
+// drift-aware tolerance: the mark may come from another view, before a drive); a segment too
+// large to grasp also when its centre and a mark's footprint, or its footprint and a mark's
+// centre, meet (grown by the drift part of the tolerance).
+bool IsTooHeavy(const PushTarget& t, BoxVerdict verdict, const PipelineParams& params,
+                const PipelineState& state) {
   const Eigen::Vector3d c = BoxCentreW(t);
   for (const Eigen::Vector3d& h : state.too_heavy_W) {
     if ((c - h).head<2>().norm() < params.heavy_match_m) return true;
   }
-  return FindMark(state.site, SiteMarkKind::kTooHeavy, c, params.site) != nullptr;
+  if (FindMark(state.site, SiteMarkKind::kTooHeavy, c, params.site) != nullptr) return true;
+  if (!TooLarge(verdict)) return false;
+  const FloorRect f = FootprintW(t);
+  for (const SiteMark& m : state.site.marks) {
+    if (m.kind != SiteMarkKind::kTooHeavy || !m.footprint_W) continue;
+    const double grow = MatchTolerance(m, state.site.odometer_m, params.site) - params.site.match_m;
+    if (m.footprint_W->Contains(c.head<2>(), grow) || f.Contains(m.p_W.head<2>(), grow)) {
+      return true;
+    }
+  }
+  return false;
 }
 
-void MarkTooHeavy(const Eigen::Vector3d& c_W, const PipelineParams& params, PipelineState* state) {
+void MarkTooHeavy(const PushTarget& t, const PipelineParams& params, PipelineState* state) {
+  const Eigen::Vector3d c_W = BoxCentreW(t);
   state->too_heavy_W.push_back(c_W);
-  NoteMark(&state->site, SiteMarkKind::kTooHeavy, c_W, state->current_view, params.site);
+  NoteMark(&state->site, SiteMarkKind::kTooHeavy, c_W, state->current_view, params.site,
+           FootprintW(t));
 }
 
 // The newest frame's segment a hypothesis (in W) belongs to: the one whose box centre is nearest,
@@ -384,7 +417,7 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     std::vector<PushTarget> heavy;
     for (std::size_t i = 0; i < state->targets.size(); ++i) {
       if (state->verdicts[i] != BoxVerdict::kTooSmall &&
-          IsTooHeavy(state->targets[i], params, *state)) {
+          IsTooHeavy(state->targets[i], state->verdicts[i], params, *state)) {
         heavy.push_back(state->targets[i]);
       }
     }
@@ -402,7 +435,7 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
     d.timing.push_generation_ms = ms_since(t0);
     if (!d.push.blocked) return d;
     // Its border cannot be pushed clear of a too-heavy segment: treat it as a failed border push.
-    MarkTooHeavy(BoxCentreW(*state->border_pending), params, state);
+    MarkTooHeavy(*state->border_pending, params, state);
     state->border_pending.reset();
     heavy = heavy_in_view();
     d = Decision{};
@@ -441,9 +474,9 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
   for (std::size_t i = 0; i < state->targets.size(); ++i) {
     if (state->verdicts[i] == BoxVerdict::kTooSmall) continue;
     any_segment = true;
-    if (IsTooHeavy(state->targets[i], params, *state)) continue;
+    if (IsTooHeavy(state->targets[i], state->verdicts[i], params, *state)) continue;
     pushable.push_back(static_cast<int>(i));
-    if (state->verdicts[i] == BoxVerdict::kTooWide || state->verdicts[i] == BoxVerdict::kTooTall) {
+    if (TooLarge(state->verdicts[i])) {
       too_large.push_back(static_cast<int>(i));
     }
     if (state->verdicts[i] == BoxVerdict::kGraspable)
@@ -603,7 +636,7 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
     });
   } else if (plan.kind == PushKind::kBorder && state->border_pending) {
     ++state->counts.push_failures;
-    MarkTooHeavy(BoxCentreW(*state->border_pending), params, state);
+    MarkTooHeavy(*state->border_pending, params, state);
     state->border_pending.reset();
   } else {
     ++state->counts.push_failures;
@@ -613,7 +646,7 @@ void ReportPush(const PushPlan& plan, PushReport outcome, const PipelineParams& 
         state->border_pending = t;
         state->border_cause = outcome;
       } else {
-        MarkTooHeavy(BoxCentreW(t), params, state);
+        MarkTooHeavy(t, params, state);
       }
     }
   }

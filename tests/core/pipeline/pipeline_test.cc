@@ -644,33 +644,70 @@ TEST(PipelineTest, SiteMarksMatchWithinAToleranceThatGrowsWithTheDistanceDriven)
   EXPECT_DOUBLE_EQ(MatchTolerance(m.marks[0], 50.0, p), p.match_m);
 }
 
-// A boulder marked too heavy from view 0, seen from view 1 after a drive with its position
-// shifted by odometry drift: still marked within the tolerance of the distance driven, not
-// beyond.
+// A boulder (25 x 20 cm) marked too heavy from view 0, seen from view 1 with its box centre 6.3 cm
+// away (another side of it, or odometry drift): beyond heavy_match_m (4 cm), but each centre lies
+// in the other's footprint, so it stays marked. 15 cm away the footprints miss each other's centre
+// by 2.5 cm: marked after a 1 m drive (the tolerance's drift part grows the footprints by 4.6 cm),
+// not without one.
 TEST(PipelineTest, ATooHeavyBoulderStaysMarkedWhenSeenFromAnotherViewUnderOdometryDrift) {
   const PipelineParams p = ViewParams(2);
   MockReachability reach;
   EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
   const Frame boulder = MakeFrame({{0.9, 0.0, 0.25, 0.2, 0.15}});  // in both views
-  const Eigen::Vector3d drift(0.06, -0.02, 0.0);  // 6.3 cm: beyond heavy_match_m (4 cm)
-  for (const double driven : {1.0, 0.0}) {
-    SCOPED_TRACE("driven " + std::to_string(driven));
+  struct Case {
+    Eigen::Vector3d shift_W;
+    double driven_m;
+    bool marked;
+  };
+  for (const Case& c : {Case{{0.06, -0.02, 0.0}, 0.0, true}, Case{{0.06, -0.02, 0.0}, 1.0, true},
+                        Case{{0.15, 0.0, 0.0}, 1.0, true}, Case{{0.15, 0.0, 0.0}, 0.0, false}}) {
+    SCOPED_TRACE("shift " + std::to_string(c.shift_W.norm()) + ", driven " +
+                 std::to_string(c.driven_m));
     PipelineState s = MakePipelineState(p);
     MarkTooHeavyByPushing(boulder, 0, p, reach, &s);
+    ASSERT_TRUE(s.site.marks.back().footprint_W.has_value());
     ObserveInView(boulder, 0, p, &s);
     ASSERT_EQ(Decide(p, reach, &s).type, ActionType::kScan);
-    ReportDrive(driven, &s);
+    ReportDrive(c.driven_m, &s);
     ReportScan(1, &s);
-    EXPECT_DOUBLE_EQ(s.site.odometer_m, driven);
-    ObserveInView(boulder, 1, p, &s, drift);
+    EXPECT_DOUBLE_EQ(s.site.odometer_m, c.driven_m);
+    ObserveInView(boulder, 1, p, &s, c.shift_W);
     const Decision d = Decide(p, reach, &s);
-    if (driven > 0) {
+    if (c.marked) {
       EXPECT_EQ(d.type, ActionType::kStop) << d.reason;  // recognised: nothing to push
       EXPECT_EQ(d.stop, StopReason::kNothingToDo);
     } else {
-      EXPECT_EQ(d.type, ActionType::kPush) << d.reason;  // 6 cm off without a drive: another one
+      EXPECT_EQ(d.type, ActionType::kPush) << d.reason;  // another segment
     }
   }
+}
+
+// The footprint match is for segments too large to grasp: a stone lying where a marked segment's
+// footprint was (it was merged with the boulder when that was marked) is pushed after its grasp
+// failed, not left as too heavy.
+TEST(PipelineTest, AStoneInsideAMarkedFootprintIsNotTooHeavy) {
+  const PipelineParams p = ViewParams(2);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  PipelineState s = MakePipelineState(p);
+  MarkTooHeavyByPushing(MakeFrame({{0.9, 0.0, 0.25, 0.2, 0.15}}), 0, p, reach, &s);
+  const Frame stone = MakeFrame({{0.98, 0.05, 0.05, 0.04, 0.03}});  // 9.4 cm from the mark
+  ObserveInView(stone, 0, p, &s);
+  const Decision grasp = Decide(p, reach, &s);
+  ASSERT_EQ(grasp.type, ActionType::kGrasp) << grasp.reason;
+  ReportGrasp(grasp.grasp, GraspReport::kFailed, p, &s);
+  ObserveInView(stone, 0, p, &s);
+  const Decision push = Decide(p, reach, &s);
+  EXPECT_EQ(push.type, ActionType::kPush) << push.reason;
+}
+
+TEST(PipelineTest, AFloorRectContainsWhatLiesInItsRotatedSides) {
+  const FloorRect r{{1.0, 2.0}, M_PI / 2, {0.1, 0.05}};  // length along y
+  EXPECT_TRUE(r.Contains({1.0, 2.09}));
+  EXPECT_FALSE(r.Contains({1.09, 2.0}));
+  EXPECT_TRUE(r.Contains({1.09, 2.0}, 0.05));
+  EXPECT_TRUE(r.Contains({1.04, 1.91}));
+  EXPECT_FALSE(r.Contains({1.0, 2.11}));
 }
 
 TEST(PipelineTest, AViewIsNotCalledEmptyFromWhereARelocationLeftTheBase) {

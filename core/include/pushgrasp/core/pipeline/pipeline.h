@@ -32,7 +32,9 @@
 //   kNothingToDo.
 // - The site memory (SiteMemory) keeps what was seen where in W across views and base moves; its
 //   marks match a position within a tolerance that grows with the metres driven since the mark
-//   (odometry drifts with the distance travelled).
+//   (odometry drifts with the distance travelled). A segment too large to grasp also matches a
+//   too-heavy mark when either's box centre lies in the other's footprint: a boulder seen from
+//   another side shows another part of itself, its box centre many centimetres away.
 // - A closer look (beyond the paper): a view holding persistent segments too small or with too few
 //   points to confirm gets one more look at such a spot from closer (kLook) before it is empty;
 //   one look per spot, at most `look.max_per_view` per view between actions.
@@ -195,10 +197,21 @@ struct RecentSegments {
 enum class SiteMarkKind { kSegment, kTooHeavy, kFailedGrasp, kCollected, kLooked, kUnreachable };
 std::string_view ToString(SiteMarkKind kind);
 
+/// A footprint in the floor plan of W: a rectangle about centre_W, its length axis at yaw_rad.
+struct FloorRect {
+  Eigen::Vector2d centre_W = Eigen::Vector2d::Zero();
+  double yaw_rad = 0.0;
+  Eigen::Vector2d half_extent_m = Eigen::Vector2d::Zero();  ///< along the length and width axes
+  /// p_W lies in the rectangle grown by grow_m (>= 0) on every side.
+  bool Contains(const Eigen::Vector2d& p_W, double grow_m = 0.0) const;
+};
+
 /// One thing the robot noted about the site, at a position in W (odometry frame).
 struct SiteMark {
   SiteMarkKind kind = SiteMarkKind::kSegment;
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  /// kTooHeavy: the footprint of the segment marked (absent for marks noted without one).
+  std::optional<FloorRect> footprint_W;
   double odometer_m = 0.0;  ///< SiteMemory::odometer_m when it was (last) noted
   int view = 0;             ///< the view it was noted from
 };
@@ -214,9 +227,11 @@ double MatchTolerance(const SiteMark& mark, double odometer_m, const SiteMemoryP
 /// The mark of `kind` matching p_W (in the plane) nearest to it; nullptr when none does.
 const SiteMark* FindMark(const SiteMemory& memory, SiteMarkKind kind, const Eigen::Vector3d& p_W,
                          const SiteMemoryParams& params);
-/// Notes p_W: refreshes the matching mark of `kind` (position, odometer, view), else adds one.
+/// Notes p_W: refreshes the matching mark of `kind` (position, odometer, view, and the footprint
+/// when one is given), else adds one.
 void NoteMark(SiteMemory* memory, SiteMarkKind kind, const Eigen::Vector3d& p_W, int view,
-              const SiteMemoryParams& params);
+              const SiteMemoryParams& params,
+              const std::optional<FloorRect>& footprint_W = std::nullopt);
 
 /// What the pipeline knows of one view.
 enum class ViewStatus {
