@@ -117,6 +117,74 @@ MoveOutcome MoveToolLinear(const Robot& r, ArmSide side, const Eigen::Isometry3d
   return FollowLine(r, side, X_WT_goal, p, {});
 }
 
+namespace {
+
+// Follows `traj`, then waits up to kJointSettleS for the arm to be within kJointReachedRad of q.
+bool FollowAndSettle(const Robot& r, ArmSide side, const JointTrajectory& traj,
+                     const Eigen::VectorXd& q, double tick_s) {
+  r.arm(side).FollowJointTrajectory(traj, tick_s);
+  const auto reached = [&] {
+    return (r.arm(side).JointPositions() - q).cwiseAbs().maxCoeff() < kJointReachedRad;
+  };
+  for (double t = 0.0; !reached(); t += tick_s) {
+    if (t >= kJointSettleS) return false;
+    r.hand->Wait(tick_s);
+  }
+  return true;
+}
+
+// The tool's lowest height in W on the joint-space line from q0 to q1 (the path of MoveJoints),
+// sampled.
+double LowestToolZ(const Robot& r, ArmSide side, const Eigen::VectorXd& q0,
+                   const Eigen::VectorXd& q1) {
+  constexpr int kSamples = 16;
+  const Eigen::Isometry3d X_WB = BasePose(r);
+  double z = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kSamples; ++i) {
+    const Eigen::VectorXd q = q0 + (static_cast<double>(i) / kSamples) * (q1 - q0);
+    z = std::min(z, (X_WB * r.kinematics->ToolPose(side, q)).translation().z());
+  }
+  return z;
+}
+
+// Joint positions along the polyline through `corners` (W), every kClearStepM, the orientation
+// slerped from R0 to R1 over the arc length; each IK seeded with the previous solution and
+// within kClearMaxJumpRad of it. Returns the solutions and the arc length at each, or nothing
+// when a point has none.
+constexpr double kClearStepM = 0.02;
+constexpr double kClearMaxJumpRad = 0.3;
+std::optional<std::pair<std::vector<Eigen::VectorXd>, std::vector<double>>> PlanToolPath(
+    const Robot& r, ArmSide side, const std::vector<Eigen::Vector3d>& corners,
+    const Eigen::Matrix3d& R0, const Eigen::Matrix3d& R1, const Eigen::VectorXd& q0) {
+  double length = 0.0;
+  for (std::size_t c = 1; c < corners.size(); ++c) length += (corners[c] - corners[c - 1]).norm();
+  const Eigen::Isometry3d X_BW = BasePose(r).inverse();
+  const Eigen::Quaterniond a(R0), b(R1);
+  std::vector<Eigen::VectorXd> q = {q0};
+  std::vector<double> arc = {0.0};
+  double done = 0.0;
+  for (std::size_t c = 1; c < corners.size(); ++c) {
+    const Eigen::Vector3d d = corners[c] - corners[c - 1];
+    const int n = static_cast<int>(std::ceil(d.norm() / kClearStepM));
+    for (int k = 1; k <= n; ++k) {
+      const double at = done + d.norm() * k / n;
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = corners[c - 1] + (static_cast<double>(k) / n) * d;
+      X.linear() = a.slerp(length > 0 ? at / length : 1.0, b).toRotationMatrix();
+      const IkResult ik = r.kinematics->SolveIk(side, X_BW * X, q.back());
+      if (!ik.reachable || (ik.q - q.back()).cwiseAbs().maxCoeff() > kClearMaxJumpRad) {
+        return std::nullopt;
+      }
+      q.push_back(ik.q);
+      arc.push_back(at);
+    }
+    done += d.norm();
+  }
+  return std::make_pair(std::move(q), std::move(arc));
+}
+
+}  // namespace
+
 bool MoveJoints(const Robot& r, ArmSide side, const Eigen::VectorXd& q, double duration_s,
                 double tick_s) {
   Require(duration_s > 0, "MoveJoints.duration_s", "must be > 0");
@@ -129,23 +197,39 @@ bool MoveJoints(const Robot& r, ArmSide side, const Eigen::VectorXd& q, double d
     traj.t_s.push_back(s * duration_s);
     traj.q.push_back(q0 + 0.5 * (1.0 - std::cos(M_PI * s)) * (q - q0));
   }
-  r.arm(side).FollowJointTrajectory(traj, tick_s);
-  const auto reached = [&] {
-    return (r.arm(side).JointPositions() - q).cwiseAbs().maxCoeff() < kJointReachedRad;
-  };
-  for (double t = 0.0; !reached(); t += tick_s) {
-    if (t >= kJointSettleS) return false;
-    r.hand->Wait(tick_s);
-  }
-  return true;
+  return FollowAndSettle(r, side, traj, q, tick_s);
 }
 
 MoveOutcome MoveToolJoint(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
                           double duration_s, double tick_s) {
-  const IkResult ik =
-      r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT_goal, r.arm(side).JointPositions());
+  const Eigen::VectorXd q0 = r.arm(side).JointPositions();
+  const IkResult ik = r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT_goal, q0);
   if (!ik.reachable) return MoveOutcome::kUnreachable;
-  return MoveJoints(r, side, ik.q, duration_s, tick_s) ? MoveOutcome::kDone : MoveOutcome::kTimeout;
+  const Eigen::Isometry3d X_WT0 = BasePose(r) * r.kinematics->ToolPose(side, q0);
+  const double z0 = X_WT0.translation().z(), z1 = X_WT_goal.translation().z();
+  std::optional<std::pair<std::vector<Eigen::VectorXd>, std::vector<double>>> path;
+  if (LowestToolZ(r, side, q0, ik.q) < std::min(z0, z1) - kJointMoveSagM) {
+    // The joint-space line swings the tool down (into the bed's walls, say): up to the higher of
+    // the two heights, over, and down, on IK solutions that follow each other.
+    const double top = std::max(z0, z1);
+    const Eigen::Vector3d p0 = X_WT0.translation(), p1 = X_WT_goal.translation();
+    path = PlanToolPath(r, side, {p0, {p0.x(), p0.y(), top}, {p1.x(), p1.y(), top}, p1},
+                        X_WT0.linear(), X_WT_goal.linear(), q0);
+  }
+  if (!path || path->second.back() <= 0) {
+    return MoveJoints(r, side, ik.q, duration_s, tick_s) ? MoveOutcome::kDone
+                                                         : MoveOutcome::kTimeout;
+  }
+  // Cosine speed profile over the arc length: t(s) inverts s = (1 - cos(pi t / T)) / 2.
+  const double total_s = std::max(duration_s, path->second.back() / kJointMoveClearSpeedMps);
+  JointTrajectory traj;
+  for (std::size_t i = 1; i < path->first.size(); ++i) {
+    const double s = path->second[i] / path->second.back();
+    traj.t_s.push_back(total_s * std::acos(1.0 - 2.0 * s) / M_PI);
+    traj.q.push_back(path->first[i]);
+  }
+  return FollowAndSettle(r, side, traj, path->first.back(), tick_s) ? MoveOutcome::kDone
+                                                                    : MoveOutcome::kTimeout;
 }
 
 // ---------------------------------------------------------------------------------------------

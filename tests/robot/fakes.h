@@ -58,10 +58,12 @@ class FakeArm final : public Arm {
     w_->time_s += dt_s;
     ++servo_calls;
     tool_positions.push_back(q.head<3>());
+    commanded.push_back(q);
   }
   void Set(const Eigen::VectorXd& q) { q_ = q; }
   int servo_calls = 0;
-  std::vector<Eigen::Vector3d> tool_positions;  ///< after every Servo
+  std::vector<Eigen::Vector3d> tool_positions;  ///< after every Servo (FakeKinematics' tool)
+  std::vector<Eigen::VectorXd> commanded;       ///< every Servo's joint positions
 
  private:
   FakeWorld* w_;

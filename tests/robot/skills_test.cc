@@ -14,6 +14,60 @@ using testing::FakeRobot;
 using testing::Fingers;
 using ::testing::Return;
 
+// Joints 0-2 place the tool as FakeKinematics does, but joint 4 (an elbow, 0 or 1 where IK puts
+// it) lowers it by 0.3 sin(pi q4): a joint-space line from one elbow setting to the other swings
+// the tool 0.3 m down half-way. IK sets the elbow from y, continuously (0 at y <= 0.1, 1 at
+// y >= 0.3).
+class SwingKinematics final : public Kinematics {
+ public:
+  int num_joints(ArmSide) const override { return 7; }
+  JointLimits Limits(ArmSide s) const override { return plain_.Limits(s); }
+  Eigen::Isometry3d ToolPose(ArmSide s, const Eigen::VectorXd& q) const override {
+    Eigen::Isometry3d X = plain_.ToolPose(s, q);
+    X.translation().z() -= 0.3 * std::sin(M_PI * q[4]);
+    return X;
+  }
+  IkResult SolveIk(ArmSide s, const Eigen::Isometry3d& X,
+                   const Eigen::VectorXd& seed) const override {
+    IkResult r = plain_.SolveIk(s, X, seed);
+    r.q[4] = std::clamp((X.translation().y() - 0.1) / 0.2, 0.0, 1.0);
+    r.q[2] += 0.3 * std::sin(M_PI * r.q[4]);
+    return r;
+  }
+
+ private:
+  testing::FakeKinematics plain_;
+};
+
+// A joint-space move whose line would swing the tool down goes up, over and down instead; a move
+// whose line stays clear is the joint-space move it always was.
+TEST(MoveToolJointTest, ASwingDownIsReplacedByAPathAboveBothEnds) {
+  FakeRobot f;
+  SwingKinematics swing;
+  f.robot.kinematics = &swing;
+  const auto lowest = [&] {
+    double z = 1e9;
+    for (const Eigen::VectorXd& q : f.arm.commanded) {
+      z = std::min(z, swing.ToolPose(ArmSide::kRight, q).translation().z());
+    }
+    return z;
+  };
+  const Eigen::Isometry3d start = RodPose({0.5, -0.2, 0.3}, Eigen::Vector3d::UnitX());
+  f.arm.Set(swing.SolveIk(ArmSide::kRight, start, Eigen::VectorXd::Zero(7)).q);
+  const Eigen::Isometry3d goal = RodPose({0.5, 0.5, 0.35}, Eigen::Vector3d::UnitX());
+  ASSERT_EQ(MoveToolJoint(f.robot, ArmSide::kRight, goal, 1.2), MoveOutcome::kDone);
+  EXPECT_GT(lowest(), 0.3 - 0.005);  // the joint-space line dips to 0.0
+  EXPECT_LT(PositionError(swing.ToolPose(ArmSide::kRight, f.arm.JointPositions()), goal), 1e-6);
+  EXPECT_GE(f.arm.servo_calls, 120);  // no faster than duration_s
+
+  f.arm.commanded.clear();
+  f.arm.servo_calls = 0;
+  const Eigen::Isometry3d near = RodPose({0.6, 0.55, 0.3}, Eigen::Vector3d::UnitX());
+  ASSERT_EQ(MoveToolJoint(f.robot, ArmSide::kRight, near, 1.2), MoveOutcome::kDone);
+  EXPECT_EQ(f.arm.servo_calls, 120);  // 8 waypoints over 1.2 s, 10 ms ticks: the plain move
+  EXPECT_GT(lowest(), 0.3 - 1e-6);
+}
+
 TEST(GuardedMoveTest, StopsAtTheSurfaceItTouches) {
   FakeRobot f;
   f.world.surface_z_m = 0.3;
