@@ -183,10 +183,7 @@ void Ablations(const std::vector<GroupSummary>& groups, const std::vector<TrialR
       {"no_filter", "no temporal filter (filter.kappa: 1, filter.l_min: 1)"},
       {"no_failure_memory", "no failure memory (pipeline.failure_memory: false)"},
       {"no_border_push", "no border push (pipeline.border_push: false)"},
-      {"no_look", "no closer look (pipeline.look.enabled: false)"},
-      {"no_short_side",
-       "the paper's grasp choice, no short side first (pipeline.selection.prefer_short_side: "
-       "false)"}};
+      {"no_look", "no closer look (pipeline.look.enabled: false)"}};
   bool any = false;
   for (const auto& [v, _] : kWhat) any |= FindGroup(groups, "ablations", v) != nullptr;
   if (!any) return;
@@ -205,8 +202,7 @@ void Ablations(const std::vector<GroupSummary>& groups, const std::vector<TrialR
                 Fixed(g.action_efficiency, 2)});
   };
   if (full) row("full system", *full);
-  for (const char* v : {"no_trim", "no_filter", "no_failure_memory", "no_border_push", "no_look",
-                        "no_short_side"}) {
+  for (const char* v : {"no_trim", "no_filter", "no_failure_memory", "no_border_push", "no_look"}) {
     if (const GroupSummary* g = FindGroup(groups, "ablations", v)) row(kWhat.at(v), *g);
   }
   out << "\n";

@@ -1,6 +1,7 @@
 #include "pushgrasp/robot/skills.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -209,12 +210,10 @@ MoveOutcome MoveToolJoint(const Robot& r, ArmSide side, const Eigen::Isometry3d&
   const double z0 = X_WT0.translation().z(), z1 = X_WT_goal.translation().z();
   std::optional<std::pair<std::vector<Eigen::VectorXd>, std::vector<double>>> path;
   if (LowestToolZ(r, side, q0, ik.q) < std::min(z0, z1) - kJointMoveSagM) {
-    // The joint-space line swings the tool down (into the bed's walls, say): up to the higher of
-    // the two heights, over, and down, on IK solutions that follow each other.
-    const double top = std::max(z0, z1);
-    const Eigen::Vector3d p0 = X_WT0.translation(), p1 = X_WT_goal.translation();
-    path = PlanToolPath(r, side, {p0, {p0.x(), p0.y(), top}, {p1.x(), p1.y(), top}, p1},
-                        X_WT0.linear(), X_WT_goal.linear(), q0);
+    // The joint-space line swings the tool down (into the bed's walls, say): the straight line
+    // instead, no lower than its lower end, on IK solutions that follow each other.
+    path = PlanToolPath(r, side, {X_WT0.translation(), X_WT_goal.translation()}, X_WT0.linear(),
+                        X_WT_goal.linear(), q0);
   }
   if (!path || path->second.back() <= 0) {
     return MoveJoints(r, side, ik.q, duration_s, tick_s) ? MoveOutcome::kDone
@@ -338,7 +337,17 @@ GraspSkillResult SweepGrasp(const Robot& r, const Eigen::Isometry3d& X_WG,
   const Eigen::Isometry3d flip(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
   r.hand->CommandClosure(0.0);
   MoveOutcome moved = MoveOutcome::kUnreachable;
-  for (const Eigen::Isometry3d& X : {X_WG, Eigen::Isometry3d(X_WG * flip)}) {
+  // Of the pose and its flip, the one whose pre-grasp needs the smaller joint motion first: a
+  // large one is the arm changing branch, a swing that can sweep the hand through the bed.
+  std::array<Eigen::Isometry3d, 2> options = {X_WG, Eigen::Isometry3d(X_WG * flip)};
+  const auto joint_motion = [&](const Eigen::Isometry3d& X) {
+    const Eigen::VectorXd q = r.arm(kSide).JointPositions();
+    const IkResult ik = r.kinematics->SolveIk(kSide, BasePose(r).inverse() * (X * back), q);
+    return ik.reachable ? (ik.q - q).cwiseAbs().maxCoeff()
+                        : std::numeric_limits<double>::infinity();
+  };
+  if (joint_motion(options[1]) < joint_motion(options[0])) std::swap(options[0], options[1]);
+  for (const Eigen::Isometry3d& X : options) {
     const Eigen::Isometry3d pre = X * back;
     // The whole sweep must be reachable too, not only the pre-grasp.
     if (!Reachable(*r.kinematics, kSide, X, r.base->Odometry(), r.arm(kSide).JointPositions()))

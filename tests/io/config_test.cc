@@ -61,7 +61,7 @@ using ::testing::HasSubstr;
   X(pipeline.heavy_match_m, 0.06)                      \
   X(pipeline.min_segment_frames, 2)                    \
   X(pipeline.selection.eps_discard_m, 0.07)            \
-  X(pipeline.selection.prefer_short_side, false)        \
+  X(pipeline.selection.prefer_short_side, true)        \
   X(pipeline.selection.short_side_max_angle_rad, 0.3)  \
   X(pipeline.selection.short_side_min_aspect, 1.3)     \
   X(pipeline.selection.short_side_max_height_m, 0.025) \
@@ -124,7 +124,7 @@ pipeline:
   min_segment_frames: 2
   selection:
     eps_discard_m: 0.07
-    prefer_short_side: false
+    prefer_short_side: true
     short_side_max_angle_rad: 0.3
     short_side_min_aspect: 1.3
     short_side_max_height_m: 0.025

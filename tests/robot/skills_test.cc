@@ -142,6 +142,20 @@ TEST(SweepGraspTest, SensorVerdictNotLiftedWhenTheFingersCloseOnNothing) {
   EXPECT_EQ(last_closure, 0.0);
 }
 
+// The arm's heading joint is at 0: a hypothesis closing along -x needs a half turn of it, its
+// flip none, so the flip is grasped; one closing along +x is grasped as it is.
+TEST(SweepGraspTest, TheOrientationNeedingLessJointMotionComesFirst) {
+  for (const double sign : {-1.0, 1.0}) {
+    FakeRobot f;
+    f.world.surface_z_m = 0.0;
+    f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.3});
+    const Eigen::Isometry3d X_WG = RodPose({0.5, 0.0, 0.02}, sign * Eigen::Vector3d::UnitX());
+    const GraspSkillResult r = SweepGrasp(f.robot, X_WG);
+    EXPECT_NEAR(r.X_WG_used.linear().col(0).x(), 1.0, 1e-9) << sign;
+    EXPECT_LT(PositionError(r.X_WG_used, X_WG), 1e-9);
+  }
+}
+
 TEST(SweepGraspTest, UnreachableHypothesisIsAnOutcome) {
   FakeRobot f;
   f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.3});

@@ -81,7 +81,6 @@ TEST(SelectGraspTest, TheShortSideComesFirstWhenPreferred) {
   const std::vector<FilteredHypothesis> theta = {with(At(0.2, 0.1), 0.1f, 0.04f, 0.03f),
                                                  with(At(0.2, 0.3), 1.4f, 0.04f, 0.03f)};
   SelectionParams p;
-  p.prefer_short_side = false;
   EXPECT_EQ(SelectGrasp(theta, {}, reach, p).chosen, 1);  // the paper's rule: limit distance
   p.prefer_short_side = true;
   EXPECT_EQ(SelectGrasp(theta, {}, reach, p).chosen, 0);

@@ -6,9 +6,8 @@
 //   e1         the 5-stone pile, with and without pushing (variants push, no_push)
 //   e2         a stone beside a boulder: near, far, line (variants of the scenario boulder_<side>)
 //   e3         computation (Table I): `pushgrasp bench`, no trials
-//   ablations  on E1: no_trim, no_filter, no_failure_memory, no_border_push, no_look,
-//              no_short_side, each against the full system, whose trials are E1's `push` trials
-//              (same ids, run once)
+//   ablations  on E1: no_trim, no_filter, no_failure_memory, no_border_push, no_look, each
+//              against the full system, whose trials are E1's `push` trials (same ids, run once)
 //   faults     the pile with faults injected into the simulated robot (`run --faults`), one
 //              variant per fault class (sim/faults.h presets) and all at once, against `none`
 //              (the same seeds without faults); not part of "all"

@@ -125,8 +125,10 @@ struct GraspSkillResult {
   Eigen::Isometry3d X_WG_used = Eigen::Isometry3d::Identity();  ///< the hypothesis or its flip
 };
 /// The sweeping grasp of hypothesis X_WG (z approach, x closing, at the box centre): open hand,
-/// pre-grasp above it, guarded move down to contact, teach-in sweep, lift, sensor verdict. If
-/// X_WG is unreachable, the same grasp rotated by pi about z_G is tried. A grasp judged not lifted
+/// pre-grasp above it, guarded move down to contact, teach-in sweep, lift, sensor verdict. X_WG
+/// and the same grasp rotated by pi about z_G are tried in the order of the joint motion their
+/// pre-grasps need from where the arm is, smaller first; the second when the first is
+/// unreachable. A grasp judged not lifted
 /// opens the hand above the spot it grasped, so that whatever the fingers may still hold falls
 /// back onto the bed instead of being carried off (and flung) by the retreat.
 GraspSkillResult SweepGrasp(const Robot& robot, const Eigen::Isometry3d& X_WG,

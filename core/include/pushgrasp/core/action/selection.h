@@ -47,9 +47,9 @@ struct SelectionParams {
   /// within short_side_max_angle_rad of the width axis (in [0, pi/2]) of a footprint at least
   /// short_side_min_aspect times as long as wide (>= 1) and at most short_side_max_height_m tall
   /// (metres, > 0): a low stone slips out of fingers closing along its length, while in a pile
-  /// closing across the short side puts the fingers' span across the neighbours. What it does on
-  /// E1 is in docs/RESULTS.md; false is the paper's rule.
-  bool prefer_short_side = true;
+  /// closing across the short side puts the fingers' span across the neighbours. Off (the
+  /// paper's rule): what it does on E1 is in docs/RESULTS.md.
+  bool prefer_short_side = false;
   double short_side_max_angle_rad = 0.5;
   double short_side_min_aspect = 1.15;
   double short_side_max_height_m = 0.03;
