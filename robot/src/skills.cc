@@ -148,6 +148,19 @@ double LowestToolZ(const Robot& r, ArmSide side, const Eigen::VectorXd& q0,
   return z;
 }
 
+}  // namespace
+
+bool JointMoveSags(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal) {
+  const Eigen::VectorXd q0 = r.arm(side).JointPositions();
+  const IkResult ik = r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT_goal, q0);
+  if (!ik.reachable) return false;
+  const double z0 = (BasePose(r) * r.kinematics->ToolPose(side, q0)).translation().z();
+  return LowestToolZ(r, side, q0, ik.q) <
+         std::min(z0, X_WT_goal.translation().z()) - kJointMoveSagM;
+}
+
+namespace {
+
 // Joint positions along the polyline through `corners` (W), every kClearStepM, the orientation
 // slerped from R0 to R1 over the arc length; each IK seeded with the previous solution and
 // within kClearMaxJumpRad of it. Returns the solutions and the arc length at each, or nothing
@@ -337,16 +350,12 @@ GraspSkillResult SweepGrasp(const Robot& r, const Eigen::Isometry3d& X_WG,
   const Eigen::Isometry3d flip(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
   r.hand->CommandClosure(0.0);
   MoveOutcome moved = MoveOutcome::kUnreachable;
-  // Of the pose and its flip, the one whose pre-grasp needs the smaller joint motion first: a
-  // large one is the arm changing branch, a swing that can sweep the hand through the bed.
+  // The hypothesis as it is (the sweep was taught for it), unless the joint-space move to its
+  // pre-grasp would swing the hand down and the flip's would not.
   std::array<Eigen::Isometry3d, 2> options = {X_WG, Eigen::Isometry3d(X_WG * flip)};
-  const auto joint_motion = [&](const Eigen::Isometry3d& X) {
-    const Eigen::VectorXd q = r.arm(kSide).JointPositions();
-    const IkResult ik = r.kinematics->SolveIk(kSide, BasePose(r).inverse() * (X * back), q);
-    return ik.reachable ? (ik.q - q).cwiseAbs().maxCoeff()
-                        : std::numeric_limits<double>::infinity();
-  };
-  if (joint_motion(options[1]) < joint_motion(options[0])) std::swap(options[0], options[1]);
+  if (JointMoveSags(r, kSide, options[0] * back) && !JointMoveSags(r, kSide, options[1] * back)) {
+    std::swap(options[0], options[1]);
+  }
   for (const Eigen::Isometry3d& X : options) {
     const Eigen::Isometry3d pre = X * back;
     // The whole sweep must be reachable too, not only the pre-grasp.

@@ -142,16 +142,44 @@ TEST(SweepGraspTest, SensorVerdictNotLiftedWhenTheFingersCloseOnNothing) {
   EXPECT_EQ(last_closure, 0.0);
 }
 
-// The arm's heading joint is at 0: a hypothesis closing along -x needs a half turn of it, its
-// flip none, so the flip is grasped; one closing along +x is grasped as it is.
-TEST(SweepGraspTest, TheOrientationNeedingLessJointMotionComesFirst) {
-  for (const double sign : {-1.0, 1.0}) {
+// As SwingKinematics, but the elbow follows the tool's heading: 0 at heading 0, 1 at +-pi.
+class HeadingSwingKinematics final : public Kinematics {
+ public:
+  int num_joints(ArmSide) const override { return 7; }
+  JointLimits Limits(ArmSide s) const override { return plain_.Limits(s); }
+  Eigen::Isometry3d ToolPose(ArmSide s, const Eigen::VectorXd& q) const override {
+    Eigen::Isometry3d X = plain_.ToolPose(s, q);
+    X.translation().z() -= 0.3 * std::sin(M_PI * q[4]);
+    return X;
+  }
+  IkResult SolveIk(ArmSide s, const Eigen::Isometry3d& X,
+                   const Eigen::VectorXd& seed) const override {
+    IkResult r = plain_.SolveIk(s, X, seed);
+    const Eigen::Vector3d x = X.linear().col(0);
+    r.q[4] = std::abs(std::atan2(x.y(), x.x())) / M_PI;
+    r.q[2] += 0.3 * std::sin(M_PI * r.q[4]);
+    return r;
+  }
+
+ private:
+  testing::FakeKinematics plain_;
+};
+
+// The arm's elbow is at 0. A hypothesis closing along -x puts it at 1, a move that swings the
+// hand down: its flip is grasped. One closing along +x, or along y (whose flip swings as much),
+// is grasped as it is.
+TEST(SweepGraspTest, TheFlipComesFirstWhenTheMoveToThePoseSwingsTheHandDown) {
+  for (const double heading : {M_PI, 0.0, 0.5 * M_PI}) {
     FakeRobot f;
+    HeadingSwingKinematics swing;
+    f.robot.kinematics = &swing;
     f.world.surface_z_m = 0.0;
     f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.3});
-    const Eigen::Isometry3d X_WG = RodPose({0.5, 0.0, 0.02}, sign * Eigen::Vector3d::UnitX());
+    const Eigen::Vector3d x(std::cos(heading), std::sin(heading), 0.0);
+    const Eigen::Isometry3d X_WG = RodPose({0.5, 0.0, 0.02}, x);
     const GraspSkillResult r = SweepGrasp(f.robot, X_WG);
-    EXPECT_NEAR(r.X_WG_used.linear().col(0).x(), 1.0, 1e-9) << sign;
+    const double expected = heading > 3.0 ? -1.0 : 1.0;
+    EXPECT_NEAR(r.X_WG_used.linear().col(0).dot(x), expected, 1e-9) << heading;
     EXPECT_LT(PositionError(r.X_WG_used, X_WG), 1e-9);
   }
 }

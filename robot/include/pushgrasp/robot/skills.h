@@ -58,6 +58,9 @@ MoveOutcome MoveToolLinear(const Robot& robot, ArmSide side, const Eigen::Isomet
 MoveOutcome MoveToolJoint(const Robot& robot, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
                           double duration_s, double tick_s = 0.01);
 inline constexpr double kJointMoveSagM = 0.02;
+/// The joint-space move of MoveToolJoint from where the arm is to X_WT_goal would take the tool
+/// more than kJointMoveSagM below both ends (false when the goal is unreachable).
+bool JointMoveSags(const Robot& robot, ArmSide side, const Eigen::Isometry3d& X_WT_goal);
 inline constexpr double kJointMoveClearSpeedMps = 0.3;
 /// A joint-space move has reached its target when every joint is within this of it, rad.
 inline constexpr double kJointReachedRad = 0.05;
@@ -125,10 +128,11 @@ struct GraspSkillResult {
   Eigen::Isometry3d X_WG_used = Eigen::Isometry3d::Identity();  ///< the hypothesis or its flip
 };
 /// The sweeping grasp of hypothesis X_WG (z approach, x closing, at the box centre): open hand,
-/// pre-grasp above it, guarded move down to contact, teach-in sweep, lift, sensor verdict. X_WG
-/// and the same grasp rotated by pi about z_G are tried in the order of the joint motion their
-/// pre-grasps need from where the arm is, smaller first; the second when the first is
-/// unreachable. A grasp judged not lifted
+/// pre-grasp above it, guarded move down to contact, teach-in sweep, lift, sensor verdict. If
+/// X_WG is unreachable, the same grasp rotated by pi about z_G is tried; the rotated one first
+/// when the joint-space move to X_WG's pre-grasp sags (JointMoveSags: the arm changing branch,
+/// a swing that can sweep the hand through the bed's walls) and the rotated one's does not. A
+/// grasp judged not lifted
 /// opens the hand above the spot it grasped, so that whatever the fingers may still hold falls
 /// back onto the bed instead of being carried off (and flung) by the retreat.
 GraspSkillResult SweepGrasp(const Robot& robot, const Eigen::Isometry3d& X_WG,
