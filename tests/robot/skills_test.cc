@@ -16,10 +16,12 @@ using ::testing::Return;
 
 // Joints 0-2 place the tool as FakeKinematics does, but joint 4 (an elbow, 0 or 1 where IK puts
 // it) lowers it by 0.3 sin(pi q4): a joint-space line from one elbow setting to the other swings
-// the tool 0.3 m down half-way. IK sets the elbow from y, continuously (0 at y <= 0.1, 1 at
-// y >= 0.3).
+// the tool 0.3 m down half-way. IK sets the elbow continuously, from the tool's y (0 at
+// y <= 0.1, 1 at y >= 0.3) or from its heading (0 at heading 0, 1 at +-pi).
 class SwingKinematics final : public Kinematics {
  public:
+  enum class Elbow { kFromY, kFromHeading };
+  explicit SwingKinematics(Elbow elbow) : elbow_(elbow) {}
   int num_joints(ArmSide) const override { return 7; }
   JointLimits Limits(ArmSide s) const override { return plain_.Limits(s); }
   Eigen::Isometry3d ToolPose(ArmSide s, const Eigen::VectorXd& q) const override {
@@ -30,12 +32,15 @@ class SwingKinematics final : public Kinematics {
   IkResult SolveIk(ArmSide s, const Eigen::Isometry3d& X,
                    const Eigen::VectorXd& seed) const override {
     IkResult r = plain_.SolveIk(s, X, seed);
-    r.q[4] = std::clamp((X.translation().y() - 0.1) / 0.2, 0.0, 1.0);
+    const Eigen::Vector3d x = X.linear().col(0);
+    r.q[4] = elbow_ == Elbow::kFromY ? std::clamp((X.translation().y() - 0.1) / 0.2, 0.0, 1.0)
+                                     : std::abs(std::atan2(x.y(), x.x())) / M_PI;
     r.q[2] += 0.3 * std::sin(M_PI * r.q[4]);
     return r;
   }
 
  private:
+  Elbow elbow_;
   testing::FakeKinematics plain_;
 };
 
@@ -43,7 +48,7 @@ class SwingKinematics final : public Kinematics {
 // whose line stays clear is the joint-space move it always was.
 TEST(MoveToolJointTest, ASwingDownIsReplacedByAPathAboveBothEnds) {
   FakeRobot f;
-  SwingKinematics swing;
+  SwingKinematics swing(SwingKinematics::Elbow::kFromY);
   f.robot.kinematics = &swing;
   const auto lowest = [&] {
     double z = 1e9;
@@ -142,36 +147,13 @@ TEST(SweepGraspTest, SensorVerdictNotLiftedWhenTheFingersCloseOnNothing) {
   EXPECT_EQ(last_closure, 0.0);
 }
 
-// As SwingKinematics, but the elbow follows the tool's heading: 0 at heading 0, 1 at +-pi.
-class HeadingSwingKinematics final : public Kinematics {
- public:
-  int num_joints(ArmSide) const override { return 7; }
-  JointLimits Limits(ArmSide s) const override { return plain_.Limits(s); }
-  Eigen::Isometry3d ToolPose(ArmSide s, const Eigen::VectorXd& q) const override {
-    Eigen::Isometry3d X = plain_.ToolPose(s, q);
-    X.translation().z() -= 0.3 * std::sin(M_PI * q[4]);
-    return X;
-  }
-  IkResult SolveIk(ArmSide s, const Eigen::Isometry3d& X,
-                   const Eigen::VectorXd& seed) const override {
-    IkResult r = plain_.SolveIk(s, X, seed);
-    const Eigen::Vector3d x = X.linear().col(0);
-    r.q[4] = std::abs(std::atan2(x.y(), x.x())) / M_PI;
-    r.q[2] += 0.3 * std::sin(M_PI * r.q[4]);
-    return r;
-  }
-
- private:
-  testing::FakeKinematics plain_;
-};
-
 // The arm's elbow is at 0. A hypothesis closing along -x puts it at 1, a move that swings the
 // hand down: its flip is grasped. One closing along +x, or along y (whose flip swings as much),
 // is grasped as it is.
 TEST(SweepGraspTest, TheFlipComesFirstWhenTheMoveToThePoseSwingsTheHandDown) {
   for (const double heading : {M_PI, 0.0, 0.5 * M_PI}) {
     FakeRobot f;
-    HeadingSwingKinematics swing;
+    SwingKinematics swing(SwingKinematics::Elbow::kFromHeading);
     f.robot.kinematics = &swing;
     f.world.surface_z_m = 0.0;
     f.PlaceTool(ArmSide::kRight, {0.5, 0, 0.3});
