@@ -579,10 +579,11 @@ TEST(CollectionFieldTest, ABoulderMarkedInOneViewIsRecognisedFromTheNextUnderOdo
     const CollectionResult r = RunCollection(rig.fake.robot, rig.segmenter, p, nullptr);
     EXPECT_EQ(r.stop, StopReason::kNothingToDo) << r.stop_detail;
     EXPECT_NEAR(rig.base.error_x_m, 0.05, 1e-9);
-    // Drift-aware, the boulder is marked once; with a fixed 4 cm it looks like a new one and is
-    // pushed twice more.
-    EXPECT_EQ(r.too_heavy, drift_aware ? 1 : 2);
-    EXPECT_EQ(r.counts.pushes, drift_aware ? 2 : 4);
+    // The boulder is marked once and pushed twice (a push and a border push): its box centre
+    // lies in the mark's footprint, so even a fixed 4 cm tolerance recognises it (a stone needs
+    // the drift-aware tolerance: PipelineTest's site-mark cases).
+    EXPECT_EQ(r.too_heavy, 1);
+    EXPECT_EQ(r.counts.pushes, 2);
   }
 }
 
