@@ -134,18 +134,42 @@ bool FollowAndSettle(const Robot& r, ArmSide side, const JointTrajectory& traj,
   return true;
 }
 
-// The tool's lowest height in W on the joint-space line from q0 to q1 (the path of MoveJoints),
-// sampled.
-double LowestToolZ(const Robot& r, ArmSide side, const Eigen::VectorXd& q0,
-                   const Eigen::VectorXd& q1) {
+// The joint-space line from q0 to q1 (the path of MoveJoints), sampled, takes the tool more than
+// kJointMoveSagM below both its ends.
+bool Sags(const Robot& r, ArmSide side, const Eigen::VectorXd& q0, const Eigen::VectorXd& q1) {
   constexpr int kSamples = 16;
   const Eigen::Isometry3d X_WB = BasePose(r);
-  double z = std::numeric_limits<double>::infinity();
+  const auto z_at = [&](const Eigen::VectorXd& q) {
+    return (X_WB * r.kinematics->ToolPose(side, q)).translation().z();
+  };
+  double lowest = std::numeric_limits<double>::infinity();
   for (int i = 0; i <= kSamples; ++i) {
-    const Eigen::VectorXd q = q0 + (static_cast<double>(i) / kSamples) * (q1 - q0);
-    z = std::min(z, (X_WB * r.kinematics->ToolPose(side, q)).translation().z());
+    lowest = std::min(lowest, z_at(q0 + (static_cast<double>(i) / kSamples) * (q1 - q0)));
   }
-  return z;
+  return lowest < std::min(z_at(q0), z_at(q1)) - kJointMoveSagM;
+}
+
+// Joint positions along the tool's straight line from X_WT0 to X_WT1 (orientation slerped), every
+// kClearStepM at most; each IK seeded with the previous solution and within kClearMaxJumpRad of
+// it. Nothing when a point has none.
+constexpr double kClearStepM = 0.02;
+constexpr double kClearMaxJumpRad = 0.3;
+std::optional<std::vector<Eigen::VectorXd>> PlanToolLine(const Robot& r, ArmSide side,
+                                                         const Eigen::Isometry3d& X_WT0,
+                                                         const Eigen::Isometry3d& X_WT1,
+                                                         const Eigen::VectorXd& q0) {
+  const Eigen::Isometry3d X_BW = BasePose(r).inverse();
+  const int n = static_cast<int>(std::ceil(PositionError(X_WT0, X_WT1) / kClearStepM));
+  std::vector<Eigen::VectorXd> q = {q0};
+  for (int k = 1; k <= n; ++k) {
+    const IkResult ik = r.kinematics->SolveIk(
+        side, X_BW * Interpolate(X_WT0, X_WT1, static_cast<double>(k) / n), q.back());
+    if (!ik.reachable || (ik.q - q.back()).cwiseAbs().maxCoeff() > kClearMaxJumpRad) {
+      return std::nullopt;
+    }
+    q.push_back(ik.q);
+  }
+  return q;
 }
 
 }  // namespace
@@ -153,51 +177,8 @@ double LowestToolZ(const Robot& r, ArmSide side, const Eigen::VectorXd& q0,
 bool JointMoveSags(const Robot& r, ArmSide side, const Eigen::Isometry3d& X_WT_goal) {
   const Eigen::VectorXd q0 = r.arm(side).JointPositions();
   const IkResult ik = r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT_goal, q0);
-  if (!ik.reachable) return false;
-  const double z0 = (BasePose(r) * r.kinematics->ToolPose(side, q0)).translation().z();
-  return LowestToolZ(r, side, q0, ik.q) <
-         std::min(z0, X_WT_goal.translation().z()) - kJointMoveSagM;
+  return ik.reachable && Sags(r, side, q0, ik.q);
 }
-
-namespace {
-
-// Joint positions along the polyline through `corners` (W), every kClearStepM, the orientation
-// slerped from R0 to R1 over the arc length; each IK seeded with the previous solution and
-// within kClearMaxJumpRad of it. Returns the solutions and the arc length at each, or nothing
-// when a point has none.
-constexpr double kClearStepM = 0.02;
-constexpr double kClearMaxJumpRad = 0.3;
-std::optional<std::pair<std::vector<Eigen::VectorXd>, std::vector<double>>> PlanToolPath(
-    const Robot& r, ArmSide side, const std::vector<Eigen::Vector3d>& corners,
-    const Eigen::Matrix3d& R0, const Eigen::Matrix3d& R1, const Eigen::VectorXd& q0) {
-  double length = 0.0;
-  for (std::size_t c = 1; c < corners.size(); ++c) length += (corners[c] - corners[c - 1]).norm();
-  const Eigen::Isometry3d X_BW = BasePose(r).inverse();
-  const Eigen::Quaterniond a(R0), b(R1);
-  std::vector<Eigen::VectorXd> q = {q0};
-  std::vector<double> arc = {0.0};
-  double done = 0.0;
-  for (std::size_t c = 1; c < corners.size(); ++c) {
-    const Eigen::Vector3d d = corners[c] - corners[c - 1];
-    const int n = static_cast<int>(std::ceil(d.norm() / kClearStepM));
-    for (int k = 1; k <= n; ++k) {
-      const double at = done + d.norm() * k / n;
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.translation() = corners[c - 1] + (static_cast<double>(k) / n) * d;
-      X.linear() = a.slerp(length > 0 ? at / length : 1.0, b).toRotationMatrix();
-      const IkResult ik = r.kinematics->SolveIk(side, X_BW * X, q.back());
-      if (!ik.reachable || (ik.q - q.back()).cwiseAbs().maxCoeff() > kClearMaxJumpRad) {
-        return std::nullopt;
-      }
-      q.push_back(ik.q);
-      arc.push_back(at);
-    }
-    done += d.norm();
-  }
-  return std::make_pair(std::move(q), std::move(arc));
-}
-
-}  // namespace
 
 bool MoveJoints(const Robot& r, ArmSide side, const Eigen::VectorXd& q, double duration_s,
                 double tick_s) {
@@ -220,28 +201,26 @@ MoveOutcome MoveToolJoint(const Robot& r, ArmSide side, const Eigen::Isometry3d&
   const IkResult ik = r.kinematics->SolveIk(side, BasePose(r).inverse() * X_WT_goal, q0);
   if (!ik.reachable) return MoveOutcome::kUnreachable;
   const Eigen::Isometry3d X_WT0 = BasePose(r) * r.kinematics->ToolPose(side, q0);
-  const double z0 = X_WT0.translation().z(), z1 = X_WT_goal.translation().z();
-  std::optional<std::pair<std::vector<Eigen::VectorXd>, std::vector<double>>> path;
-  if (LowestToolZ(r, side, q0, ik.q) < std::min(z0, z1) - kJointMoveSagM) {
-    // The joint-space line swings the tool down (into the bed's walls, say): the straight line
-    // instead, no lower than its lower end, on IK solutions that follow each other.
-    path = PlanToolPath(r, side, {X_WT0.translation(), X_WT_goal.translation()}, X_WT0.linear(),
-                        X_WT_goal.linear(), q0);
-  }
-  if (!path || path->second.back() <= 0) {
+  // A joint-space line that swings the tool down (into the bed's walls, say): the straight line
+  // instead, no lower than its lower end, on IK solutions that follow each other.
+  const double length_m = PositionError(X_WT0, X_WT_goal);
+  std::optional<std::vector<Eigen::VectorXd>> line;
+  if (length_m > 0 && Sags(r, side, q0, ik.q)) line = PlanToolLine(r, side, X_WT0, X_WT_goal, q0);
+  if (!line) {
     return MoveJoints(r, side, ik.q, duration_s, tick_s) ? MoveOutcome::kDone
                                                          : MoveOutcome::kTimeout;
   }
-  // Cosine speed profile over the arc length: t(s) inverts s = (1 - cos(pi t / T)) / 2.
-  const double total_s = std::max(duration_s, path->second.back() / kJointMoveClearSpeedMps);
+  // Cosine speed profile along the line: t(s) inverts s = (1 - cos(pi t / T)) / 2.
+  const double total_s = std::max(duration_s, length_m / kJointMoveClearSpeedMps);
+  const std::size_t n = line->size() - 1;
   JointTrajectory traj;
-  for (std::size_t i = 1; i < path->first.size(); ++i) {
-    const double s = path->second[i] / path->second.back();
+  for (std::size_t i = 1; i <= n; ++i) {
+    const double s = static_cast<double>(i) / static_cast<double>(n);
     traj.t_s.push_back(total_s * std::acos(1.0 - 2.0 * s) / M_PI);
-    traj.q.push_back(path->first[i]);
+    traj.q.push_back((*line)[i]);
   }
-  return FollowAndSettle(r, side, traj, path->first.back(), tick_s) ? MoveOutcome::kDone
-                                                                    : MoveOutcome::kTimeout;
+  return FollowAndSettle(r, side, traj, line->back(), tick_s) ? MoveOutcome::kDone
+                                                              : MoveOutcome::kTimeout;
 }
 
 // ---------------------------------------------------------------------------------------------
