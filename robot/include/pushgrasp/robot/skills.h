@@ -52,9 +52,9 @@ MoveOutcome MoveToolLinear(const Robot& robot, ArmSide side, const Eigen::Isomet
 /// IK at the goal, then a joint-space move taking duration_s (no line in Cartesian space);
 /// kTimeout when the arm did not get there. When that move would take the tool more than
 /// kJointMoveSagM below both its start and the goal (a swing into whatever lies around the goal,
-/// the bed's walls), the tool goes up to the higher of the two, over and down instead, on IK
-/// solutions that follow each other, at kJointMoveClearSpeedMps at most and in no less than
-/// duration_s; the joint-space move when there is no such path.
+/// the bed's walls), the tool follows the straight line between them instead, on IK solutions
+/// that follow each other, at kJointMoveClearSpeedMps at most and in no less than duration_s;
+/// the joint-space move when there is no such line.
 MoveOutcome MoveToolJoint(const Robot& robot, ArmSide side, const Eigen::Isometry3d& X_WT_goal,
                           double duration_s, double tick_s = 0.01);
 inline constexpr double kJointMoveSagM = 0.02;
