@@ -61,10 +61,9 @@ json VecF(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
 json Vec2(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 // Positions in the log are rounded to 0.1 mm: the replay reads them, and full doubles would make
 // the decision lines several times longer for nothing.
-json Mm(const Eigen::Vector3d& v) {
-  const auto r = [](double x) { return std::round(x * 1e4) / 1e4; };
-  return {r(v.x()), r(v.y()), r(v.z())};
-}
+double Round4(double x) { return std::round(x * 1e4) / 1e4; }
+json Mm(const Eigen::Vector3d& v) { return {Round4(v.x()), Round4(v.y()), Round4(v.z())}; }
+json Mm2(const Eigen::Vector2d& v) { return {Round4(v.x()), Round4(v.y())}; }
 json Pose(const robot::Pose2d& p) {
   return {{"x_m", p.x_m}, {"y_m", p.y_m}, {"yaw_rad", p.yaw_rad}};
 }
@@ -227,10 +226,9 @@ class RunRecorder final : public robot::CollectionObserver {
       json mark = {{"kind", ToString(m.kind)}, {"p_W", Mm(m.p_W)}, {"view", m.view}};
       if (m.footprint_W) {
         const FloorRect& f = *m.footprint_W;
-        const auto r = [](double x) { return std::round(x * 1e4) / 1e4; };
-        mark["footprint_W"] = {{"centre_W", {r(f.centre_W.x()), r(f.centre_W.y())}},
-                               {"yaw_rad", r(f.yaw_rad)},
-                               {"half_extent_m", {r(f.half_extent_m.x()), r(f.half_extent_m.y())}}};
+        mark["footprint_W"] = {{"centre_W", Mm2(f.centre_W)},
+                               {"yaw_rad", Round4(f.yaw_rad)},
+                               {"half_extent_m", Mm2(f.half_extent_m)}};
       }
       site.push_back(std::move(mark));
     }
@@ -244,7 +242,7 @@ class RunRecorder final : public robot::CollectionObserver {
       truth.push_back({{"stone", s.index},
                        {"position_W", Mm(s.X_WS.translation())},
                        {"quaternion_W", Quaternion(s.X_WS.linear())},
-                       {"top_above_bed_m", std::round(s.top_above_bed_m * 1e4) / 1e4},
+                       {"top_above_bed_m", Round4(s.top_above_bed_m)},
                        {"in_workspace", s.in_workspace},
                        {"in_container", s.in_container}});
     }
@@ -406,12 +404,11 @@ class RunRecorder final : public robot::CollectionObserver {
     json stones = json::array();
     for (const sim::StoneTruth& s : truth.stones) {
       const std::size_t i = static_cast<std::size_t>(s.index);
-      stones.push_back(
-          {{"stone", s.index},
-           {"position_W", Mm(s.X_WS.translation())},
-           {"max_rise_m", i < max_rise_.size() ? std::round(max_rise_[i] * 1e4) / 1e4 : 0.0},
-           {"in_workspace", s.in_workspace},
-           {"in_container", s.in_container}});
+      stones.push_back({{"stone", s.index},
+                        {"position_W", Mm(s.X_WS.translation())},
+                        {"max_rise_m", i < max_rise_.size() ? Round4(max_rise_[i]) : 0.0},
+                        {"in_workspace", s.in_workspace},
+                        {"in_container", s.in_container}});
     }
     return {{"stones_on_bed", on_bed},
             {"stones_in_container", in_container},
