@@ -621,10 +621,28 @@ int RunTrial(const RunOptions& o) {
   // The views: computed from the workspace, the camera and the arm's reach (core/scan).
   const robot::Pose2d start = sim_robot.robot().base->Odometry();
   const sim::CameraModelParams camera_model = sim::CameraPreset(o.camera);
-  robot::SetScanViews(
+  std::vector<PlannedView> planned =
       PlanScanViews(region, sim::ScanViews(profile, camera_model.Intrinsics(), bed_W, region,
-                                           Eigen::Vector2d(start.x_m, start.y_m))),
-      &p);
+                                           Eigen::Vector2d(start.x_m, start.y_m)));
+  // A bed the arm reaches whole from its near side is seen from the far side too, on demand
+  // (PipelineParams::other_side_view): what a boulder hides lies in front of it from there. The
+  // base drives round the bed's outside to get there.
+  const bool other_side = profile.base.drive_around && region.max_W.x() >= crop.max().x() - 1e-9;
+  const std::size_t num_front = planned.size();
+  if (other_side) {
+    const std::vector<PlannedView> back = OtherSideViews(planned, region);
+    planned.insert(planned.end(), back.begin(), back.end());
+  }
+  robot::SetScanViews(planned, &p);
+  if (other_side) {
+    p.pipeline.other_side_view.assign(planned.size(), -1);
+    for (std::size_t v = 0; v < num_front; ++v) {
+      p.pipeline.other_side_view[v] = static_cast<int>(num_front + v);
+    }
+    p.drive_around_W = bed_inside(-bed.wall_thickness_m);
+    p.drive_clearance_m = profile.base.clearance_m;
+  }
+  p.walls = BedWalls{bed_W, bed.wall_thickness_m, bed.surface_z_m + bed.wall_height_m};
   // A view the robot already stands at (within the loop's driving tolerance) is where it stands,
   // and the carry path goes through the start pose as the odometry has it, as before profiles:
   // the physics is chaotic, and a base target or a carry waypoint 1e-11 m off changes the trial.
@@ -770,6 +788,8 @@ int RunTrial(const RunOptions& o) {
       {"looks", r.looks},
       {"metres_driven", r.driven_m},
       {"driving_s", r.driving_s},
+      {"wall_fits", r.wall_fits},
+      {"crop_offset_W", Mm2(r.crop_offset_W)},
       {"actions", r.counts.actions},
       {"frames", r.frames},
       {"stop_reason", ToString(r.stop)},

@@ -28,3 +28,5 @@ base:
   step_m: 0.05                            # placement grid
   min_limit_distance: 0.02                # joint-limit margin at a placement, rad
   speed_mps: 0.25
+  drive_around: true                      # nothing beside or behind the bed: views from behind
+  clearance_m: 0.5                        # footprint radius (base, arms, container) and margin

@@ -87,6 +87,8 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(pipeline.selection.short_side_max_angle_rad),
     PUSHGRASP_FIELD(pipeline.selection.short_side_min_aspect),
     PUSHGRASP_FIELD(pipeline.selection.short_side_max_height_m),
+    PUSHGRASP_FIELD(pipeline.selection.close_toward_centre),
+    PUSHGRASP_FIELD(pipeline.selection.close_toward_centre_min_m),
     PUSHGRASP_FIELD(pipeline.push.push_length_m),
     PUSHGRASP_FIELD(pipeline.push.approach_m),
     PUSHGRASP_FIELD(pipeline.push.tip_height_m),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -23,6 +24,16 @@ void CollectionParams::Validate() const {
   if (max_frames_per_decision < 1) fail("max_frames_per_decision must be >= 1");
   if (max_base_failures < 1) fail("max_base_failures must be >= 1");
   if (workspace) workspace->Validate();
+  if (walls) walls->Validate();
+  wall_fit.Validate();
+  if (!(std::isfinite(refit_after_m) && refit_after_m >= 0)) fail("refit_after_m must be >= 0");
+  if (drive_around_W && (!drive_around_W->min().allFinite() || !drive_around_W->max().allFinite() ||
+                         drive_around_W->isEmpty())) {
+    fail("drive_around_W must be a finite, non-empty box");
+  }
+  if (!(std::isfinite(drive_clearance_m) && drive_clearance_m > 0)) {
+    fail("drive_clearance_m must be > 0");
+  }
   look.Validate();
   if (pipeline.num_views != static_cast<int>(views.size())) {
     fail("pipeline.num_views (" + std::to_string(pipeline.num_views) + ") must equal the " +
@@ -54,6 +65,56 @@ void SetScanViews(const std::vector<PlannedView>& planned, CollectionParams* par
   params->pipeline.num_views = static_cast<int>(planned.size());
   params->pipeline.view_coverage_W.clear();
   for (const PlannedView& v : planned) params->pipeline.view_coverage_W.push_back(v.coverage_W);
+}
+
+namespace {
+// True when the segment [a, b] passes through the open inside of `box` (Liang-Barsky clipping);
+// running along an edge or touching a corner does not count.
+bool CrossesInside(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                   const Eigen::AlignedBox2d& box) {
+  constexpr double kEps = 1e-9;
+  double t0 = 0.0, t1 = 1.0;
+  const Eigen::Vector2d d = b - a;
+  for (int i = 0; i < 2; ++i) {
+    const double lo = box.min()(i) + kEps, hi = box.max()(i) - kEps;
+    if (std::abs(d(i)) < 1e-15) {
+      if (a(i) <= lo || a(i) >= hi) return false;
+      continue;
+    }
+    double ta = (lo - a(i)) / d(i), tb = (hi - a(i)) / d(i);
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 >= t1) return false;
+  }
+  return true;
+}
+}  // namespace
+
+std::vector<Pose2d> RouteAround(const Pose2d& from, const Pose2d& to,
+                                const Eigen::AlignedBox2d& box_W, double clearance_m) {
+  const Eigen::Vector2d a(from.x_m, from.y_m), b(to.x_m, to.y_m);
+  if (!CrossesInside(a, b, box_W)) return {to};
+  std::vector<Pose2d> best;
+  double best_length = std::numeric_limits<double>::infinity();
+  // Lanes: axis 0 runs along x at a fixed y, axis 1 along y at a fixed x.
+  for (int axis = 0; axis < 2; ++axis) {
+    const int fixed = 1 - axis;
+    for (const double lane : {box_W.min()(fixed) - clearance_m, box_W.max()(fixed) + clearance_m}) {
+      Eigen::Vector2d p = a, q = b;
+      p(fixed) = lane;
+      q(fixed) = lane;
+      if (CrossesInside(a, p, box_W) || CrossesInside(p, q, box_W) || CrossesInside(q, b, box_W)) {
+        continue;
+      }
+      const double length = (p - a).norm() + (q - p).norm() + (b - q).norm();
+      if (length >= best_length) continue;
+      best_length = length;
+      best = {Pose2d{p.x(), p.y(), from.yaw_rad}, Pose2d{q.x(), q.y(), to.yaw_rad}, to};
+    }
+  }
+  if (best.empty()) return {to};
+  return best;
 }
 
 Pose2d CloserLookPose(const Pose2d& from, const Eigen::Vector3d& spot_W,
@@ -159,9 +220,19 @@ struct Driver {
       return true;
     }
     const double t0 = robot.clock->Now();
-    const bool ok = robot.base->MoveTo(target);
-    const Pose2d after = robot.base->Odometry();
-    const double driven = std::hypot(after.x_m - before.x_m, after.y_m - before.y_m);
+    const std::vector<Pose2d> legs =
+        params.drive_around_W
+            ? RouteAround(before, target, *params.drive_around_W, params.drive_clearance_m)
+            : std::vector<Pose2d>{target};
+    bool ok = true;
+    double driven = 0.0;
+    Pose2d at = before;
+    for (std::size_t i = 0; ok && i < legs.size(); ++i) {
+      ok = robot.base->MoveTo(legs[i]);
+      const Pose2d after = robot.base->Odometry();
+      driven += std::hypot(after.x_m - at.x_m, after.y_m - at.y_m);
+      at = after;
+    }
     result.driven_m += driven;
     result.driving_s += robot.clock->Now() - t0;
     ReportDrive(driven, &state);
@@ -216,7 +287,19 @@ CollectionResult RunCollection(const Robot& robot, Segmenter& segmenter,
     robot.clock->Wait(params.frame_period_s);
     const CameraFrame frame = robot.camera->Capture();
     DepthToCloud(frame.depth, frame.intrinsics, &cloud_C);
-    if (params.workspace) CropToWorkspace(frame.X_WC, *params.workspace, &cloud_C);
+    if (params.workspace) {
+      WorkspaceRegion crop = *params.workspace;
+      if (params.walls && result.driven_m >= params.refit_after_m) {
+        // The map's crop where the walls are seen: per axis, from the walls seen across it.
+        const WallFit fit = FitBedWalls(cloud_C, frame.X_WC, *params.walls, params.wall_fit);
+        if (fit.walls_x > 0) result.crop_offset_W.x() = fit.offset_W.x();
+        if (fit.walls_y > 0) result.crop_offset_W.y() = fit.offset_W.y();
+        result.wall_fits += fit.walls_x + fit.walls_y > 0;
+        crop.min_W += result.crop_offset_W;
+        crop.max_W += result.crop_offset_W;
+      }
+      CropToWorkspace(frame.X_WC, crop, &cloud_C);
+    }
     segmenter.Segment(cloud_C, std::nullopt, &segmentation);
     GenerateHypotheses(segmentation, params.grasp, &grasp_ws, &grasps);
     Observation o;

@@ -117,6 +117,7 @@ void RobotProfile::Validate() const {
   Require(b.min_limit_distance >= 0 && b.min_limit_distance < 0.5, "base.min_limit_distance",
           "must be in [0, 0.5)");
   Require(std::isfinite(b.speed_mps) && b.speed_mps > 0, "base.speed_mps", "must be > 0");
+  Require(std::isfinite(b.clearance_m) && b.clearance_m > 0, "base.clearance_m", "must be > 0");
   Require(reach_m > b.standoff_m - b.advance_m, "reach_m",
           "must be > base.standoff_m - base.advance_m (the bed out of reach)");
 }
@@ -172,7 +173,7 @@ RobotProfile ParseRobotProfile(const std::string& yaml_text, const std::string& 
   if (r.Has("base")) {
     const Reader b = r.Child("base");
     b.Keys({"standoff_m", "advance_m", "strip_depth_m", "side_margin_m", "step_m",
-            "min_limit_distance", "speed_mps"});
+            "min_limit_distance", "speed_mps", "drive_around", "clearance_m"});
     b.Get("standoff_m", &p.base.standoff_m);
     b.Get("advance_m", &p.base.advance_m);
     b.Get("strip_depth_m", &p.base.strip_depth_m);
@@ -180,6 +181,8 @@ RobotProfile ParseRobotProfile(const std::string& yaml_text, const std::string& 
     b.Get("step_m", &p.base.step_m);
     b.Get("min_limit_distance", &p.base.min_limit_distance);
     b.Get("speed_mps", &p.base.speed_mps);
+    b.Get("drive_around", &p.base.drive_around);
+    b.Get("clearance_m", &p.base.clearance_m);
   }
   try {
     p.Validate();
@@ -244,6 +247,8 @@ std::string RobotProfileToYaml(const RobotProfile& p) {
   y << YAML::Key << "step_m" << YAML::Value << b.step_m;
   y << YAML::Key << "min_limit_distance" << YAML::Value << b.min_limit_distance;
   y << YAML::Key << "speed_mps" << YAML::Value << b.speed_mps;
+  y << YAML::Key << "drive_around" << YAML::Value << b.drive_around;
+  y << YAML::Key << "clearance_m" << YAML::Value << b.clearance_m;
   y << YAML::EndMap << YAML::EndMap;
   return std::string(y.c_str()) + "\n";
 }

@@ -21,64 +21,66 @@ using ::testing::HasSubstr;
 
 // Every configurable field with a value different from its default, listed independently of the
 // io implementation: X(member path, value).
-#define PUSHGRASP_NON_DEFAULT_FIELDS(X)                \
-  X(segmentation.outlier.enabled, false)               \
-  X(segmentation.outlier.mean_k, 8)                    \
-  X(segmentation.outlier.stddev_mul, 2.5)              \
-  X(segmentation.outlier.pixel_neighbours_k, 6)        \
-  X(segmentation.outlier.depth_normalized, false)      \
-  X(segmentation.outlier.wide_window_below_pixels, 0)  \
-  X(segmentation.outlier.wide_window_k, 12)            \
-  X(segmentation.plane.distance_threshold_m, 0.004)    \
-  X(segmentation.plane.max_iterations, 250)            \
-  X(segmentation.plane.subsample_stride, 2)            \
-  X(segmentation.plane.ground_margin_m, 0.0125)        \
-  X(segmentation.plane.seed, 18446744073709551615u)    \
-  X(segmentation.cluster.tolerance_m, 0.0075)          \
-  X(segmentation.cluster.min_points, 30)               \
-  X(segmentation.cluster.max_points, 50000)            \
-  X(segmentation.cluster.neighbour_radius_px, 2)       \
-  X(grasp.trim_fraction, 0.1)                          \
-  X(grasp.min_points, 12)                              \
-  X(grasp.both_orientations, false)                    \
-  X(grasp.canonical_yaw_when_free, false)              \
-  X(grasp.hand.max_opening_m, 0.09)                    \
-  X(grasp.hand.min_width_m, 0.02)                      \
-  X(grasp.hand.min_height_m, 0.01)                     \
-  X(grasp.hand.max_height_m, 0.1)                      \
-  X(grasp.hand.max_length_m, 0.15)                     \
-  X(filter.kappa, 7)                                   \
-  X(filter.eps_T_m, 0.03)                              \
-  X(filter.eps_A_rad, 0.2)                             \
-  X(filter.l_min, 3)                                   \
-  X(filter.half_turn_symmetric, false)                 \
-  X(pipeline.fresh_frames, 4)                          \
-  X(pipeline.max_actions, 12)                          \
-  X(pipeline.target_samples, 3)                        \
-  X(pipeline.allow_push, false)                        \
-  X(pipeline.border_push, false)                       \
-  X(pipeline.failure_memory, false)                    \
-  X(pipeline.heavy_match_m, 0.06)                      \
-  X(pipeline.min_segment_frames, 2)                    \
-  X(pipeline.selection.eps_discard_m, 0.07)            \
-  X(pipeline.selection.prefer_short_side, true)        \
-  X(pipeline.selection.short_side_max_angle_rad, 0.3)  \
-  X(pipeline.selection.short_side_min_aspect, 1.3)     \
-  X(pipeline.selection.short_side_max_height_m, 0.025) \
-  X(pipeline.push.push_length_m, 0.12)                 \
-  X(pipeline.push.approach_m, 0.05)                    \
-  X(pipeline.push.tip_height_m, 0.015)                 \
-  X(pipeline.push.border_depth_m, 0.025)               \
-  X(pipeline.push.centre_tolerance_m, 0.035)           \
-  X(pipeline.push.max_turn_rad, 1.0)                   \
-  X(pipeline.push.turn_steps, 2)                       \
-  X(pipeline.action_reach_m, 0.2)                      \
-  X(pipeline.site.match_m, 0.05)                       \
-  X(pipeline.site.drift_per_m, 0.02)                   \
-  X(pipeline.site.max_match_m, 0.1)                    \
-  X(pipeline.look.enabled, false)                      \
-  X(pipeline.look.max_per_view, 1)                     \
-  X(pipeline.look.min_frames, 3)                       \
+#define PUSHGRASP_NON_DEFAULT_FIELDS(X)                 \
+  X(segmentation.outlier.enabled, false)                \
+  X(segmentation.outlier.mean_k, 8)                     \
+  X(segmentation.outlier.stddev_mul, 2.5)               \
+  X(segmentation.outlier.pixel_neighbours_k, 6)         \
+  X(segmentation.outlier.depth_normalized, false)       \
+  X(segmentation.outlier.wide_window_below_pixels, 0)   \
+  X(segmentation.outlier.wide_window_k, 12)             \
+  X(segmentation.plane.distance_threshold_m, 0.004)     \
+  X(segmentation.plane.max_iterations, 250)             \
+  X(segmentation.plane.subsample_stride, 2)             \
+  X(segmentation.plane.ground_margin_m, 0.0125)         \
+  X(segmentation.plane.seed, 18446744073709551615u)     \
+  X(segmentation.cluster.tolerance_m, 0.0075)           \
+  X(segmentation.cluster.min_points, 30)                \
+  X(segmentation.cluster.max_points, 50000)             \
+  X(segmentation.cluster.neighbour_radius_px, 2)        \
+  X(grasp.trim_fraction, 0.1)                           \
+  X(grasp.min_points, 12)                               \
+  X(grasp.both_orientations, false)                     \
+  X(grasp.canonical_yaw_when_free, false)               \
+  X(grasp.hand.max_opening_m, 0.09)                     \
+  X(grasp.hand.min_width_m, 0.02)                       \
+  X(grasp.hand.min_height_m, 0.01)                      \
+  X(grasp.hand.max_height_m, 0.1)                       \
+  X(grasp.hand.max_length_m, 0.15)                      \
+  X(filter.kappa, 7)                                    \
+  X(filter.eps_T_m, 0.03)                               \
+  X(filter.eps_A_rad, 0.2)                              \
+  X(filter.l_min, 3)                                    \
+  X(filter.half_turn_symmetric, false)                  \
+  X(pipeline.fresh_frames, 4)                           \
+  X(pipeline.max_actions, 12)                           \
+  X(pipeline.target_samples, 3)                         \
+  X(pipeline.allow_push, false)                         \
+  X(pipeline.border_push, false)                        \
+  X(pipeline.failure_memory, false)                     \
+  X(pipeline.heavy_match_m, 0.06)                       \
+  X(pipeline.min_segment_frames, 2)                     \
+  X(pipeline.selection.eps_discard_m, 0.07)             \
+  X(pipeline.selection.prefer_short_side, true)         \
+  X(pipeline.selection.short_side_max_angle_rad, 0.3)   \
+  X(pipeline.selection.short_side_min_aspect, 1.3)      \
+  X(pipeline.selection.short_side_max_height_m, 0.025)  \
+  X(pipeline.selection.close_toward_centre, false)      \
+  X(pipeline.selection.close_toward_centre_min_m, 0.03) \
+  X(pipeline.push.push_length_m, 0.12)                  \
+  X(pipeline.push.approach_m, 0.05)                     \
+  X(pipeline.push.tip_height_m, 0.015)                  \
+  X(pipeline.push.border_depth_m, 0.025)                \
+  X(pipeline.push.centre_tolerance_m, 0.035)            \
+  X(pipeline.push.max_turn_rad, 1.0)                    \
+  X(pipeline.push.turn_steps, 2)                        \
+  X(pipeline.action_reach_m, 0.2)                       \
+  X(pipeline.site.match_m, 0.05)                        \
+  X(pipeline.site.drift_per_m, 0.02)                    \
+  X(pipeline.site.max_match_m, 0.1)                     \
+  X(pipeline.look.enabled, false)                       \
+  X(pipeline.look.max_per_view, 1)                      \
+  X(pipeline.look.min_frames, 3)                        \
   X(pipeline.look.min_width_m, 0.02)
 
 constexpr const char* kFullYaml = R"(# every key, none at its default
@@ -128,6 +130,8 @@ pipeline:
     short_side_max_angle_rad: 0.3
     short_side_min_aspect: 1.3
     short_side_max_height_m: 0.025
+    close_toward_centre: false
+    close_toward_centre_min_m: 0.03
   push:
     push_length_m: 0.12
     approach_m: 0.05

@@ -151,6 +151,12 @@ TEST(CollectionTest, BadParamsNameWhatIsWrong) {
   p = Params();
   p.max_base_failures = 0;
   EXPECT_THAT(message(p), HasSubstr("max_base_failures"));
+  p = Params();
+  p.drive_around_W = Eigen::AlignedBox2d(Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1));
+  EXPECT_THAT(message(p), HasSubstr("drive_around_W"));
+  p = Params();
+  p.drive_clearance_m = 0.0;
+  EXPECT_THAT(message(p), HasSubstr("drive_clearance_m"));
   EXPECT_EQ(rig.camera.captures, 0);  // nothing ran
 }
 
@@ -633,6 +639,35 @@ TEST(CollectionFieldTest, PlannedViewsBecomeScanViewsWithTheirCoverage) {
     EXPECT_TRUE(p.views[i].coverage_W->isApprox(planned[i].coverage_W));
     EXPECT_TRUE(p.views[i].look_at_W.isApprox(planned[i].look_at_W));
   }
+}
+
+// The bed of E1 and E2 (outer 0.43..1.07 x -0.42..0.42): from the front view to the one behind
+// the base goes out sideways, along a lane clearance_m beside the bed (turning there) and in;
+// moves that do not cross the bed stay straight.
+TEST(CollectionFieldTest, AMoveAcrossTheBedGoesRoundItOnTheShorterLane) {
+  const Eigen::AlignedBox2d bed(Eigen::Vector2d(0.43, -0.42), Eigen::Vector2d(1.07, 0.42));
+  const Pose2d front{0.0, 0.0, 0.0}, back{1.5, 0.0, M_PI};
+  const std::vector<Pose2d> route = RouteAround(front, back, bed, 0.5);
+  ASSERT_EQ(route.size(), 3u);
+  EXPECT_NEAR(route[0].x_m, 0.0, 1e-12);
+  EXPECT_NEAR(std::abs(route[0].y_m), 0.92, 1e-12);
+  EXPECT_NEAR(route[0].yaw_rad, 0.0, 1e-12);
+  EXPECT_NEAR(route[1].x_m, 1.5, 1e-12);
+  EXPECT_NEAR(route[1].y_m, route[0].y_m, 1e-12);
+  EXPECT_NEAR(route[1].yaw_rad, M_PI, 1e-12);
+  EXPECT_NEAR(route[2].x_m, 1.5, 1e-12);
+  EXPECT_NEAR(route[2].y_m, 0.0, 1e-12);
+  // Starting beside the bed's +y half, the +y lane is the shorter one.
+  const std::vector<Pose2d> left = RouteAround({0.0, 0.3, 0.0}, {1.5, 0.3, M_PI}, bed, 0.5);
+  ASSERT_EQ(left.size(), 3u);
+  EXPECT_NEAR(left[0].y_m, 0.92, 1e-12);
+  // Along the front strip, or to the bed's side: straight.
+  EXPECT_EQ(RouteAround(front, {0.0, 0.4, 0.0}, bed, 0.5).size(), 1u);
+  EXPECT_EQ(RouteAround(front, {0.8, -0.92, 0.0}, bed, 0.5).size(), 1u);
+  // From inside the box there is no lane: the straight line, as without a box.
+  const std::vector<Pose2d> inside = RouteAround({0.7, 0.0, 0.0}, back, bed, 0.5);
+  ASSERT_EQ(inside.size(), 1u);
+  EXPECT_NEAR(inside[0].x_m, 1.5, 1e-12);
 }
 
 TEST(CollectionFieldTest, ACloserLookDrivesTowardTheSpotWithinTheRegionAndItsLimit) {

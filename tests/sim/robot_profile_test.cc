@@ -65,6 +65,8 @@ TEST(RobotProfileTest, BadProfilesNameTheKey) {
   EXPECT_THAT(ErrorOf("reach_m: far"), HasSubstr("reach_m: has the wrong type"));
   EXPECT_THAT(ErrorOf("base: {step_m: 0}"), HasSubstr("base.step_m"));
   EXPECT_THAT(ErrorOf("base: {speed_mps: .nan}"), HasSubstr("base.speed_mps"));
+  EXPECT_THAT(ErrorOf("base: {clearance_m: 0}"), HasSubstr("base.clearance_m"));
+  EXPECT_THAT(ErrorOf("base: {drive_around: 3}"), HasSubstr("base.drive_around"));
   EXPECT_THAT(ErrorOf("base: {width: 1}"), HasSubstr("base.width: unknown key"));
   EXPECT_THAT(ErrorOf("name: [a"), HasSubstr("YAML syntax error at line"));
   EXPECT_THROW(LoadRobotProfile("/nonexistent/robot.yaml"), RobotProfileError);

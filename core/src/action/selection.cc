@@ -16,6 +16,8 @@ void SelectionParams::Validate() const {
                 "short_side_min_aspect", "must be finite and >= 1", short_side_min_aspect);
   detail::Check(detail::Finite(short_side_max_height_m) && short_side_max_height_m > 0,
                 "short_side_max_height_m", "must be finite and > 0", short_side_max_height_m);
+  detail::Check(detail::Finite(close_toward_centre_min_m) && close_toward_centre_min_m >= 0,
+                "close_toward_centre_min_m", "must be finite and >= 0", close_toward_centre_min_m);
 }
 
 namespace {
@@ -24,6 +26,15 @@ bool ClosesAcrossShortSide(const GraspHypothesis& g, const SelectionParams& p) {
   return g.closing_to_width_rad <= p.short_side_max_angle_rad &&
          r.length >= p.short_side_min_aspect * r.width && g.box.height <= p.short_side_max_height_m;
 }
+
+// True when the centre lies more than min_m behind the closing direction, in the plane of W.
+bool ClosesAwayFrom(const GraspHypothesis& g, const Eigen::Vector3d& centre_W, double min_m) {
+  const Eigen::Vector3d p = g.X_FG.translation().cast<double>();
+  const Eigen::Vector3d x = g.X_FG.linear().col(0).cast<double>();
+  return (centre_W - p).head<2>().dot(x.head<2>()) < -min_m * x.head<2>().norm();
+}
+
+bool Executable(const Reachability& r) { return r.reachable || r.needs_relocation; }
 }  // namespace
 
 std::string_view ToString(CandidateStatus status) {
@@ -40,8 +51,10 @@ std::string_view ToString(CandidateStatus status) {
 
 GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
                            std::span<const Eigen::Vector3d> failed_W,
-                           const ReachabilityModel& reachability, const SelectionParams& params) {
+                           const ReachabilityModel& reachability, const SelectionParams& params,
+                           const std::optional<Eigen::Vector3d>& centre_W) {
   params.Validate();
+  const bool turn = params.close_toward_centre && centre_W.has_value();
   using Clock = std::chrono::steady_clock;
   const auto ms = [](Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
@@ -58,10 +71,30 @@ GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
     if (near_failed) {
       c.status = CandidateStatus::kNearFailed;
     } else {
-      c.reach = reachability.Check(h.hypothesis.X_FG.cast<double>());
-      ++out.num_reachability_checks;
-      c.status = c.reach.reachable || c.reach.needs_relocation ? CandidateStatus::kExecutable
-                                                               : CandidateStatus::kUnreachable;
+      if (turn && ClosesAwayFrom(h.hypothesis, *centre_W, params.close_toward_centre_min_m)) {
+        // The flip first; the hypothesis as it is when the flip is not reachable from here and
+        // the hypothesis is executable.
+        FilteredHypothesis f = h;
+        f.hypothesis.X_FG.linear() =
+            h.hypothesis.X_FG.linear() *
+            Eigen::AngleAxisf(static_cast<float>(M_PI), Eigen::Vector3f::UnitZ())
+                .toRotationMatrix();
+        const Reachability rf = reachability.Check(f.hypothesis.X_FG.cast<double>());
+        ++out.num_reachability_checks;
+        if (rf.reachable) {
+          c.hypothesis = f, c.reach = rf, c.flipped = true;
+        } else {
+          c.reach = reachability.Check(h.hypothesis.X_FG.cast<double>());
+          ++out.num_reachability_checks;
+          if (!Executable(c.reach) && rf.needs_relocation) {
+            c.hypothesis = f, c.reach = rf, c.flipped = true;
+          }
+        }
+      } else {
+        c.reach = reachability.Check(h.hypothesis.X_FG.cast<double>());
+        ++out.num_reachability_checks;
+      }
+      c.status = Executable(c.reach) ? CandidateStatus::kExecutable : CandidateStatus::kUnreachable;
     }
     out.num_executable += c.status == CandidateStatus::kExecutable;
     out.candidates.push_back(c);

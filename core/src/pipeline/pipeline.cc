@@ -43,6 +43,14 @@ void PipelineParams::Validate() const {
     Check(box.min().allFinite() && box.max().allFinite() && !box.isEmpty(), "view_coverage_W",
           "must hold finite, non-empty boxes", 0);
   }
+  Check(other_side_view.empty() || static_cast<int>(other_side_view.size()) == num_views,
+        "other_side_view", "must be empty or hold num_views entries, holds",
+        other_side_view.size());
+  for (std::size_t v = 0; v < other_side_view.size(); ++v) {
+    const int o = other_side_view[v];
+    Check(o == -1 || (o >= 0 && o < num_views && o != static_cast<int>(v)), "other_side_view",
+          "entries must be -1 or another view's index, got", o);
+  }
   Check(detail::Finite(action_reach_m) && action_reach_m >= 0, "action_reach_m", "must be >= 0",
         action_reach_m);
   detail::WithPrefix("site.", [&] { site.Validate(); });
@@ -264,7 +272,14 @@ void AfterAction(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, bool ch
     }
   }
   state->views_seen_empty = CountDone(*state);
+  state->came_from_view = -1;
   ++state->counts.actions;
+}
+
+// True for a view that is another view's other side (scanned on demand only).
+bool OnDemand(const PipelineParams& params, int view) {
+  return std::find(params.other_side_view.begin(), params.other_side_view.end(), view) !=
+         params.other_side_view.end();
 }
 
 // The segments a decision sees: those of the newest recent frame holding a persistent segment
@@ -452,7 +467,8 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
   for (const SiteMark& m : state->site.marks) {
     if (m.kind == SiteMarkKind::kUnreachable) failed.push_back(m.p_W);
   }
-  d.selection = SelectGrasp(theta_prime, failed, reachability, params.selection);
+  d.selection =
+      SelectGrasp(theta_prime, failed, reachability, params.selection, params.workspace_centre_W);
   d.timing.action_selection_ms = d.selection.exec_ms;
   d.timing.grasp_selection_ms = d.selection.choice_ms;
   if (d.selection.chosen >= 0) {
@@ -581,9 +597,22 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
   state->view_status[static_cast<std::size_t>(here)] =
       any_segment ? ViewStatus::kBlocked : ViewStatus::kEmpty;
   state->views_seen_empty = CountDone(*state);
+  if (any_segment && !heavy.empty() && !params.other_side_view.empty()) {
+    const int other = params.other_side_view[static_cast<std::size_t>(here)];
+    if (other >= 0 && other != state->came_from_view &&
+        state->view_status[static_cast<std::size_t>(other)] == ViewStatus::kUnseen) {
+      d.type = ActionType::kScan;
+      d.next_view = other;
+      d.reason =
+          "nothing can be done here beside a segment marked too heavy: look from the "
+          "other side of the bed, behind it";
+      return d;
+    }
+  }
   for (int k = 1; k < params.num_views; ++k) {
     const int v = (here + k) % params.num_views;
     if (state->view_status[static_cast<std::size_t>(v)] != ViewStatus::kUnseen) continue;
+    if (OnDemand(params, v)) continue;
     d.type = ActionType::kScan;
     d.next_view = v;
     d.reason = any_segment ? "segments here can be neither grasped nor pushed: scan the next "
@@ -591,8 +620,11 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
                            : "no segment in this view: scan the next part of the workspace";
     return d;
   }
-  const bool all_empty = std::all_of(state->view_status.begin(), state->view_status.end(),
-                                     [](ViewStatus v) { return v == ViewStatus::kEmpty; });
+  bool all_empty = true;
+  for (int v = 0; v < params.num_views; ++v) {
+    all_empty &= OnDemand(params, v) ||
+                 state->view_status[static_cast<std::size_t>(v)] == ViewStatus::kEmpty;
+  }
   if (all_empty) {
     return Stop(StopReason::kWorkspaceEmpty, "every view of the workspace is empty", std::move(d));
   }
@@ -662,6 +694,7 @@ void ReportUnreachable(const GraspHypothesis& grasp_W, const PipelineParams& par
 }
 
 void ReportScan(int view, PipelineState* state) {
+  state->came_from_view = view == state->current_view ? state->came_from_view : state->current_view;
   state->current_view = view;
   state->away_from_view = false;
   state->looks_in_view = 0;

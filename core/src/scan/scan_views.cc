@@ -153,6 +153,19 @@ std::vector<PlannedView> PlanScanViews(const WorkspaceRegion& region, const Scan
   return views;
 }
 
+std::vector<PlannedView> OtherSideViews(const std::vector<PlannedView>& views,
+                                        const WorkspaceRegion& region) {
+  detail::WithPrefix("region.", [&] { region.Validate(); });
+  const double mirror_x = region.min_W.x() + region.max_W.x();
+  std::vector<PlannedView> out = views;
+  for (PlannedView& v : out) {
+    v.base_W.x() = mirror_x - v.base_W.x();
+    v.base_yaw_rad = std::remainder(v.base_yaw_rad + M_PI, 2 * M_PI);
+    ++v.row;
+  }
+  return out;
+}
+
 double ScanPathLength(const std::vector<PlannedView>& views,
                       const std::optional<Eigen::Vector2d>& start_W) {
   double length = 0.0;

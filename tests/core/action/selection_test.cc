@@ -105,6 +105,49 @@ TEST(SelectGraspTest, TheShortSideComesFirstWhenPreferred) {
   EXPECT_THROW(SelectGrasp({}, {}, reach, p), std::invalid_argument);
 }
 
+// A hypothesis at y = 0.3 closing along +y, the centre at the origin: with close_toward_centre
+// the pose rotated by pi about z_G (closing along -y) is chosen when it is reachable, the
+// hypothesis as it is when only it is; one closing toward the centre, or within
+// close_toward_centre_min_m of it, is left alone.
+TEST(SelectGraspTest, TheHandClosesTowardTheCentreWhenItsFlipIsReachable) {
+  FilteredHypothesis h = At(0.2, 0.3);
+  h.hypothesis.X_FG.linear() =
+      Eigen::AngleAxisf(static_cast<float>(M_PI / 2), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+  const auto closing_y = [](const GraspSelection& s) {
+    return s.candidates[static_cast<std::size_t>(s.chosen)].hypothesis.hypothesis.X_FG.linear()(1,
+                                                                                                0);
+  };
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Invoke(ByPosition));
+  SelectionParams p;
+  p.close_toward_centre = false;
+  const std::vector<FilteredHypothesis> theta = {h};
+  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, centre_W)), 0.99);  // off: as it is
+  p.close_toward_centre = true;
+  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p)), 0.99);  // no centre given
+  const GraspSelection s = SelectGrasp(theta, {}, reach, p, centre_W);
+  EXPECT_LT(closing_y(s), -0.99);
+  EXPECT_TRUE(s.candidates[0].flipped);
+  EXPECT_NEAR(s.candidates[0].hypothesis.hypothesis.X_FG.linear().col(2).z(), 1.0, 1e-6);
+  // Only the hypothesis as it is reachable: it stays.
+  MockReachability one_way;
+  EXPECT_CALL(one_way, Check(_)).WillRepeatedly(Invoke([](const Eigen::Isometry3d& X) {
+    Reachability r = ByPosition(X);
+    r.reachable = X.linear()(1, 0) > 0;
+    return r;
+  }));
+  const GraspSelection kept = SelectGrasp(theta, {}, one_way, p, centre_W);
+  EXPECT_GT(closing_y(kept), 0.99);
+  EXPECT_FALSE(kept.candidates[0].flipped);
+  // Closing toward the centre already, or across the line to it: no flip.
+  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, Eigen::Vector3d(0.2, 0.6, 0))), 0.99);
+  p.close_toward_centre_min_m = 0.35;
+  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, centre_W)), 0.99);
+  p.close_toward_centre_min_m = -0.1;
+  EXPECT_THROW(SelectGrasp(theta, {}, reach, p, centre_W), std::invalid_argument);
+}
+
 TEST(SelectGraspTest, EmptyThetaPrimeChoosesNothing) {
   MockReachability reach;
   EXPECT_CALL(reach, Check(_)).Times(0);

@@ -620,6 +620,64 @@ TEST(PipelineTest, TheRunEndsOnlyWhenEveryViewIsEmptyAndAnActionReopensTheViewsI
   }
 }
 
+// One part of the workspace, seen from the front (view 0) and on demand from behind (view 1).
+PipelineParams FrontAndBack() {
+  PipelineParams p = Params();
+  p.num_views = 2;
+  const Eigen::AlignedBox2d bed(Eigen::Vector2d(0.0, -0.5), Eigen::Vector2d(1.0, 0.5));
+  p.view_coverage_W = {bed, bed};
+  p.other_side_view = {1, -1};
+  return p;
+}
+
+// The far case of E2: from the front only the boulder shows. Nothing can be done there, so the
+// scan goes behind it, where the stone is grasped; back at the front the boulder alone is left,
+// and the run stops there without driving behind again. An empty front never goes behind.
+TEST(PipelineTest, ABoulderWithNothingElseToDoSendsTheScanToTheOtherSideOnce) {
+  const PipelineParams p = FrontAndBack();
+  PipelineState s = MakePipelineState(p);
+  MockReachability reach;
+  EXPECT_CALL(reach, Check(_)).WillRepeatedly(Return(Reach()));
+  const Frame boulder = MakeFrame({{0.5, 0.0, 0.25, 0.2, 0.15}});
+  MarkTooHeavyByPushing(boulder, 0, p, reach, &s);
+  ObserveInView(boulder, 0, p, &s);
+  const Decision behind = Decide(p, reach, &s);
+  ASSERT_EQ(behind.type, ActionType::kScan) << behind.reason;
+  EXPECT_EQ(behind.next_view, 1);
+  EXPECT_THAT(behind.reason, HasSubstr("other side"));
+  ReportScan(1, &s);
+  const Frame both = MakeFrame({{0.5, 0.0, 0.25, 0.2, 0.15}, {0.7, 0.0, 0.05, 0.04, 0.03}});
+  ObserveInView(both, 1, p, &s);
+  const Decision grasp = Decide(p, reach, &s);
+  ASSERT_EQ(grasp.type, ActionType::kGrasp) << grasp.reason;
+  EXPECT_NEAR(grasp.grasp.X_FG.translation().x(), 0.7, 1e-3);
+  ReportGrasp(grasp.grasp, GraspReport::kCollected, p, &s);
+  ObserveInView(boulder, 1, p, &s);
+  const Decision front = Decide(p, reach, &s);
+  ASSERT_EQ(front.type, ActionType::kScan) << front.reason;
+  EXPECT_EQ(front.next_view, 0);
+  ReportScan(0, &s);
+  ObserveInView(boulder, 0, p, &s);
+  const Decision stop = Decide(p, reach, &s);
+  EXPECT_EQ(stop.type, ActionType::kStop) << stop.reason;
+  EXPECT_EQ(stop.stop, StopReason::kNothingToDo);
+
+  // Without a boulder an empty front is the whole workspace empty: the view behind is on demand.
+  PipelineState e = MakePipelineState(p);
+  ObserveInView(MakeFrame({}), 0, p, &e);
+  const Decision empty = Decide(p, reach, &e);
+  EXPECT_EQ(empty.type, ActionType::kStop) << empty.reason;
+  EXPECT_EQ(empty.stop, StopReason::kWorkspaceEmpty);
+
+  PipelineParams bad = p;
+  bad.other_side_view = {1};
+  EXPECT_THROW(MakePipelineState(bad), std::invalid_argument);
+  bad.other_side_view = {0, -1};
+  EXPECT_THROW(MakePipelineState(bad), std::invalid_argument);
+  bad.other_side_view = {2, -1};
+  EXPECT_THROW(MakePipelineState(bad), std::invalid_argument);
+}
+
 TEST(PipelineTest, SiteMarksMatchWithinAToleranceThatGrowsWithTheDistanceDriven) {
   SiteMemoryParams p;
   SiteMemory m;

@@ -39,6 +39,25 @@ TEST(ScanViewsTest, ARectangleSmallerThanOneViewGetsOneViewInFrontOfTheRobot) {
   EXPECT_TRUE(views[0].coverage_W.max().isApprox(bed.max_W));
 }
 
+TEST(ScanViewsTest, TheOtherSideViewStandsAsFarBeyondTheBedFacingBack) {
+  WorkspaceRegion bed;  // 0.6 m x 0.8 m, centre line x = 0.75
+  const std::vector<PlannedView> front = PlanScanViews(bed, ScanViewParams{});
+  const std::vector<PlannedView> back = OtherSideViews(front, bed);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_NEAR(back[0].base_W.x(), 1.5, 1e-9);
+  EXPECT_NEAR(back[0].base_W.y(), 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(back[0].base_yaw_rad), M_PI, 1e-9);
+  EXPECT_EQ(back[0].row, 1);
+  EXPECT_TRUE(back[0].look_at_W.isApprox(front[0].look_at_W));
+  EXPECT_TRUE(back[0].coverage_W.isApprox(front[0].coverage_W));
+  // The look-at point is as far ahead of the base, in its own frame, from either side.
+  const Eigen::Vector2d look = front[0].look_at_W.head<2>();
+  EXPECT_TRUE(InBase(back[0], look).isApprox(InBase(front[0], look), 1e-9));
+  WorkspaceRegion bad = bed;
+  bad.max_W.x() = bad.min_W.x();
+  EXPECT_THROW(OtherSideViews(front, bad), std::invalid_argument);
+}
+
 TEST(ScanViewsTest, ARegionDeeperThanTheBandByARoundingErrorIsOneRow) {
   // `pushgrasp run` with a profile scanning from 0.7 m: the band is the region's depth computed
   // another way, 2e-16 m shorter; the row step was 0 / 0 and every view NaN.

@@ -63,9 +63,21 @@ struct CollectionParams {
   SafePoseParams safe_left;   ///< the rod arm's
   /// The area of interest: points outside it are removed from every frame before S1.
   std::optional<WorkspaceRegion> workspace;
+  /// The walls round the workspace, when the map has them: once the base has driven
+  /// refit_after_m since the start, every frame's crop follows the wall tops (FitBedWalls)
+  /// instead of the odometry alone, so the walls stay out of the crop after a long drive.
+  std::optional<BedWalls> walls;
+  WallFitParams wall_fit;
+  double refit_after_m = 0.5;  ///< metres, >= 0
   /// The views of the workspace, >= 1; the run starts at the first. When every view has its
   /// coverage and pipeline.view_coverage_W is empty, the loop gives the pipeline those coverages.
   std::vector<ScanView> views;
+  /// The bed's outer floor plan in W, when the base may drive round it: a base move whose
+  /// straight line would cross it goes round it (RouteAround) instead. Unset: straight lines.
+  std::optional<Eigen::AlignedBox2d> drive_around_W;
+  /// How far from that box the base origin drives when going round it, metres, > 0: the robot's
+  /// footprint radius (base, arms at their safe poses, the container on its back) and a margin.
+  double drive_clearance_m = 0.5;
   CloserLookMoveParams look;
   /// The carry path of a lifted stone in the base frame B (the container rides on the base): tool
   /// poses the hand passes through, the last one where it releases the stone; >= 1 pose.
@@ -112,8 +124,11 @@ struct CollectionResult {
   double driven_m = 0.0;   ///< metres the base drove (odometry, straight lines between poses)
   double driving_s = 0.0;  ///< seconds spent in base moves (Robot::clock)
   std::vector<ViewStatus> view_status;  ///< per view, at the end
-  SiteMemory site;                      ///< the site memory at the end
-  std::vector<double> planning_ms;      ///< Decide time of every action
+  /// The crop's last offset from the wall fit (CollectionParams::walls), metres in W.
+  Eigen::Vector2d crop_offset_W = Eigen::Vector2d::Zero();
+  int wall_fits = 0;                ///< frames whose crop followed the walls
+  SiteMemory site;                  ///< the site memory at the end
+  std::vector<double> planning_ms;  ///< Decide time of every action
 };
 
 /// The reachability the pipeline asks for, answered with the robot's kinematics: IK for the
@@ -131,6 +146,14 @@ class KinematicsReachability final : public ReachabilityModel {
   SweepGraspParams sweep_;
   BasePlacementParams placement_;
 };
+
+/// The waypoints of a base move from `from` to `to` round the floor-plan box `box_W`, the last
+/// one `to`: just `to` when the straight line does not pass through the box's inside; else out
+/// to a lane `clearance_m` beyond one of the box's sides (straight across, the heading kept),
+/// along it (turning to to's heading) and in to `to`, by the shortest such lane whose legs stay
+/// out of the box. A move with no such lane (an end inside the box) is the straight line.
+std::vector<Pose2d> RouteAround(const Pose2d& from, const Pose2d& to,
+                                const Eigen::AlignedBox2d& box_W, double clearance_m);
 
 /// Sets params->views to the planned views, and pipeline.num_views and pipeline.view_coverage_W to
 /// match.

@@ -80,6 +80,12 @@ struct BaseProfile {
   double step_m = 0.05;         ///< placement grid step, > 0
   double min_limit_distance = 0.02;  ///< joint-limit margin at a placement, [0, 0.5)
   double speed_mps = 0.25;           ///< driving speed (the simulated base's), > 0
+  /// The base may drive round the bed (nothing stands beside or behind it): a bed the arm
+  /// reaches whole from either side also gets its views from the other side, on demand.
+  bool drive_around = true;
+  /// The robot's footprint radius about the base origin (the base, the arms at their safe
+  /// poses, the container on its back) and a margin, metres, > 0: the lane round the bed.
+  double clearance_m = 0.5;
   bool operator==(const BaseProfile&) const = default;
 };
 

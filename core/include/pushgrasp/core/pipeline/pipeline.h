@@ -95,6 +95,13 @@ struct PipelineParams {
   /// The part of the workspace each view covers (floor plan of W): num_views boxes, or none (then
   /// every action may have changed every view).
   std::vector<Eigen::AlignedBox2d> view_coverage_W;
+  /// Per view, the view of the same part of the workspace from the bed's other side (an index
+  /// into the views), or -1; empty, or num_views entries. A view that is some view's other side
+  /// is on demand: not in the scan order and not needed for the workspace to be empty. The scan
+  /// goes there from its view when that view holds a segment marked too heavy and nothing can be
+  /// done there (a boulder hides what lies behind it from one side, not from both), unless the
+  /// robot has just come from it. Not in the paper.
+  std::vector<int> other_side_view;
   /// An action changes the views whose coverage lies within this of its footprint (the grasp
   /// position, the push stroke), metres, >= 0: a grasp or push disturbs its surroundings.
   double action_reach_m = 0.1;
@@ -265,6 +272,8 @@ struct PipelineState {
   /// The base relocated for a grasp and has not returned to the view's pose: the view is not
   /// called empty from there (Decide asks to scan the current view again instead).
   bool away_from_view = false;
+  /// The view the last scan came from, -1 after an action.
+  int came_from_view = -1;
   Rng rng{1};
 };
 

@@ -75,6 +75,13 @@ ViewFootprint ComputeViewFootprint(const ScanViewParams& params, double camera_h
 /// arm's band (the camera sits below the floor, or its pitch range misses the band).
 std::vector<PlannedView> PlanScanViews(const WorkspaceRegion& region, const ScanViewParams& params);
 
+/// The same views from the workspace's other long side: each base mirrored across the
+/// workspace's centre line (x = the middle of region's x extent), its heading turned by pi, the
+/// look-at point and the coverage kept, the row one further. For a workspace the arm reaches
+/// whole from either side: what a boulder hides from one side lies in front of it from the other.
+std::vector<PlannedView> OtherSideViews(const std::vector<PlannedView>& views,
+                                        const WorkspaceRegion& region);
+
 /// Metres the base drives visiting the views in order (straight lines between base positions),
 /// from `start_W` when given.
 double ScanPathLength(const std::vector<PlannedView>& views,
