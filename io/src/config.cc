@@ -89,6 +89,7 @@ constexpr Field kFields[] = {
     PUSHGRASP_FIELD(pipeline.selection.short_side_max_height_m),
     PUSHGRASP_FIELD(pipeline.selection.close_toward_centre),
     PUSHGRASP_FIELD(pipeline.selection.close_toward_centre_min_m),
+    PUSHGRASP_FIELD(pipeline.selection.shove_obstacle_m),
     PUSHGRASP_FIELD(pipeline.push.push_length_m),
     PUSHGRASP_FIELD(pipeline.push.approach_m),
     PUSHGRASP_FIELD(pipeline.push.tip_height_m),

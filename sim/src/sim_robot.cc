@@ -114,6 +114,7 @@ void SimRobotParams::Validate() const {
   req(odometry_drift >= 0, "odometry_drift");
   req(odometry_yaw_drift >= 0, "odometry_yaw_drift");
   req(base_speed_mps > 0, "base_speed_mps");
+  req(base_yaw_speed_radps > 0, "base_yaw_speed_radps");
   req(base_tolerance_m > 0, "base_tolerance_m");
   req(noslip_iterations >= 0, "noslip_iterations");
   faults.Validate();
@@ -328,8 +329,9 @@ class SimRobot::BaseImpl final : public robot::MobileBase {
     const double dist = std::hypot(goal[0] - start.x_m, goal[1] - start.y_m);
     const double turn = std::abs(goal[2] - start.yaw_rad);
     const double tick = 0.01;
-    const int n = std::max(1, static_cast<int>(std::ceil(std::max(dist, 0.5 * turn) /
-                                                         (r_.params_.base_speed_mps * tick))));
+    const double duration_s =
+        std::max(dist / r_.params_.base_speed_mps, turn / r_.params_.base_yaw_speed_radps);
+    const int n = std::max(1, static_cast<int>(std::ceil(duration_s / tick)));
     const double s0[3] = {start.x_m, start.y_m, start.yaw_rad};
     for (int k = 1; k <= n; ++k) {
       const double s = 0.5 * (1.0 - std::cos(M_PI * k / n));

@@ -67,6 +67,7 @@ using ::testing::HasSubstr;
   X(pipeline.selection.short_side_max_height_m, 0.025)  \
   X(pipeline.selection.close_toward_centre, false)      \
   X(pipeline.selection.close_toward_centre_min_m, 0.03) \
+  X(pipeline.selection.shove_obstacle_m, 0.15)          \
   X(pipeline.push.push_length_m, 0.12)                  \
   X(pipeline.push.approach_m, 0.05)                     \
   X(pipeline.push.tip_height_m, 0.015)                  \
@@ -132,6 +133,7 @@ pipeline:
     short_side_max_height_m: 0.025
     close_toward_centre: false
     close_toward_centre_min_m: 0.03
+    shove_obstacle_m: 0.15
   push:
     push_length_m: 0.12
     approach_m: 0.05

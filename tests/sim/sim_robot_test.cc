@@ -311,6 +311,20 @@ TEST(SimRobotFaultsTest, OdometryDriftsByTheExtraAmount) {
   EXPECT_EQ(drifting.Count("odometry_drift"), 1);
 }
 
+// The drive round the bed to the view behind it: out sideways, along the lane turning half round,
+// and in; each leg gets there.
+TEST(SimRobotFaultsTest, TheBaseDrivesRoundTheBedTurningHalfRound) {
+  FaultyRobot r{FaultParams{}};
+  const robot::Pose2d legs[3] = {{0.0, -0.92, 0.0}, {1.5, -0.92, M_PI}, {1.5, 0.0, M_PI}};
+  for (const robot::Pose2d& leg : legs) {
+    EXPECT_TRUE(r.robot.robot().base->MoveTo(leg)) << leg.x_m << " " << leg.y_m;
+  }
+  const robot::Pose2d o = r.robot.robot().base->Odometry();
+  EXPECT_NEAR(o.x_m, 1.5, 0.05);
+  EXPECT_NEAR(o.y_m, 0.0, 0.05);
+  EXPECT_NEAR(o.yaw_rad, M_PI, 0.05);
+}
+
 TEST(SimRobotFaultsTest, ABaseMoveStopsShortAndSaysSo) {
   FaultParams faults;
   faults.base_short.probability = 1.0;

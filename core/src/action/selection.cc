@@ -18,6 +18,8 @@ void SelectionParams::Validate() const {
                 "short_side_max_height_m", "must be finite and > 0", short_side_max_height_m);
   detail::Check(detail::Finite(close_toward_centre_min_m) && close_toward_centre_min_m >= 0,
                 "close_toward_centre_min_m", "must be finite and >= 0", close_toward_centre_min_m);
+  detail::Check(detail::Finite(shove_obstacle_m) && shove_obstacle_m >= 0, "shove_obstacle_m",
+                "must be finite and >= 0", shove_obstacle_m);
 }
 
 namespace {
@@ -27,11 +29,20 @@ bool ClosesAcrossShortSide(const GraspHypothesis& g, const SelectionParams& p) {
          r.length >= p.short_side_min_aspect * r.width && g.box.height <= p.short_side_max_height_m;
 }
 
-// True when the centre lies more than min_m behind the closing direction, in the plane of W.
-bool ClosesAwayFrom(const GraspHypothesis& g, const Eigen::Vector3d& centre_W, double min_m) {
-  const Eigen::Vector3d p = g.X_FG.translation().cast<double>();
-  const Eigen::Vector3d x = g.X_FG.linear().col(0).cast<double>();
-  return (centre_W - p).head<2>().dot(x.head<2>()) < -min_m * x.head<2>().norm();
+// Whether the hand should close the other way (SelectionParams::close_toward_centre), in the
+// plane of W.
+bool WantsFlip(const GraspHypothesis& g, const GraspSurroundings& around,
+               const SelectionParams& params) {
+  const Eigen::Vector2d p = g.X_FG.translation().cast<double>().head<2>();
+  const Eigen::Vector2d x = g.X_FG.linear().col(0).cast<double>().head<2>().normalized();
+  bool ahead = false, behind = false;
+  for (const Eigen::Vector3d& o : around.obstacles_W) {
+    const Eigen::Vector2d d = o.head<2>() - p;
+    if (d.norm() > params.shove_obstacle_m) continue;
+    (d.dot(x) > 0 ? ahead : behind) = true;
+  }
+  if (ahead != behind) return ahead;
+  return (around.centre_W->head<2>() - p).dot(x) < -params.close_toward_centre_min_m;
 }
 
 bool Executable(const Reachability& r) { return r.reachable || r.needs_relocation; }
@@ -52,9 +63,9 @@ std::string_view ToString(CandidateStatus status) {
 GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
                            std::span<const Eigen::Vector3d> failed_W,
                            const ReachabilityModel& reachability, const SelectionParams& params,
-                           const std::optional<Eigen::Vector3d>& centre_W) {
+                           const GraspSurroundings& around) {
   params.Validate();
-  const bool turn = params.close_toward_centre && centre_W.has_value();
+  const bool turn = params.close_toward_centre && around.centre_W.has_value();
   using Clock = std::chrono::steady_clock;
   const auto ms = [](Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
@@ -71,7 +82,7 @@ GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
     if (near_failed) {
       c.status = CandidateStatus::kNearFailed;
     } else {
-      if (turn && ClosesAwayFrom(h.hypothesis, *centre_W, params.close_toward_centre_min_m)) {
+      if (turn && WantsFlip(h.hypothesis, around, params)) {
         // The flip first; the hypothesis as it is when the flip is not reachable from here and
         // the hypothesis is executable.
         FilteredHypothesis f = h;

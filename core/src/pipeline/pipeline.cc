@@ -467,8 +467,12 @@ Decision Decide(const PipelineParams& params, const ReachabilityModel& reachabil
   for (const SiteMark& m : state->site.marks) {
     if (m.kind == SiteMarkKind::kUnreachable) failed.push_back(m.p_W);
   }
-  d.selection =
-      SelectGrasp(theta_prime, failed, reachability, params.selection, params.workspace_centre_W);
+  GraspSurroundings around;
+  around.centre_W = params.workspace_centre_W;
+  for (std::size_t i = 0; i < state->targets.size(); ++i) {
+    if (TooLarge(state->verdicts[i])) around.obstacles_W.push_back(BoxCentreW(state->targets[i]));
+  }
+  d.selection = SelectGrasp(theta_prime, failed, reachability, params.selection, around);
   d.timing.action_selection_ms = d.selection.exec_ms;
   d.timing.grasp_selection_ms = d.selection.choice_ms;
   if (d.selection.chosen >= 0) {

@@ -108,12 +108,13 @@ TEST(SelectGraspTest, TheShortSideComesFirstWhenPreferred) {
 // A hypothesis at y = 0.3 closing along +y, the centre at the origin: with close_toward_centre
 // the pose rotated by pi about z_G (closing along -y) is chosen when it is reachable, the
 // hypothesis as it is when only it is; one closing toward the centre, or within
-// close_toward_centre_min_m of it, is left alone.
-TEST(SelectGraspTest, TheHandClosesTowardTheCentreWhenItsFlipIsReachable) {
+// close_toward_centre_min_m of it, is left alone. A segment too large to grasp within
+// shove_obstacle_m on one side turns the hand away from it, whatever the centre says.
+TEST(SelectGraspTest, TheHandClosesTowardTheCentreAndAwayFromABoulder) {
   FilteredHypothesis h = At(0.2, 0.3);
   h.hypothesis.X_FG.linear() =
       Eigen::AngleAxisf(static_cast<float>(M_PI / 2), Eigen::Vector3f::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d centre_W = Eigen::Vector3d::Zero();
+  const GraspSurroundings around{Eigen::Vector3d::Zero(), {}};
   const auto closing_y = [](const GraspSelection& s) {
     return s.candidates[static_cast<std::size_t>(s.chosen)].hypothesis.hypothesis.X_FG.linear()(1,
                                                                                                 0);
@@ -123,10 +124,10 @@ TEST(SelectGraspTest, TheHandClosesTowardTheCentreWhenItsFlipIsReachable) {
   SelectionParams p;
   p.close_toward_centre = false;
   const std::vector<FilteredHypothesis> theta = {h};
-  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, centre_W)), 0.99);  // off: as it is
+  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, around)), 0.99);  // off: as it is
   p.close_toward_centre = true;
   EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p)), 0.99);  // no centre given
-  const GraspSelection s = SelectGrasp(theta, {}, reach, p, centre_W);
+  const GraspSelection s = SelectGrasp(theta, {}, reach, p, around);
   EXPECT_LT(closing_y(s), -0.99);
   EXPECT_TRUE(s.candidates[0].flipped);
   EXPECT_NEAR(s.candidates[0].hypothesis.hypothesis.X_FG.linear().col(2).z(), 1.0, 1e-6);
@@ -137,15 +138,31 @@ TEST(SelectGraspTest, TheHandClosesTowardTheCentreWhenItsFlipIsReachable) {
     r.reachable = X.linear()(1, 0) > 0;
     return r;
   }));
-  const GraspSelection kept = SelectGrasp(theta, {}, one_way, p, centre_W);
+  const GraspSelection kept = SelectGrasp(theta, {}, one_way, p, around);
   EXPECT_GT(closing_y(kept), 0.99);
   EXPECT_FALSE(kept.candidates[0].flipped);
-  // Closing toward the centre already, or across the line to it: no flip.
-  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, Eigen::Vector3d(0.2, 0.6, 0))), 0.99);
+  // Closing toward the centre already: no flip.
+  const GraspSurroundings beyond{Eigen::Vector3d(0.2, 0.6, 0), {}};
+  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, beyond)), 0.99);
+  // A boulder 15 cm toward the centre: the hand keeps closing away from it, toward the wall.
+  const GraspSurroundings boulder{Eigen::Vector3d::Zero(), {Eigen::Vector3d(0.2, 0.15, 0)}};
+  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, boulder)), 0.99);
+  // ... and turns away from one on the far side although the centre lies behind it already.
+  const GraspSurroundings ahead{Eigen::Vector3d(0.2, 0.6, 0), {Eigen::Vector3d(0.2, 0.45, 0)}};
+  EXPECT_LT(closing_y(SelectGrasp(theta, {}, reach, p, ahead)), -0.99);
+  // Boulders on both sides, or beyond shove_obstacle_m: the centre decides.
+  const GraspSurroundings both{Eigen::Vector3d::Zero(),
+                               {Eigen::Vector3d(0.2, 0.15, 0), Eigen::Vector3d(0.2, 0.45, 0)}};
+  EXPECT_LT(closing_y(SelectGrasp(theta, {}, reach, p, both)), -0.99);
+  const GraspSurroundings far{Eigen::Vector3d::Zero(), {Eigen::Vector3d(0.2, 0.05, 0)}};
+  EXPECT_LT(closing_y(SelectGrasp(theta, {}, reach, p, far)), -0.99);
   p.close_toward_centre_min_m = 0.35;
-  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, centre_W)), 0.99);
+  EXPECT_GT(closing_y(SelectGrasp(theta, {}, reach, p, around)), 0.99);
   p.close_toward_centre_min_m = -0.1;
-  EXPECT_THROW(SelectGrasp(theta, {}, reach, p, centre_W), std::invalid_argument);
+  EXPECT_THROW(SelectGrasp(theta, {}, reach, p, around), std::invalid_argument);
+  p = SelectionParams{};
+  p.shove_obstacle_m = -1;
+  EXPECT_THROW(SelectGrasp(theta, {}, reach, p, around), std::invalid_argument);
 }
 
 TEST(SelectGraspTest, EmptyThetaPrimeChoosesNothing) {

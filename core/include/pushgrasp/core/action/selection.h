@@ -53,14 +53,17 @@ struct SelectionParams {
   double short_side_max_angle_rad = 0.5;
   double short_side_min_aspect = 1.15;
   double short_side_max_height_m = 0.03;
-  /// Beyond the paper: a hypothesis whose closing direction (G's x axis) points away from the
-  /// workspace centre by more than close_toward_centre_min_m (metres of the centre's offset
-  /// along -x_G, >= 0) is replaced by its rotation by pi about z_G when that one is executable.
-  /// The sweeping hand shoves a stone it does not lift along +x_G (on E1, 42 of the 56 shoves
-  /// of 3 cm or more): toward the centre it can be grasped again, away it ends at a wall. Needs
-  /// the centre argument of SelectGrasp; false is the paper's rule.
+  /// Beyond the paper: the sweeping hand shoves a stone it does not lift along +x_G, its
+  /// closing direction (on E1, 42 of the 56 shoves of 3 cm or more): toward the workspace centre
+  /// it can be grasped again, away it ends at a wall, and into a boulder it is pinned. So a
+  /// hypothesis is replaced by its rotation by pi about z_G (when that one is executable) when
+  /// a segment too large to grasp lies within shove_obstacle_m (metres, >= 0) of it ahead of
+  /// +x_G and none behind, or, with no such segment on one side only, when the centre lies more
+  /// than close_toward_centre_min_m (metres, >= 0) behind +x_G. Uses SelectGrasp's
+  /// surroundings; false is the paper's rule.
   bool close_toward_centre = true;
   double close_toward_centre_min_m = 0.02;
+  double shove_obstacle_m = 0.2;
   void Validate() const;
 };
 
@@ -92,11 +95,16 @@ struct GraspSelection {
   double choice_ms = 0.0;
 };
 
-/// S3 + S4's choice over theta' (poses in W). `failed_W` holds the positions of theta_failed;
-/// `centre_W` is the workspace centre close_toward_centre turns the hand toward (unused without).
+/// What close_toward_centre turns the hand by (in W); without a centre it does nothing.
+struct GraspSurroundings {
+  std::optional<Eigen::Vector3d> centre_W;
+  std::vector<Eigen::Vector3d> obstacles_W;  ///< centres of segments too large to grasp
+};
+
+/// S3 + S4's choice over theta' (poses in W). `failed_W` holds the positions of theta_failed.
 GraspSelection SelectGrasp(std::span<const FilteredHypothesis> theta_prime_W,
                            std::span<const Eigen::Vector3d> failed_W,
                            const ReachabilityModel& reachability, const SelectionParams& params,
-                           const std::optional<Eigen::Vector3d>& centre_W = std::nullopt);
+                           const GraspSurroundings& around = {});
 
 }  // namespace pushgrasp
