@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -204,6 +205,25 @@ TEST(RunTest, BoulderNearSideCollectsItsStone) {
   const json summary = ReadSummary(dir);
   EXPECT_EQ(summary["stones_total"], 1);
   EXPECT_EQ(summary["stones_collected"], 1);
+}
+
+// The far side (the paper fails it: the boulder hides the stone): with the boulder marked too
+// heavy and nothing else to do from the front, the robot drives round the bed to the view behind
+// it, its crop follows the walls there (the odometry drifted on the way), and the stone is
+// collected. Seed 1; the eval's validation seeds make the claim (docs/RESULTS.md).
+TEST(RunTest, BoulderFarSideIsSeenAndCollectedFromBehind) {
+  const fs::path dir = fs::temp_directory_path() / "pushgrasp_run_boulder_far";
+  fs::remove_all(dir);
+  ASSERT_EQ(RunTrial("--scenario boulder_far --seed 1 --quiet --out " + dir.string()), 0);
+  const json summary = ReadSummary(dir);
+  EXPECT_EQ(summary["stones_collected"], 1);
+  EXPECT_EQ(summary["views"], 2);
+  EXPECT_GE(summary["scans"], 1);
+  EXPECT_GT(summary["metres_driven"].get<double>(), 2.5);  // round the bed, not through it
+  EXPECT_GT(summary["wall_fits"].get<int>(), 0);
+  const json offset = summary["crop_offset_W"];
+  EXPECT_LT(std::hypot(offset[0].get<double>(), offset[1].get<double>()), 0.1);
+  EXPECT_EQ(summary["too_heavy"], 1);  // the boulder, marked once, seen again from behind
 }
 
 // The paper's E1 and its ablation, ten pile trials, two at a time: within the 40-action budget the

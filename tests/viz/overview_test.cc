@@ -106,7 +106,7 @@ TEST(OverviewTest, MissingInputsAreErrors) {
 
 TEST(OverviewTest, PictureSizeIsBoundedForAnyCloudShape) {
   // An 8x40000 frame used to be scaled to 640 x 3.2 million pixels (6 GB).
-  for (const auto [w, h] : {std::pair{8, 40000}, std::pair{40000, 8}, std::pair{3000, 3000}}) {
+  for (const auto& [w, h] : {std::pair{8, 40000}, std::pair{40000, 8}, std::pair{3000, 3000}}) {
     PointCloud cloud;
     cloud.width = w;
     cloud.height = h;
