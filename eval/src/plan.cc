@@ -39,6 +39,8 @@ constexpr VariantSpec kVariants[] = {
     {"ablations", "no_failure_memory", "pile", false, "pipeline:\n  failure_memory: false\n", ""},
     {"ablations", "no_border_push", "pile", false, "pipeline:\n  border_push: false\n", ""},
     {"ablations", "no_look", "pile", false, "pipeline:\n  look:\n    enabled: false\n", ""},
+    {"ablations", "no_turn", "pile", false,
+     "pipeline:\n  selection:\n    close_toward_centre: false\n", ""},
     // Each fault class (sim/faults.h presets) against the same seeds without faults.
     {"faults", "none", "pile", false, "", ""},
     {"faults", "depth_dropout", "pile", false, "", "depth_dropout"},

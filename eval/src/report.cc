@@ -183,7 +183,10 @@ void Ablations(const std::vector<GroupSummary>& groups, const std::vector<TrialR
       {"no_filter", "no temporal filter (filter.kappa: 1, filter.l_min: 1)"},
       {"no_failure_memory", "no failure memory (pipeline.failure_memory: false)"},
       {"no_border_push", "no border push (pipeline.border_push: false)"},
-      {"no_look", "no closer look (pipeline.look.enabled: false)"}};
+      {"no_look", "no closer look (pipeline.look.enabled: false)"},
+      {"no_turn",
+       "the hand as hypothesised, not turned toward the centre "
+       "(pipeline.selection.close_toward_centre: false)"}};
   bool any = false;
   for (const auto& [v, _] : kWhat) any |= FindGroup(groups, "ablations", v) != nullptr;
   if (!any) return;
@@ -202,7 +205,8 @@ void Ablations(const std::vector<GroupSummary>& groups, const std::vector<TrialR
                 Fixed(g.action_efficiency, 2)});
   };
   if (full) row("full system", *full);
-  for (const char* v : {"no_trim", "no_filter", "no_failure_memory", "no_border_push", "no_look"}) {
+  for (const char* v :
+       {"no_trim", "no_filter", "no_failure_memory", "no_border_push", "no_look", "no_turn"}) {
     if (const GroupSummary* g = FindGroup(groups, "ablations", v)) row(kWhat.at(v), *g);
   }
   out << "\n";

@@ -259,7 +259,7 @@ TEST(EvalPlanTest, PlanLinesRunInTheShellAndCollectGivesTheSameResults) {
   const testing::CliRun p =
       testing::RunCli(kCli + args + " --plan " + plan.string() + " --out " + planned.string());
   ASSERT_EQ(p.code, 0);
-  EXPECT_THAT(p.out, HasSubstr("wrote 14 command lines"));
+  EXPECT_THAT(p.out, HasSubstr("wrote 16 command lines"));
   const std::string lines = Read(plan);
   EXPECT_THAT(lines, HasSubstr("no_trim.yaml"));
   EXPECT_FALSE(fs::exists(planned / "trials/e1-push-s001/summary.json"));  // not run yet
@@ -271,7 +271,7 @@ TEST(EvalPlanTest, PlanLinesRunInTheShellAndCollectGivesTheSameResults) {
     EXPECT_EQ(testing::RunCli("sh -c " + std::string("'") + line + "'").code, 0) << line;
     ++n;
   }
-  EXPECT_EQ(n, 14);
+  EXPECT_EQ(n, 16);
   const testing::CliRun c = testing::RunCli(kCli + " eval --collect " + planned.string());
   ASSERT_EQ(c.code, 0) << c.out;
   EXPECT_EQ(Read(planned / "results.csv"), Read(direct / "results.csv"));

@@ -45,8 +45,8 @@ TEST(PlanTest, AllHasEveryExperimentOnceAndTheBench) {
     EXPECT_TRUE(ids.insert(t.id).second) << "duplicate " << t.id;
     variants.insert(t.experiment + "/" + t.variant);
   }
-  EXPECT_EQ(plan.trials.size(), 2u * 10);
-  EXPECT_EQ(variants.size(), 10u);
+  EXPECT_EQ(plan.trials.size(), 2u * 11);
+  EXPECT_EQ(variants.size(), 11u);
   for (const Trial& t : plan.trials) {
     if (t.experiment == "e2") {
       EXPECT_EQ(t.scenario, "boulder_" + t.variant);
@@ -110,7 +110,7 @@ TEST(PlanTest, AblationsBringTheFullSystem) {
   p.trials = 1;
   p.max_actions = 3;
   const Plan plan = MakePlan(p);
-  ASSERT_EQ(plan.trials.size(), 6u);
+  ASSERT_EQ(plan.trials.size(), 7u);
   EXPECT_EQ(plan.trials[0].id, "e1-push-s001");
   EXPECT_EQ(plan.trials[1].id, "ablations-no_trim-s001");
   EXPECT_THAT(plan.trials[1].config_yaml, HasSubstr("trim_fraction: 0"));
@@ -118,6 +118,7 @@ TEST(PlanTest, AblationsBringTheFullSystem) {
   EXPECT_THAT(plan.trials[3].config_yaml, HasSubstr("failure_memory: false"));
   EXPECT_THAT(plan.trials[4].config_yaml, HasSubstr("border_push: false"));
   EXPECT_THAT(plan.trials[5].config_yaml, HasSubstr("enabled: false"));
+  EXPECT_THAT(plan.trials[6].config_yaml, HasSubstr("close_toward_centre: false"));
   EXPECT_TRUE(Has(plan.trials[0].run_args, "--max-actions"));
 }
 
