@@ -62,13 +62,19 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
                           "looks",
                           "metres_driven",
                           "driving_s",
+                          "wall_fits",
+                          "crop_offset_W",
                           "stones_beside_boulder",
                           "beside_boulder_collected"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["stones_total"], 1);
   EXPECT_LE(summary["actions"].get<int>(), 2);
-  EXPECT_EQ(summary["views"], 1);  // the single stone's bed is one view
+  // The single stone's bed is one view, and the same from the other side, on demand only.
+  EXPECT_EQ(summary["views"], 2);
+  EXPECT_EQ(summary["scans"], 0);
+  EXPECT_EQ(summary["metres_driven"], 0.0);
+  EXPECT_EQ(summary["wall_fits"], 0);  // the crop follows the walls only after a drive
   EXPECT_EQ(summary["stones_beside_boulder"], 0);
   EXPECT_GT(summary["sim_time_s"].get<double>(), 0.0);
   EXPECT_TRUE(fs::exists(dir / "config.yaml"));

@@ -41,8 +41,9 @@ struct SimRobotParams {
   double odometry_drift = 0.01;       ///< position error std per metre travelled, >= 0
   double odometry_yaw_drift = 0.005;  ///< heading error std (rad) per metre travelled, >= 0
   double base_speed_mps = 0.25;       ///< base motion speed, > 0
-  /// Base turning speed, rad/s, > 0; its cosine profile peaks at pi/2 of it, under the yaw
-  /// servo's 0.4 rad/s (force limit over damping): a half turn at 0.5 rad/s lagged 0.5 rad.
+  /// Base turning speed, rad/s, > 0. Its cosine profile peaks at pi/2 of it, which must stay
+  /// under what the yaw servo follows (force limit over damping: 0.4 rad/s), or a long turn lags
+  /// and the move ends short of its heading.
   double base_yaw_speed_radps = 0.2;
   double base_tolerance_m = 0.01;  ///< MoveTo succeeds within this of the target, > 0
   std::string camera = "S_M";      ///< camera preset of the head (camera_model.h)

@@ -54,8 +54,8 @@ struct SelectionParams {
   double short_side_min_aspect = 1.15;
   double short_side_max_height_m = 0.03;
   /// Beyond the paper: the sweeping hand shoves a stone it does not lift along +x_G, its
-  /// closing direction (on E1, 42 of the 56 shoves of 3 cm or more): toward the workspace centre
-  /// it can be grasped again, away it ends at a wall, and into a boulder it is pinned. So a
+  /// closing direction (docs/RESULTS.md, E1): toward the workspace centre it can be grasped
+  /// again, away it ends at a wall, and into a boulder it is pinned. So a
   /// hypothesis is replaced by its rotation by pi about z_G (when that one is executable) when
   /// a segment too large to grasp lies within shove_obstacle_m (metres, >= 0) of it ahead of
   /// +x_G and none behind, or, with no such segment on one side only, when the centre lies more
