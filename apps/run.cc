@@ -88,9 +88,9 @@ class CpuScope {
 // Writes the log and the pictures as the loop goes, and the progress line.
 class RunRecorder final : public robot::CollectionObserver {
  public:
-  RunRecorder(const fs::path& dir, sim::Simulation& sim, const sim::SimRobot& robot, int num_views,
-              bool quiet)
-      : num_views_(num_views),
+  RunRecorder(const fs::path& dir, sim::Simulation& sim, const sim::SimRobot& robot,
+              int num_scan_views, bool quiet)
+      : num_views_(num_scan_views),
         dir_(dir),
         sim_(sim),
         robot_(robot),
@@ -288,8 +288,7 @@ class RunRecorder final : public robot::CollectionObserver {
       const fs::path stem = dir_ / "steps" / name;
       RgbImage overview = viz::RenderOverview(in);
       // Which view of the scan the frame is from, in the top left corner.
-      const std::string label =
-          "VIEW " + std::to_string(view_ + 1) + "/" + std::to_string(num_views_);
+      const std::string label = ViewLabel("VIEW ", "BEHIND VIEW ");
       viz::DrawText(overview, 5, 5, label, viz::kBlack, 2);
       viz::DrawText(overview, 4, 4, label, viz::kWhite, 2);
       WritePngRgb(stem.string() + ".png", overview);
@@ -424,9 +423,17 @@ class RunRecorder final : public robot::CollectionObserver {
     if (quiet_) return;
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    std::fprintf(
-        stderr, "\rview %d/%d | action %d | collected %d | frames %d | sim %.1f s | wall %.1f s   ",
-        view_ + 1, num_views_, actions, collected_, frames_, sim_.time(), wall);
+    std::fprintf(stderr,
+                 "\r%s | action %d | collected %d | frames %d | sim %.1f s | wall %.1f s   ",
+                 ViewLabel("view ", "behind view ").c_str(), actions, collected_, frames_,
+                 sim_.time(), wall);
+  }
+  // "view 2/3" for a view of the scan; the views behind the bed (after the scan's num_views_,
+  // on demand) are numbered as the views they look behind.
+  std::string ViewLabel(const std::string& scan, const std::string& behind) const {
+    const bool back = view_ >= num_views_;
+    return (back ? behind : scan) + std::to_string((back ? view_ - num_views_ : view_) + 1) + "/" +
+           std::to_string(num_views_);
   }
 
   static constexpr long kWatchSteps = 10;  // 20 ms at the 2 ms step
@@ -671,7 +678,7 @@ int RunTrial(const RunOptions& o) {
                     Indent(sim::RobotProfileToYaml(profile)));
 
   std::unique_ptr<Segmenter> segmenter = MakeSegmenter(o.backend, config.segmentation);
-  RunRecorder recorder(dir, simulation, sim_robot, static_cast<int>(p.views.size()), o.quiet);
+  RunRecorder recorder(dir, simulation, sim_robot, static_cast<int>(num_front), o.quiet);
   {
     // The log's first line: what stays fixed over the trial, for the replay (`pushgrasp view`).
     json views = json::array();
