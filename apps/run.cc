@@ -212,7 +212,8 @@ class RunRecorder final : public robot::CollectionObserver {
                             {"segment", g.segment_id},
                             {"support", c.hypothesis.support},
                             {"status", ToString(c.status)},
-                            {"needs_relocation", c.reach.needs_relocation}});
+                            {"needs_relocation", c.reach.needs_relocation},
+                            {"flipped", c.flipped}});
     }
     j["candidates"] = std::move(candidates);
     j["chosen"] = d.selection.chosen;

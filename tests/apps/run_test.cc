@@ -101,6 +101,8 @@ TEST(RunTest, WritesTheRunFolderAndASummary) {
         EXPECT_TRUE(j.contains(key)) << key << " in " << line;
       }
       for (const json& b : j["boxes_W"]) EXPECT_EQ(b["corners_W"].size(), 8u);
+      // Whether S4 turned the hand toward the centre (close_toward_centre).
+      for (const json& c : j["candidates"]) EXPECT_TRUE(c["flipped"].is_boolean()) << line;
       // The site memory: the stone's segment is noted at every decision, its spot once
       // collected.
       ASSERT_TRUE(j.contains("site")) << line;
